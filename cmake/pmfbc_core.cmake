@@ -1,0 +1,77 @@
+# The ROS-free part of pmfbc_motion, shared by the catkin build (../CMakeLists.txt) and the plain
+# CMake build (standalone/CMakeLists.txt) that proves the core needs no ROS:
+#   pmfbc_core    std + Eigen only: include/pmfbc_motion/design, src/design
+#   pmfbc_config  + yaml-cpp: config files into the core's structs, text reports
+#   pmfbc_design  the design tool
+# Callers set PMFBC_ROOT (the package source dir) and provide pmfbc_add_unit_test(name sources...).
+
+option(${PROJECT_NAME}_WERROR "Treat warnings as errors" OFF)
+option(${PROJECT_NAME}_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+set(PMFBC_WARNINGS -Wall -Wextra -Wpedantic)
+if(${PROJECT_NAME}_WERROR)
+  list(APPEND PMFBC_WARNINGS -Werror)
+endif()
+if(${PROJECT_NAME}_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_library(pmfbc_core
+  ${PMFBC_ROOT}/src/design/balanced_truncation.cpp
+  ${PMFBC_ROOT}/src/design/baseline_designer.cpp
+  ${PMFBC_ROOT}/src/design/butterworth.cpp
+  ${PMFBC_ROOT}/src/design/cell_designer.cpp
+  ${PMFBC_ROOT}/src/design/ddob_designer.cpp
+  ${PMFBC_ROOT}/src/design/frequency_response.cpp
+  ${PMFBC_ROOT}/src/design/pmfbc_designer.cpp
+  ${PMFBC_ROOT}/src/design/polynomial.cpp
+  ${PMFBC_ROOT}/src/design/state_space.cpp
+  ${PMFBC_ROOT}/src/design/transfer_function.cpp
+  ${PMFBC_ROOT}/src/design/zero_split.cpp
+  ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
+)
+target_include_directories(pmfbc_core PUBLIC ${PMFBC_ROOT}/include)
+target_link_libraries(pmfbc_core PUBLIC Eigen3::Eigen)
+target_compile_features(pmfbc_core PUBLIC cxx_std_17)
+target_compile_options(pmfbc_core PRIVATE ${PMFBC_WARNINGS})
+set_target_properties(pmfbc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(pmfbc_config
+  ${PMFBC_ROOT}/src/config/design_report.cpp
+  ${PMFBC_ROOT}/src/config/machine_config.cpp
+)
+target_link_libraries(pmfbc_config PUBLIC pmfbc_core yaml-cpp)
+target_compile_options(pmfbc_config PRIVATE ${PMFBC_WARNINGS})
+set_target_properties(pmfbc_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(pmfbc_design ${PMFBC_ROOT}/src/tools/pmfbc_design.cpp)
+target_link_libraries(pmfbc_design PRIVATE pmfbc_config)
+target_compile_options(pmfbc_design PRIVATE ${PMFBC_WARNINGS})
+
+# Unit tests of the core and the config loader (gtest, reference values from the paper).
+set(PMFBC_UNIT_TESTS
+  test_polynomial
+  test_transfer_function
+  test_balanced_truncation
+  test_butterworth
+  test_paper_designs
+  test_random_designs
+  test_machine_config
+  test_design_tool
+)
+if(NOT PMFBC_BUILD_TESTS)
+  set(PMFBC_UNIT_TESTS "")
+endif()
+foreach(t ${PMFBC_UNIT_TESTS})
+  pmfbc_add_unit_test(${t} ${PMFBC_ROOT}/test/unit/${t}.cpp)
+  target_link_libraries(${t} pmfbc_config)
+  target_compile_options(${t} PRIVATE ${PMFBC_WARNINGS})
+  target_compile_definitions(${t} PRIVATE
+    PMFBC_SOURCE_DIR="${PMFBC_ROOT}"
+    PMFBC_DESIGN_TOOL="$<TARGET_FILE:pmfbc_design>")
+  add_dependencies(${t} pmfbc_design)
+endforeach()

@@ -1,0 +1,35 @@
+# Plain CMake build of the ROS-free core and its unit tests: no catkin, no ROS include path.
+#   cmake -S cmake/standalone -B build/core && cmake --build build/core && ctest --test-dir build/core
+cmake_minimum_required(VERSION 3.16)
+project(pmfbc_motion CXX)  # the same options as the catkin build
+
+get_filename_component(PMFBC_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+enable_testing()
+option(PMFBC_BUILD_TESTS "Build the unit tests" ON)
+find_package(GTest REQUIRED)
+include(GoogleTest)
+function(pmfbc_add_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+include(${PMFBC_ROOT}/cmake/pmfbc_core.cmake)
+
+# The boundary: every #include of the core (include/pmfbc_motion/design, src/design) is a standard
+# header, Eigen or the core itself; checked as a test so a ROS include anywhere in the core fails.
+add_test(NAME core_includes_std_and_eigen_only
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PMFBC_ROOT} -P ${PMFBC_ROOT}/cmake/check_core_includes.cmake)
+
+# Benchmark (not a test): design times of the paper's six cases and of a 3-axis 8th-order cell.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_design ${PMFBC_ROOT}/benchmark/bench_design.cpp)
+  target_link_libraries(bench_design PRIVATE pmfbc_config benchmark::benchmark)
+  target_compile_options(bench_design PRIVATE ${PMFBC_WARNINGS})
+  target_compile_definitions(bench_design PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
+endif()

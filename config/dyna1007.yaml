@@ -1,0 +1,63 @@
+# DYNA 1007 CNC machining center, X and Y axes as in Yeh & Hsu (2004).
+# Models are per sample (DESIGN.md, Conventions): V maps a velocity command expressed as a position
+# increment per sample to the measured position increment per sample; P = V / (1 - z^-1).
+# Polynomials in ascending powers of z^-1.
+sample_time: 0.001               # [s], 1 kHz position loop
+unacceptable_zero_radius: 0.8    # zeros with |z| >= this are never cancelled, range (0, 1]
+
+axes:
+  x:
+    plant:   # true velocity loop, eq. (5); what the simulated machine runs
+      num: [0.0, -0.0056, 0.0421, 0.1213, 0.0922]
+      den: [1.0, -0.1087, -0.3286, -0.1708, -0.1256, 0.0228]
+    nominal: # reduced 3rd-order model as printed, eq. (7)
+      num: [0.0, -0.00437948, 0.04225802, 0.09618655]
+      den: [1.0, -0.88944678, 0.23980063, -0.19529895]
+  y:
+    plant:   # eq. (6)
+      num: [0.0, -0.0015, 0.0445, 0.1251, 0.0586]
+      den: [1.0, -0.236, -0.3909, -0.1736, -0.1012, 0.1616]
+    nominal: # eq. (8)
+      num: [0.0, -0.00141126, 0.04402946, 0.09340968]
+      den: [1.0, -0.83356582, -0.04295967, 0.03239339]
+
+# How the nominal (design) models are obtained: "given" takes axes.<axis>.nominal (the paper's
+# printed eq. 7-8); {method: balanced_truncation, order: 3} reduces axes.<axis>.plant instead.
+nominal_model: {method: given}
+
+# The paper's six controller cases.
+cases:
+  i:
+    description: mismatched proportional gains (0.707 damping per axis)
+    feedback: proportional
+    model: plant
+    gains: {x: 0.07, y: 0.1}
+  ii:
+    description: matched DC gain
+    feedback: matched_dc_gain
+    model: plant
+    reference_axis: x
+    reference_gain: 0.07
+  iii:
+    description: PMFBC on the full-order plants
+    feedback: pmfbc
+    model: plant
+    alpha: [2.2e-5]
+  iv:
+    description: PMFBC on the reduced-order models
+    feedback: pmfbc
+    model: nominal
+    alpha: [2.2e-5]
+  v:
+    description: PMFBC + DDOB (5th-order Butterworth at 500 rad/s)
+    feedback: pmfbc
+    model: nominal
+    alpha: [2.2e-5]
+    ddob: {order: 5, cutoff: 500.0}
+  vi:
+    description: PMFBC + DDOB + optimal ZPETC
+    feedback: pmfbc
+    model: nominal
+    alpha: [2.2e-5]
+    ddob: {order: 5, cutoff: 500.0}
+    zpetc: {terms: 1, band: 500.0}   # optimal ZPETC: one symmetric term fitted over [0, 500] rad/s

@@ -1,0 +1,63 @@
+// The cell-level design: one call that designs every axis of a machine for one of the paper's
+// controller cases (i)-(vi), or any combination of feedback, DDOB and ZPETC. PMFBC needs all axes'
+// plants at once, so this is the only place designs are made; the ROS designer node and the
+// pmfbc_design tool both call it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pmfbc_motion/design/ddob_designer.hpp"
+#include "pmfbc_motion/design/pmfbc_designer.hpp"
+#include "pmfbc_motion/design/transfer_function.hpp"
+#include "pmfbc_motion/design/zpetc_designer.hpp"
+
+namespace pmfbc_motion {
+
+// What the designer knows about the machine: every axis's true velocity loop (what the simulation
+// runs) and the nominal model the model-based designs use (e.g. the reduced eq. 7-8).
+struct MachineModel {
+  double sample_time = 0.001;  // [s]
+  double unacceptable_zero_radius = 0.8;
+  std::vector<std::string> axis_names;
+  std::vector<TransferFunction> plants;   // true V_i
+  std::vector<TransferFunction> nominal;  // nominal V_i
+};
+
+enum class FeedbackKind { kProportional, kMatchedDcGain, kPmfbc };
+enum class DesignModel { kPlant, kNominal };  // which models a case designs on
+
+struct CaseSpec {
+  std::string name;
+  FeedbackKind feedback = FeedbackKind::kPmfbc;
+  DesignModel model = DesignModel::kNominal;
+  std::vector<double> gains;       // proportional: one per axis
+  std::size_t reference_axis = 0;  // matched DC gain
+  double reference_gain = 0.07;    // matched DC gain
+  Polynomial alpha{2.2e-5};        // PMFBC
+  std::optional<DdobOptions> ddob;
+  std::optional<ZpetcOptions> zpetc;
+};
+
+struct AxisDesign {
+  std::string name;
+  TransferFunction feedback;     // K_pi
+  TransferFunction closed_loop;  // T_i designed (on the design model)
+  std::optional<DdobDesign> ddob;
+  std::optional<Lemma31Result> lemma31;  // checked against the true plant
+  std::optional<ZpetcDesign> zpetc;
+};
+
+struct CellDesign {
+  std::string case_name;
+  double sample_time = 0.001;
+  bool matched = false;  // every axis has the same closed loop by construction (PMFBC)
+  std::vector<AxisDesign> axes;
+};
+
+// Throws DesignError with the case and axis named for a design that cannot be made, including a
+// DDOB that fails Lemma 3.1 against the true plant.
+CellDesign designCell(const MachineModel& machine, const CaseSpec& spec);
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>pmfbc_motion</name>
+  <version>0.1.0</version>
+  <description>
+    Multiaxis motion control for CNC machining centers after Yeh and Hsu, "Perfectly Matched
+    Feedback Control and Its Integrated Design for Multiaxis Motion Systems" (ASME JDSMC 2004):
+    perfectly matched feedback (PMFBC), a digital disturbance observer for nonminimum-phase plants
+    (DDOB) and optimal ZPETC feedforward, with a ROS-free design and control core.
+  </description>
+  <maintainer email="maintainers@pmfbc-motion.org">pmfbc_motion maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+
+  <test_depend>gtest</test_depend>
+</package>

@@ -1,0 +1,81 @@
+#include "pmfbc_motion/design/cell_designer.hpp"
+
+#include <sstream>
+
+#include "pmfbc_motion/design/baseline_designer.hpp"
+#include "pmfbc_motion/design/design_error.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+[[noreturn]] void fail(const CaseSpec& spec, const std::string& where, const std::string& why) {
+  std::ostringstream msg;
+  msg << "case " << spec.name << (where.empty() ? "" : ", ") << where << ": " << why;
+  throw DesignError(msg.str());
+}
+
+}  // namespace
+
+CellDesign designCell(const MachineModel& machine, const CaseSpec& spec) {
+  const std::size_t n = machine.axis_names.size();
+  if (n == 0 || machine.plants.size() != n || machine.nominal.size() != n)
+    fail(spec, "",
+         "the machine needs the same number (>= 1) of axis names, plants and nominal models");
+  const std::vector<TransferFunction>& design_plants =
+      spec.model == DesignModel::kPlant ? machine.plants : machine.nominal;
+
+  CellDesign cell;
+  cell.case_name = spec.name;
+  cell.sample_time = machine.sample_time;
+  std::vector<TransferFunction> feedback;
+  std::vector<TransferFunction> closed;
+  try {
+    switch (spec.feedback) {
+      case FeedbackKind::kProportional:
+      case FeedbackKind::kMatchedDcGain: {
+        std::vector<double> gains = spec.gains;
+        if (spec.feedback == FeedbackKind::kMatchedDcGain)
+          gains = matchedDcGains(design_plants, spec.reference_axis, spec.reference_gain);
+        if (gains.size() != n) throw DesignError("gains: need one gain per axis");
+        feedback = proportionalControllers(gains, machine.sample_time);
+        for (std::size_t i = 0; i < n; ++i)
+          closed.push_back(closedPositionLoop(feedback[i], design_plants[i]));
+        break;
+      }
+      case FeedbackKind::kPmfbc: {
+        PmfbcDesign p =
+            designPmfbc(design_plants, PmfbcOptions{spec.alpha, machine.unacceptable_zero_radius});
+        feedback = p.feedback;
+        closed.assign(n, p.closed_loop);
+        cell.matched = true;
+        break;
+      }
+    }
+  } catch (const DesignError& e) {
+    fail(spec, "feedback", e.what());
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string& axis = machine.axis_names[i];
+    AxisDesign a{axis, feedback[i], closed[i], std::nullopt, std::nullopt, std::nullopt};
+    try {
+      if (spec.ddob) {
+        a.ddob = designDdob(design_plants[i], *spec.ddob);
+        a.lemma31 = checkLemma31(*a.ddob, machine.plants[i]);
+      }
+      if (spec.zpetc) {
+        ZpetcOptions z = *spec.zpetc;
+        z.unacceptable_zero_radius = machine.unacceptable_zero_radius;
+        a.zpetc = designZpetc(closed[i], z);
+      }
+    } catch (const DesignError& e) {
+      fail(spec, "axis " + axis, e.what());
+    }
+    if (a.lemma31 && !a.lemma31->stable)
+      fail(spec, "axis " + axis + " DDOB", "Lemma 3.1 fails: " + a.lemma31->reason);
+    cell.axes.push_back(std::move(a));
+  }
+  return cell;
+}
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,148 @@
+// The pmfbc_design command line: output parses and equals the library's design, errors exit
+// non-zero naming the key, the Bode CSV has the figures' columns.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include "test_support.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+struct ToolRun {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+ToolRun runTool(const std::string& args) {
+  const std::string cmd = std::string(PMFBC_DESIGN_TOOL) + " " + args + " 2>&1";
+  ToolRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::vector<double> list(const YAML::Node& n) {
+  return n.as<std::vector<double>>();
+}
+
+TEST(DesignTool, PrintsTheCaseAsYamlEqualToTheLibrary) {
+  const ToolRun r = runTool("--config " + test::sourcePath("config/dyna1007.yaml") + " --case vi");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const YAML::Node y = YAML::Load(r.output);
+  EXPECT_EQ(y["case"].as<std::string>(), "vi");
+  EXPECT_DOUBLE_EQ(y["sample_time"].as<double>(), 0.001);
+  const CellDesign d = test::paperCase("vi");
+  for (const AxisDesign& a : d.axes) {
+    SCOPED_TRACE(a.name);
+    const YAML::Node ax = y["axes"][a.name];
+    EXPECT_EQ(list(ax["feedback"]["num"]), a.feedback.num().coefficients());
+    EXPECT_EQ(list(ax["feedback"]["den"]), a.feedback.den().coefficients());
+    EXPECT_EQ(list(ax["ddob"]["q_num"]), a.ddob->q.num().coefficients());
+    EXPECT_EQ(list(ax["ddob"]["q_den"]), a.ddob->q.den().coefficients());
+    EXPECT_EQ(ax["zpetc"]["preview"].as<std::size_t>(), a.zpetc->preview);
+    EXPECT_EQ(list(ax["zpetc"]["fir"]), a.zpetc->fir.coefficients());
+    EXPECT_EQ(list(ax["zpetc"]["causal_num"]), a.zpetc->causal.num().coefficients());
+    EXPECT_EQ(list(ax["zpetc"]["causal_den"]), a.zpetc->causal.den().coefficients());
+  }
+  EXPECT_EQ(list(y["closed_loop"]["den"]), d.axes[0].closed_loop.den().coefficients());
+}
+
+TEST(DesignTool, AllCasesAreSeparateDocuments) {
+  const ToolRun r = runTool("--config " + test::sourcePath("config/dyna1007.yaml"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<YAML::Node> docs = YAML::LoadAll(r.output);
+  ASSERT_EQ(docs.size(), 6u);
+  EXPECT_EQ(docs[0]["case"].as<std::string>(), "i");
+  EXPECT_FALSE(docs[3]["axes"]["x"]["ddob"]);
+  EXPECT_TRUE(docs[4]["axes"]["x"]["ddob"]);
+}
+
+TEST(DesignTool, DesignsAnyPlantsFile) {
+  const ToolRun r =
+      runTool("--plants " + test::sourcePath("config/plants/dyna1007_true.yaml") +
+              " --reduce 3 --alpha 2.2e-5 --ddob-order 5 --ddob-cutoff 500 --zpetc-band 500 "
+              "--zpetc-terms 1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const YAML::Node y = YAML::Load(r.output);
+  EXPECT_EQ(y["case"].as<std::string>(), "custom");
+  EXPECT_TRUE(y["matched"].as<bool>());
+  EXPECT_EQ(list(y["axes"]["x"]["feedback"]["num"]).size(), 6u);
+  EXPECT_EQ(list(y["axes"]["x"]["ddob"]["q_den"]).size(), 8u);
+  EXPECT_EQ(y["axes"]["y"]["zpetc"]["preview"].as<int>(), 6);
+}
+
+TEST(DesignTool, WritesBodeData) {
+  const std::string csv = ::testing::TempDir() + "/bode_vi.csv";
+  const ToolRun r = runTool("--config " + test::sourcePath("config/dyna1007.yaml") +
+                            " --case vi --bode " + csv + " --w-max 3000");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  for (const char* col : {"w_rad_s", "x_T_mag_db", "x_T_true_plant_phase_deg", "x_plant_mag_db",
+                          "x_nominal_mag_db", "x_QN_mag_db", "x_FT_mag_db", "y_FT_phase_deg"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  std::size_t rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, 400u);
+}
+
+TEST(DesignTool, ReductionReport) {
+  const ToolRun r =
+      runTool("--config " + test::sourcePath("config/dyna1007.yaml") + " --reduction-report");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const YAML::Node y = YAML::Load(r.output);
+  EXPECT_LT(y["balanced_truncation"]["x"]["max_den_difference"].as<double>(), 5e-4);
+  EXPECT_LT(y["balanced_truncation_dc_matched"]["y"]["max_response_difference_computed_vs_printed"]
+                .as<double>(),
+            0.015);
+}
+
+TEST(DesignTool, BadInputExitsNonZeroWithTheReason) {
+  const std::string bad = ::testing::TempDir() + "/bad_config.yaml";
+  {
+    std::ifstream in(test::sourcePath("config/dyna1007.yaml"));
+    std::ostringstream s;
+    s << in.rdbuf();
+    std::string text = s.str();
+    text.replace(text.find("sample_time: 0.001"), 18, "sample_time: -5");
+    std::ofstream(bad) << text;
+  }
+  ToolRun r = runTool("--config " + bad + " --case iv");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("sample_time"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("-5"), std::string::npos) << r.output;
+
+  r = runTool("--config " + test::sourcePath("config/dyna1007.yaml") + " --case vii");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("no case 'vii'"), std::string::npos) << r.output;
+
+  r = runTool("--config /nonexistent.yaml");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("cannot open"), std::string::npos) << r.output;
+
+  r = runTool("--plants " + test::sourcePath("config/plants/dyna1007_true.yaml") + " --alpha abc");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--alpha"), std::string::npos) << r.output;
+
+  r = runTool("--plants " + test::sourcePath("config/plants/dyna1007_true.yaml") + " --alpha 50");
+  EXPECT_EQ(r.status, 1) << "alpha 50 makes the matched loop unstable";
+  EXPECT_NE(r.output.find("not stable"), std::string::npos) << r.output;
+
+  r = runTool("--frobnicate");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("unknown argument"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pmfbc_motion

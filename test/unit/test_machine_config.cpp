@@ -1,0 +1,150 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+std::string shippedConfig() {
+  std::ifstream in(test::sourcePath("config/dyna1007.yaml"));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Replaces the first match of `pattern` in the shipped config and expects the load to fail with a
+// message containing every one of `expected`.
+void expectRejected(const std::string& pattern, const std::string& replacement,
+                    const std::vector<std::string>& expected) {
+  const std::string text = shippedConfig();
+  const std::string broken = std::regex_replace(text, std::regex(pattern), replacement,
+                                                std::regex_constants::format_first_only);
+  ASSERT_NE(broken, text) << "pattern " << pattern << " not found in the shipped config";
+  try {
+    parseMachineConfig(broken, "broken.yaml");
+    FAIL() << "accepted a config with " << replacement;
+  } catch (const ConfigError& e) {
+    for (const std::string& part : expected)
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+          << "message '" << e.what() << "' lacks '" << part << "'";
+  }
+}
+
+TEST(MachineConfig, LoadsThePaperMachine) {
+  const MachineConfig& cfg = test::paperConfig();
+  EXPECT_DOUBLE_EQ(cfg.machine.sample_time, 1e-3);
+  EXPECT_EQ(cfg.machine.axis_names, (std::vector<std::string>{"x", "y"}));
+  EXPECT_EQ(cfg.case_names, (std::vector<std::string>{"i", "ii", "iii", "iv", "v", "vi"}));
+  EXPECT_DOUBLE_EQ(cfg.machine.plants[0].num()[1], -0.0056);
+  EXPECT_DOUBLE_EQ(cfg.machine.nominal[1].den()[3], 0.03239339);
+  EXPECT_TRUE(cfg.caseSpec("vi").ddob.has_value());
+  EXPECT_TRUE(cfg.caseSpec("vi").zpetc.has_value());
+  EXPECT_FALSE(cfg.caseSpec("iv").ddob.has_value());
+}
+
+// Every shipped config and plants file loads, and every case in it designs.
+TEST(MachineConfig, EveryShippedFileLoadsAndDesigns) {
+  std::size_t configs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("config"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string text = [&] {
+      std::ifstream in(entry.path());
+      std::ostringstream s;
+      s << in.rdbuf();
+      return s.str();
+    }();
+    if (text.find("cases:") == std::string::npos) continue;  // owned by another component
+    SCOPED_TRACE(entry.path().string());
+    const MachineConfig cfg = loadMachineConfig(entry.path().string());
+    for (const std::string& name : cfg.case_names)
+      EXPECT_NO_THROW(designCell(cfg.machine, cfg.caseSpec(name))) << "case " << name;
+    ++configs;
+  }
+  EXPECT_GE(configs, 1u);
+  std::size_t plants = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("config/plants"))) {
+    SCOPED_TRACE(entry.path().string());
+    const MachineModel m = loadPlantsFile(entry.path().string());
+    EXPECT_GE(m.axis_names.size(), 2u);
+    ++plants;
+  }
+  EXPECT_GE(plants, 3u);
+}
+
+TEST(MachineConfig, BalancedTruncationNominalModels) {
+  const std::string text = std::regex_replace(
+      shippedConfig(), std::regex("nominal_model: \\{method: given\\}"),
+      "nominal_model: {method: balanced_truncation, order: 3, match_dc_gain: true}");
+  const MachineConfig cfg = parseMachineConfig(text, "bt.yaml");
+  EXPECT_EQ(cfg.nominal_method, "balanced_truncation");
+  EXPECT_EQ(cfg.machine.nominal[0].den().degree(), 3u);
+  EXPECT_TRUE(cfg.nominal_match_dc_gain);
+  EXPECT_NEAR(cfg.machine.nominal[0].normalized().den()[1], -0.88944678, 5e-4);
+  EXPECT_NEAR(cfg.machine.nominal[1].dcGain(), cfg.machine.plants[1].dcGain(), 1e-12);
+}
+
+TEST(MachineConfig, RejectsBadValuesNamingTheKey) {
+  expectRejected("sample_time: 0.001", "sample_time: 0", {"sample_time", "must be > 0"});
+  expectRejected("sample_time: 0.001", "sample_time: -1e-3", {"sample_time", "-1e-3"});
+  expectRejected("sample_time: 0.001", "sample_time: fast", {"sample_time", "fast"});
+  expectRejected("unacceptable_zero_radius: 0.8", "unacceptable_zero_radius: 0",
+                 {"unacceptable_zero_radius", "> 0"});
+  expectRejected("unacceptable_zero_radius: 0.8", "unacceptable_zero_radius: 1.5",
+                 {"unacceptable_zero_radius", "(0, 1]"});
+  expectRejected("num: \\[0.0, -0.0056", "num: [.nan, -0.0056", {"axes.x.plant.num[0]", "finite"});
+  expectRejected("num: \\[0.0, -0.0056, 0.0421, 0.1213, 0.0922\\]", "num: []",
+                 {"axes.x.plant.num", "non-empty list"});
+  expectRejected("den: \\[1.0, -0.1087", "den: [0.0, -0.1087", {"axes.x.plant.den[0]", "nonzero"});
+  expectRejected("den: \\[1.0, -0.88944678, 0.23980063, -0.19529895\\]", "den: [1.0, -2.5, 1.2]",
+                 {"axes.x.nominal", "not stable"});
+  expectRejected("  y:\n    plant:", "  y:\n    plantt:", {"axes.y", "missing key 'plant'"});
+  expectRejected("axes:\n", "axes: {}\naxes_old:\n", {"axes", "non-empty map"});
+  expectRejected("cutoff: 500.0", "cutoff: 3200.0", {"cases.v.ddob.cutoff", "Nyquist"});
+  expectRejected("cutoff: 500.0", "cutof: 500.0", {"cases.v.ddob", "unknown key 'cutof'"});
+  expectRejected("feedback: pmfbc", "feedback: pid",
+                 {"cases.iii.feedback", "unknown feedback 'pid'"});
+  expectRejected("gains: \\{x: 0.07, y: 0.1\\}", "gains: {x: 0.07}",
+                 {"cases.i.gains", "missing key 'y'"});
+  expectRejected("gains: \\{x: 0.07, y: 0.1\\}", "gains: {x: 0.07, y: 0.1, w: 1}",
+                 {"cases.i.gains", "unknown key 'w'"});
+  expectRejected("reference_axis: x", "reference_axis: q",
+                 {"cases.ii.reference_axis", "unknown axis 'q'"});
+  expectRejected("alpha: \\[2.2e-5\\]", "alpha: [0.0]", {"cases.iii.alpha", "zero"});
+  expectRejected("order: 5", "order: 2.5", {"cases.v.ddob.order", "integer"});
+  expectRejected("method: given", "method: guess", {"nominal_model.method", "guess"});
+  expectRejected("\\{method: given\\}", "{method: balanced_truncation, order: 3, match_dc_gain: 1}",
+                 {"nominal_model.match_dc_gain", "true or false"});
+  expectRejected("cases:", "cases: [", {"broken.yaml:", "YAML syntax error"});
+}
+
+TEST(MachineConfig, UnknownCaseNamesTheCasesThatExist) {
+  try {
+    test::paperConfig().caseSpec("vii");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no case 'vii'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("i, ii, iii, iv, v, vi"), std::string::npos);
+  }
+}
+
+TEST(MachineConfig, PlantsFileErrors) {
+  EXPECT_THROW(
+      parsePlantsFile("sample_time: 0.001\naxes: {a: {num: [0, 1], den: [1, -1.5]}}", "p.yaml"),
+      ConfigError);
+  EXPECT_THROW(parsePlantsFile("sample_time: 0.001\naxes: {a: {num: [0, 1]}}", "p.yaml"),
+               ConfigError);
+  EXPECT_THROW(parsePlantsFile("sample_time: 0.001\nplants: {}", "p.yaml"), ConfigError);
+  EXPECT_THROW(loadPlantsFile("/nonexistent/plants.yaml"), ConfigError);
+  const MachineModel m =
+      parsePlantsFile("sample_time: 0.002\naxes: {a: {num: [0, 0.5], den: [1, -0.5]}}", "p.yaml");
+  EXPECT_DOUBLE_EQ(m.sample_time, 0.002);
+  EXPECT_EQ(m.axis_names, (std::vector<std::string>{"a"}));
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
