@@ -1,15 +1,16 @@
 # Fails if a file of the ROS-free core includes anything but a standard header, Eigen or the core.
 # Usage: cmake -DROOT=<package dir> -P check_core_includes.cmake
 file(GLOB_RECURSE core_files
-  ${ROOT}/include/pmfbc_motion/design/*.hpp
-  ${ROOT}/src/design/*.cpp)
+  ${ROOT}/include/pmfbc_motion/design/*.hpp ${ROOT}/src/design/*.cpp
+  ${ROOT}/include/pmfbc_motion/control/*.hpp ${ROOT}/src/control/*.cpp
+  ${ROOT}/include/pmfbc_motion/plant/*.hpp ${ROOT}/src/plant/*.cpp)
 set(bad "")
 foreach(f ${core_files})
   file(STRINGS ${f} includes REGEX "^[ \t]*#[ \t]*include")
   foreach(line ${includes})
     if(line MATCHES "#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"]")
       set(h ${CMAKE_MATCH_1})
-      if(NOT h MATCHES "^(Eigen/[A-Za-z]+|pmfbc_motion/design/[a-z_]+\\.hpp|[a-z_]+)$")
+      if(NOT h MATCHES "^(Eigen/[A-Za-z]+|pmfbc_motion/(design|control|plant)/[a-z_]+\\.hpp|[a-z_]+)$")
         list(APPEND bad "${f}: ${h}")
       endif()
     endif()

@@ -1,6 +1,6 @@
 # The ROS-free part of pmfbc_motion, shared by the catkin build (../CMakeLists.txt) and the plain
 # CMake build (standalone/CMakeLists.txt) that proves the core needs no ROS:
-#   pmfbc_core    std + Eigen only: include/pmfbc_motion/design, src/design
+#   pmfbc_core    std + Eigen only: include/pmfbc_motion/{design,control,plant}, src/{design,control,plant}
 #   pmfbc_config  + yaml-cpp: config files into the core's structs, text reports
 #   pmfbc_design  the design tool
 # Callers set PMFBC_ROOT (the package source dir) and provide pmfbc_add_unit_test(name sources...).
@@ -21,6 +21,10 @@ if(${PROJECT_NAME}_SANITIZE)
 endif()
 
 add_library(pmfbc_core
+  ${PMFBC_ROOT}/src/control/axis_controller.cpp
+  ${PMFBC_ROOT}/src/control/ddob_block.cpp
+  ${PMFBC_ROOT}/src/control/iir_filter.cpp
+  ${PMFBC_ROOT}/src/control/zpetc_block.cpp
   ${PMFBC_ROOT}/src/design/balanced_truncation.cpp
   ${PMFBC_ROOT}/src/design/baseline_designer.cpp
   ${PMFBC_ROOT}/src/design/butterworth.cpp
@@ -33,6 +37,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/transfer_function.cpp
   ${PMFBC_ROOT}/src/design/zero_split.cpp
   ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
+  ${PMFBC_ROOT}/src/plant/linear_axis.cpp
 )
 target_include_directories(pmfbc_core PUBLIC ${PMFBC_ROOT}/include)
 target_link_libraries(pmfbc_core PUBLIC Eigen3::Eigen)
@@ -58,6 +63,8 @@ set(PMFBC_UNIT_TESTS
   test_transfer_function
   test_balanced_truncation
   test_butterworth
+  test_cycle_join
+  test_runtime_blocks
   test_paper_designs
   test_random_designs
   test_machine_config

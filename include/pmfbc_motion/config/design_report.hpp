@@ -1,5 +1,6 @@
 // Text forms of a cell design: the YAML the pmfbc_design tool prints (and the ROS designer can
-// log; a ZPETC also reports the band [rad/s] where |F·T| stays within 0.5 dB, in 1 rad/s steps), the Bode CSV behind the paper's Figs. 2-6, 9 and 11, and the reduction report comparing a
+// log; a ZPETC also reports the band [rad/s] where |F·T| stays within 0.5 dB, in 1 rad/s steps),
+// the Bode CSV behind the paper's Figs. 2-6, 9 and 11, and the reduction report comparing a
 // balanced truncation with the printed reduced models.
 #pragma once
 

@@ -1,0 +1,96 @@
+// Joins N inputs by cycle index (DESIGN.md, The cycle): a block computes cycle k only when every
+// input for cycle k is there, never by arrival order. Per input, a message for a cycle already
+// computed is stale, one for a cycle already waiting is a duplicate, one older than the cycle
+// waiting on that input is out of order; all three are counted and dropped. A cycle that can no
+// longer complete (another input has moved past it) is dropped and counted as missed.
+// Realtime: offer() is noexcept and never allocates.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace pmfbc_motion {
+
+struct JoinCounters {
+  std::uint64_t joined = 0;
+  std::uint64_t stale = 0;
+  std::uint64_t duplicate = 0;
+  std::uint64_t out_of_order = 0;
+  std::uint64_t missed = 0;
+  std::uint64_t dropped() const { return stale + duplicate + out_of_order + missed; }
+};
+
+enum class JoinResult { kWaiting, kComplete, kStale, kDuplicate, kOutOfOrder };
+
+template <std::size_t N, typename Value>
+class CycleJoin {
+ public:
+  // Offers input `slot` for `cycle`. kComplete means every input for `cycle` is there: read them
+  // with value(i) and the cycle with cycle().
+  JoinResult offer(std::size_t slot, std::uint64_t cycle, const Value& v) noexcept {
+    if (have_done_ && cycle <= last_done_) {
+      ++counters_.stale;
+      return JoinResult::kStale;
+    }
+    Slot& s = slots_[slot];
+    if (s.pending) {
+      if (cycle == s.cycle) {
+        ++counters_.duplicate;
+        return JoinResult::kDuplicate;
+      }
+      if (cycle < s.cycle) {
+        ++counters_.out_of_order;
+        return JoinResult::kOutOfOrder;
+      }
+    }
+    for (const Slot& other : slots_) {
+      if (other.pending && other.cycle > cycle) {  // another input is already past this cycle
+        s.pending = false;
+        ++counters_.missed;
+        return JoinResult::kWaiting;
+      }
+    }
+    s = Slot{true, cycle, v};
+    // Cycles waiting on other inputs that are older than this one can never complete.
+    bool complete = true;
+    for (Slot& other : slots_) {
+      if (!other.pending) {
+        complete = false;
+      } else if (other.cycle < cycle) {
+        other.pending = false;
+        ++counters_.missed;
+        complete = false;
+      } else if (other.cycle != cycle) {
+        complete = false;
+      }
+    }
+    if (!complete) return JoinResult::kWaiting;
+    for (Slot& other : slots_) other.pending = false;
+    have_done_ = true;
+    last_done_ = cycle;
+    ++counters_.joined;
+    return JoinResult::kComplete;
+  }
+
+  const Value& value(std::size_t slot) const noexcept { return slots_[slot].value; }
+  std::uint64_t cycle() const noexcept { return last_done_; }
+  const JoinCounters& counters() const noexcept { return counters_; }
+  // Forgets the cycle numbering (a restarted cycle master), keeping the counters.
+  void restart() noexcept {
+    for (Slot& s : slots_) s.pending = false;
+    have_done_ = false;
+  }
+
+ private:
+  struct Slot {
+    bool pending = false;
+    std::uint64_t cycle = 0;
+    Value value{};
+  };
+  std::array<Slot, N> slots_{};
+  bool have_done_ = false;
+  std::uint64_t last_done_ = 0;
+  JoinCounters counters_;
+};
+
+}  // namespace pmfbc_motion

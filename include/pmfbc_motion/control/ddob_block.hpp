@@ -1,0 +1,62 @@
+// The digital disturbance observer of Fig. 7 / eq. (9) for one axis:
+//   e(k) = u(k) - d^(k),   d^ = Q·(D_n·v - N_n·e)
+// with v the measured velocity and u, e the velocity commands, all as position increments per
+// sample [m]. N_n starts with z^-1, so N_n·e uses e(k-1) and earlier: no algebraic loop. Disabled,
+// the block passes u through (e = u) but keeps its signal histories, so it can be enabled at any
+// cycle. Realtime: step() and adoptBumpless() are noexcept and never allocate.
+#pragma once
+
+#include <array>
+
+#include "pmfbc_motion/control/history.hpp"
+#include "pmfbc_motion/control/iir_filter.hpp"
+#include "pmfbc_motion/design/ddob_designer.hpp"
+
+namespace pmfbc_motion {
+
+class DdobBlock {
+ public:
+  static constexpr std::size_t kMaxNominalOrder = 31;
+
+  DdobBlock() = default;  // disabled: e = u
+  // Enabled with Q and the nominal velocity loop N_n / D_n. Throws DesignError for a nominal model
+  // without delay or of order > kMaxNominalOrder.
+  DdobBlock(const TransferFunction& q, const TransferFunction& nominal);
+  explicit DdobBlock(const DdobDesign& design) : DdobBlock(design.q, design.nominal) {}
+
+  // Realtime. u: the feedback block's output, v: the measured velocity, both per sample [m].
+  double step(double u, double v) noexcept {
+    v_history_.push(v);
+    double w = 0.0;
+    for (std::size_t i = 0; i < dn_size_; ++i) w += dn_[i] * v_history_[i];
+    for (std::size_t i = 1; i < nn_size_; ++i) w -= nn_[i] * e_history_[i - 1];
+    residual_ = w;
+    estimate_ = enabled_ ? q_.step(w) : 0.0;
+    const double e = u - estimate_;
+    e_history_.push(e);
+    return e;
+  }
+  double estimate() const noexcept { return estimate_; }  // d^(k) [m per sample]
+  double residual() const noexcept { return residual_; }  // D_n·v - N_n·e, Q's input
+  bool enabled() const noexcept { return enabled_; }
+  void reset() noexcept;
+
+  // Takes `next`'s design at this cycle: histories are kept, Q's state re-initialised bumplessly
+  // (or from rest when the block was disabled). Call prepareSwap(next) first, off-cycle.
+  bool adoptBumpless(DdobBlock& next) noexcept;
+  void prepareSwap(DdobBlock& next);
+
+ private:
+  bool enabled_ = false;
+  IirFilter q_;
+  std::array<double, kMaxNominalOrder + 1> dn_{};
+  std::array<double, kMaxNominalOrder + 1> nn_{};
+  std::size_t dn_size_ = 0;
+  std::size_t nn_size_ = 0;
+  History<kMaxNominalOrder + 1> v_history_;
+  History<kMaxNominalOrder + 1> e_history_;
+  double estimate_ = 0.0;
+  double residual_ = 0.0;
+};
+
+}  // namespace pmfbc_motion

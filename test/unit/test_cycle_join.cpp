@@ -1,0 +1,63 @@
+#include <gtest/gtest.h>
+
+#include "pmfbc_motion/control/cycle_join.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+TEST(CycleJoin, CompletesOnlyWhenEveryInputOfTheCycleIsThere) {
+  CycleJoin<2, double> j;
+  EXPECT_EQ(j.offer(0, 5, 1.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.offer(1, 5, 2.0), JoinResult::kComplete);
+  EXPECT_EQ(j.cycle(), 5u);
+  EXPECT_EQ(j.value(0), 1.0);
+  EXPECT_EQ(j.value(1), 2.0);
+  // Arrival order does not matter.
+  EXPECT_EQ(j.offer(1, 6, 4.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.offer(0, 6, 3.0), JoinResult::kComplete);
+  EXPECT_EQ(j.value(0), 3.0);
+  EXPECT_EQ(j.counters().joined, 2u);
+  EXPECT_EQ(j.counters().dropped(), 0u);
+}
+
+TEST(CycleJoin, CountsAndDropsStaleDuplicateOutOfOrderAndMissed) {
+  CycleJoin<2, double> j;
+  j.offer(0, 10, 1.0);
+  j.offer(1, 10, 1.0);
+  EXPECT_EQ(j.offer(0, 10, 9.0), JoinResult::kStale);
+  EXPECT_EQ(j.offer(0, 3, 9.0), JoinResult::kStale);
+  EXPECT_EQ(j.offer(0, 12, 1.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.offer(0, 12, 7.0), JoinResult::kDuplicate);
+  EXPECT_EQ(j.offer(0, 11, 7.0), JoinResult::kOutOfOrder);
+  // Input 1 skips 12: cycle 12 can never complete and is missed; 13 waits for input 0.
+  EXPECT_EQ(j.offer(1, 13, 2.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.counters().missed, 1u);
+  // A late 12 on input 1 is hopeless (input 1 is at 13), and is dropped.
+  EXPECT_EQ(j.offer(0, 13, 5.0), JoinResult::kComplete);
+  EXPECT_EQ(j.value(0), 5.0) << "the duplicate's 7.0 was never mixed into a cycle";
+  EXPECT_EQ(j.offer(1, 12, 2.0), JoinResult::kStale);
+  EXPECT_EQ(j.counters().stale, 3u);
+  EXPECT_EQ(j.counters().duplicate, 1u);
+  EXPECT_EQ(j.counters().out_of_order, 1u);
+  EXPECT_EQ(j.counters().joined, 2u);
+}
+
+TEST(CycleJoin, AnInputBehindAnotherIsMissedNotKept) {
+  CycleJoin<2, double> j;
+  j.offer(0, 20, 1.0);
+  EXPECT_EQ(j.offer(1, 19, 1.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.counters().missed, 1u);
+  EXPECT_EQ(j.offer(1, 20, 2.0), JoinResult::kComplete);
+}
+
+TEST(CycleJoin, RestartAcceptsANewNumbering) {
+  CycleJoin<1, int> j;
+  EXPECT_EQ(j.offer(0, 100, 1), JoinResult::kComplete);
+  EXPECT_EQ(j.offer(0, 0, 1), JoinResult::kStale);
+  j.restart();
+  EXPECT_EQ(j.offer(0, 0, 2), JoinResult::kComplete);
+  EXPECT_EQ(j.counters().joined, 2u);
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
