@@ -5,13 +5,40 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs
+  diagnostic_updater
+  dynamic_reconfigure
+  message_generation
+  nodelet
+  pluginlib
+  roscpp
+  std_msgs
+)
+
+add_message_files(FILES
+  AxisCoefficients.msg
+  AxisCommand.msg
+  AxisFeedback.msg
+  AxisReference.msg
+  CellDesignCoefficients.msg
+  DdobState.msg
+  DesignAck.msg
+  PmfbcState.msg
+  ZpetcState.msg
+)
+add_service_files(FILES SelectCase.srv)
+generate_messages(DEPENDENCIES std_msgs)
+generate_dynamic_reconfigure_options(cfg/CellDesigner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pmfbc_core pmfbc_config
+  LIBRARIES pmfbc_config pmfbc_core
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure message_runtime nodelet
+                 pluginlib roscpp std_msgs
 )
 
+# The ROS-free core (std + Eigen) and the config library, shared with the plain CMake build.
 set(PMFBC_ROOT ${PROJECT_SOURCE_DIR})
 set(PMFBC_BUILD_TESTS ${CATKIN_ENABLE_TESTING})
 function(pmfbc_add_unit_test name)
@@ -23,9 +50,44 @@ function(pmfbc_add_unit_test name)
 endfunction()
 include(cmake/pmfbc_core.cmake)
 
-install(TARGETS pmfbc_config pmfbc_core
+# The thin ROS layer: one ROS-facing class per block, shared by nodelets and nodes.
+add_library(${PROJECT_NAME}_ros
+  src/ros/axis_block_ros.cpp
+  src/ros/cell_designer_ros.cpp
+  src/ros/ddob_ros.cpp
+  src/ros/design_conversion.cpp
+  src/ros/pmfbc_ros.cpp
+  src/ros/zpetc_ros.cpp
+)
+target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC pmfbc_config ${catkin_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_ros PRIVATE ${PMFBC_WARNINGS})
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
+add_library(${PROJECT_NAME}_nodelets src/nodelets/axis_block_nodelets.cpp)
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_nodelets PRIVATE ${PROJECT_NAME}_ros)
+target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${PMFBC_WARNINGS})
+
+add_executable(cell_designer src/nodes/cell_designer_node.cpp)
+target_include_directories(cell_designer SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(cell_designer PRIVATE ${PROJECT_NAME}_ros)
+target_compile_options(cell_designer PRIVATE ${PMFBC_WARNINGS})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_closed_loop_lockstep test/rostest/closed_loop_lockstep.test
+    test/rostest/test_closed_loop_lockstep.cpp)
+  target_include_directories(test_closed_loop_lockstep SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_closed_loop_lockstep ${PROJECT_NAME}_ros GTest::gtest)
+  target_compile_options(test_closed_loop_lockstep PRIVATE ${PMFBC_WARNINGS})
+  target_compile_definitions(test_closed_loop_lockstep PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
+endif()
+
+install(TARGETS cell_designer pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS pmfbc_config pmfbc_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

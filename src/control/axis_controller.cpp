@@ -46,21 +46,12 @@ AxisBlocks makeAxisBlocks(const AxisRuntimeDesign& design, std::size_t max_previ
 }
 
 AxisController::AxisController(const AxisRuntimeDesign& design, std::size_t max_preview)
-    : max_preview_(max_preview), blocks_(makeAxisBlocks(design, max_preview)) {}
+    : AxisController(makeAxisBlocks(design, max_preview), max_preview) {}
 
-AxisBlocks AxisController::prepare(const AxisRuntimeDesign& design) {
-  AxisBlocks next = makeAxisBlocks(design, max_preview_);
-  blocks_.zpetc.prepareSwap(next.zpetc);
-  blocks_.feedback.prepareSwap(next.feedback);
-  blocks_.ddob.prepareSwap(next.ddob);
-  return next;
-}
-
-void AxisController::adopt(AxisBlocks& next) noexcept {
-  // prepare() sized both sets alike, so none of these can refuse.
-  blocks_.zpetc.adoptBumpless(next.zpetc);
-  blocks_.feedback.adoptBumpless(next.feedback);
-  blocks_.ddob.adoptBumpless(next.ddob);
-}
+AxisController::AxisController(AxisBlocks blocks, std::size_t max_preview)
+    : max_preview_(max_preview),
+      zpetc_(std::move(blocks.zpetc)),
+      feedback_(std::move(blocks.feedback)),
+      ddob_(std::move(blocks.ddob)) {}
 
 }  // namespace pmfbc_motion

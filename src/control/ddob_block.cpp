@@ -32,21 +32,16 @@ void DdobBlock::reset() noexcept {
   residual_ = 0.0;
 }
 
-void DdobBlock::prepareSwap(DdobBlock& next) {
-  q_.reserveOrder(next.q_.order());
-  next.q_.reserveOrder(q_.order());
-}
-
-bool DdobBlock::adoptBumpless(DdobBlock& next) noexcept {
-  const bool was_enabled = enabled_;
-  if (!q_.adoptBumpless(next.q_)) return false;
-  std::swap(enabled_, next.enabled_);
-  dn_.swap(next.dn_);
-  nn_.swap(next.nn_);
-  std::swap(dn_size_, next.dn_size_);
-  std::swap(nn_size_, next.nn_size_);
-  if (!was_enabled) q_.reset();  // a disabled block's Q has no history: start from rest
-  return true;
+void DdobBlock::initializeFrom(const DdobBlock& old) noexcept {
+  v_history_ = old.v_history_;
+  e_history_ = old.e_history_;
+  if (enabled_ && old.enabled_) {
+    q_.initializeFrom(old.q_);
+  } else {
+    q_.reset();
+  }
+  estimate_ = old.estimate_;
+  residual_ = old.residual_;
 }
 
 }  // namespace pmfbc_motion

@@ -35,24 +35,15 @@ void ZpetcBlock::prime(double reference) noexcept {
   if (enabled_) causal_.initialize(firOutput(), reference);
 }
 
-void ZpetcBlock::prepareSwap(ZpetcBlock& next) {
-  if (next.max_preview_ != max_preview_)
-    throw DesignError("ZPETC block: a new design must keep max_preview");
-  causal_.reserveOrder(next.causal_.order());
-  next.causal_.reserveOrder(causal_.order());
-}
-
-bool ZpetcBlock::adoptBumpless(ZpetcBlock& next) noexcept {
-  if (next.max_preview_ != max_preview_ || next.causal_.order() != causal_.order()) return false;
-  const bool was_enabled = enabled_;
-  causal_.adoptBumpless(next.causal_);
-  std::swap(enabled_, next.enabled_);
-  std::swap(preview_, next.preview_);
-  fir_.swap(next.fir_);
-  std::swap(fir_size_, next.fir_size_);
-  // From pass-through, the causal filter has no history: start it where the output is.
-  if (enabled_ && !was_enabled) causal_.initialize(firOutput(), output_);
-  return true;
+void ZpetcBlock::initializeFrom(const ZpetcBlock& old) noexcept {
+  history_ = old.history_;
+  output_ = old.output_;
+  if (!enabled_) return;
+  if (old.enabled_) {
+    causal_.initializeFrom(old.causal_);
+  } else {
+    causal_.initialize(firOutput(), old.output_);  // from pass-through: start where the output is
+  }
 }
 
 }  // namespace pmfbc_motion

@@ -45,23 +45,33 @@ TEST(IirFilter, EqualsTheTransferFunction) {
   }
 }
 
-TEST(IirFilter, BumplessSwapKeepsTheOutputContinuous) {
-  IirFilter a(TransferFunction({0.2, 0.1}, {1.0, -0.5}, 1e-3));
-  IirFilter b(TransferFunction({0.5, -0.3, 0.1}, {1.0, -0.2, 0.05}, 1e-3));
-  for (double x : randomSignal(50, 9)) a.step(x);
-  a.reserveOrder(b.order());
-  b.reserveOrder(a.order());
-  const double x_last = a.lastInput();
-  const double y_last = a.lastOutput();
-  ASSERT_TRUE(a.adoptBumpless(b));
-  EXPECT_DOUBLE_EQ(a.step(x_last), y_last) << "same input, same output at the swap";
-  // After the swap it is the new filter: a constant input settles at the new DC gain.
-  double y = 0.0;
-  for (int k = 0; k < 500; ++k) y = a.step(1.0);
-  EXPECT_NEAR(y, 0.3 / 0.85, 1e-12);
-  IirFilter small(TransferFunction({1.0}, {1.0, -0.5}, 1e-3));
-  IirFilter big(TransferFunction({1.0}, {1.0, -0.5, 0.1}, 1e-3));
-  EXPECT_FALSE(small.adoptBumpless(big)) << "orders differ and were not reserved";
+// initializeFrom gives the state the new filter would have had on the same signals: for an FIR its
+// output is exactly the new filter's response from then on; with the same coefficients nothing
+// changes at all.
+TEST(IirFilter, TakingOverKeepsTheSignalHistory) {
+  const std::vector<double> x = randomSignal(300, 9);
+  const TransferFunction fir_old({0.2, 0.1, -0.05}, {1.0}, 1e-3);
+  const TransferFunction fir_new({0.5, -0.3, 0.1, 0.02}, {2.0}, 1e-3);
+  IirFilter a(fir_old);
+  for (std::size_t k = 0; k < 150; ++k) a.step(x[k]);
+  IirFilter b(fir_new);
+  b.initializeFrom(a);
+  const std::vector<double> expected = fir_new.simulate(x);
+  for (std::size_t k = 150; k < x.size(); ++k) ASSERT_NEAR(b.step(x[k]), expected[k], 1e-15) << k;
+
+  const TransferFunction iir({0.2, 0.1}, {1.0, -0.5, 0.06}, 1e-3);
+  IirFilter c(iir);
+  IirFilter reference(iir);
+  for (std::size_t k = 0; k < 150; ++k) {
+    c.step(x[k]);
+    reference.step(x[k]);
+  }
+  IirFilter d(iir);
+  d.initializeFrom(c);
+  for (std::size_t k = 150; k < x.size(); ++k)
+    ASSERT_NEAR(d.step(x[k]), reference.step(x[k]), 1e-15);
+  EXPECT_THROW(IirFilter(Polynomial(std::vector<double>(40, 0.1)), Polynomial({1.0})), DesignError)
+      << "orders above kMaxOrder are refused";
 }
 
 TEST(IirFilter, InitializeIsTheSteadyState) {
@@ -164,7 +174,7 @@ TEST(AxisController, ClosedLoopOnTheNominalPlantIsFTimesT) {
   for (std::size_t k = 0; k < n; ++k) {
     a.push_back(axis.position());
     axis.apply(ctrl.step(r[k + max_preview], axis.position(), axis.velocityPerSample()));
-    EXPECT_LT(std::abs(ctrl.blocks().ddob.estimate()), 1e-15) << "nominal plant: no disturbance";
+    EXPECT_LT(std::abs(ctrl.ddob().estimate()), 1e-15) << "nominal plant: no disturbance";
   }
   // a = T · r_f with r_f = (C·fir)·r(k + P).
   const ZpetcDesign& z = *x.zpetc;
@@ -185,31 +195,46 @@ TEST(AxisController, ClosedLoopOnTheNominalPlantIsFTimesT) {
   EXPECT_LT(err_ff, err_fb / 100.0);
 }
 
-TEST(AxisController, DesignSwitchIsBumpless) {
-  const CellDesign v = test::paperCase("v");
-  CaseSpec spec = test::paperConfig().caseSpec("v");
+// Largest cycle-to-cycle command change around a switch of alpha at cycle 1000 while the axis
+// follows a sine, blending over `blend` cycles; `before` gets the largest change of normal cycles.
+double switchStep(const std::string& case_name, std::size_t blend, double* before) {
+  const CellDesign d1 = test::paperCase(case_name);
+  CaseSpec spec = test::paperConfig().caseSpec(case_name);
   spec.alpha = Polynomial({3.0e-5});
-  const CellDesign v2 = designCell(test::paperConfig().machine, spec);
-  AxisController ctrl(runtimeDesign(v.axes[0]), 8);
+  const CellDesign d2 = designCell(test::paperConfig().machine, spec);
+  AxisController ctrl(runtimeDesign(d1.axes[0]), 8);
   LinearAxis axis(test::paperConfig().machine.plants[0]);
   ctrl.prime(0.0);
-  double max_step = 0.0;
   double last = 0.0;
-  double jump = 0.0;
+  double after = 0.0;
+  *before = 0.0;
   for (std::size_t k = 0; k < 2000; ++k) {
     if (k == 1000) {
-      AxisBlocks next = ctrl.prepare(runtimeDesign(v2.axes[0]));
-      ctrl.adopt(next);
+      AxisBlocks next = makeAxisBlocks(runtimeDesign(d2.axes[0]), 8);
+      ctrl.adopt(next, blend);
     }
-    const double r = 0.01 * std::sin(1e-3 * 20.0 * static_cast<double>(k));
+    const double t = 1e-3 * static_cast<double>(k + 8);
+    const double r = 0.01 * (1.0 - std::cos(20.0 * t));  // from rest
     const double e = ctrl.step(r, axis.position(), axis.velocityPerSample());
-    if (k > 10 && k < 1000) max_step = std::max(max_step, std::abs(e - last));
-    if (k == 1000) jump = std::abs(e - last);
+    const double change = std::abs(e - last);
+    if (k >= 500 && k < 1000) *before = std::max(*before, change);
+    if (k >= 1000 && k < 1100) after = std::max(after, change);
     last = e;
     axis.apply(e);
   }
-  EXPECT_LT(jump, 2.0 * max_step)
-      << "the switch cycle changes the command no more than a normal cycle";
+  return after;
+}
+
+TEST(AxisController, DesignSwitchIsBumpless) {
+  for (const char* c : {"v", "vi"}) {
+    SCOPED_TRACE(c);
+    double before = 0.0;
+    const double blended = switchStep(c, 50, &before);
+    EXPECT_LT(blended, 1.5 * before)
+        << "switching changes the command no faster than normal cycles";
+    const double abrupt = switchStep(c, 0, &before);
+    EXPECT_GT(abrupt, 3.0 * before) << "without the blend the gain change steps the command";
+  }
 }
 
 TEST(LinearAxis, IsThePositionPlant) {

@@ -1,10 +1,11 @@
 // One axis's whole controller, ZPETC -> feedback -> DDOB, in one object: the reference the nodelets
 // must reproduce sample for sample, and what a single-threaded deployment would run.
 //   r_f(k) = ZPETC(r(k + max_preview)),  u(k) = K·(r_f(k) - a(k)),  e(k) = DDOB(u(k), v(k))
-// Positions in m; v, u, e per sample [m] (DESIGN.md). Non-realtime: construction and prepare();
-// realtime: step() and adopt().
+// Positions in m; v, u, e per sample [m] (DESIGN.md). Non-realtime: construction and
+// makeAxisBlocks(); realtime: step() and adopt().
 #pragma once
 
+#include "pmfbc_motion/control/crossfade.hpp"
 #include "pmfbc_motion/control/ddob_block.hpp"
 #include "pmfbc_motion/control/feedback_block.hpp"
 #include "pmfbc_motion/control/zpetc_block.hpp"
@@ -42,20 +43,28 @@ class AxisController {
   AxisController(const AxisRuntimeDesign& design, std::size_t max_preview);
 
   double step(double reference_ahead, double position, double velocity_per_sample) noexcept {
-    const double rf = blocks_.zpetc.step(reference_ahead);
-    const double u = blocks_.feedback.step(rf, position);
-    return blocks_.ddob.step(u, velocity_per_sample);
+    const double rf = zpetc_.step(reference_ahead);
+    const double u = feedback_.step(rf, position);
+    return ddob_.step(u, velocity_per_sample);
   }
-  void prime(double reference) noexcept { blocks_.zpetc.prime(reference); }
-  // Non-realtime: builds the next design's blocks and sizes both sets for a bumpless swap.
-  AxisBlocks prepare(const AxisRuntimeDesign& design);
-  // Realtime: switches to blocks from prepare() bumplessly (`next` receives the old ones).
-  void adopt(AxisBlocks& next) noexcept;
-  const AxisBlocks& blocks() const noexcept { return blocks_; }
+  void prime(double reference) noexcept { zpetc_.current().prime(reference); }
+  // Realtime: switches to blocks from makeAxisBlocks(), blending over `blend_cycles` (Crossfade);
+  // `next` receives the retired blocks.
+  void adopt(AxisBlocks& next, std::size_t blend_cycles) noexcept {
+    zpetc_.adopt(next.zpetc, blend_cycles);
+    feedback_.adopt(next.feedback, blend_cycles);
+    ddob_.adopt(next.ddob, blend_cycles);
+  }
+  std::size_t maxPreview() const noexcept { return max_preview_; }
+  const DdobBlock& ddob() const noexcept { return ddob_.current(); }
 
  private:
+  AxisController(AxisBlocks blocks, std::size_t max_preview);
+
   std::size_t max_preview_;
-  AxisBlocks blocks_;
+  Crossfade<ZpetcBlock> zpetc_;
+  Crossfade<FeedbackBlock> feedback_;
+  Crossfade<DdobBlock> ddob_;
 };
 
 }  // namespace pmfbc_motion

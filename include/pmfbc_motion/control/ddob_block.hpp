@@ -41,10 +41,11 @@ class DdobBlock {
   bool enabled() const noexcept { return enabled_; }
   void reset() noexcept;
 
-  // Takes `next`'s design at this cycle: histories are kept, Q's state re-initialised bumplessly
-  // (or from rest when the block was disabled). Call prepareSwap(next) first, off-cycle.
-  bool adoptBumpless(DdobBlock& next) noexcept;
-  void prepareSwap(DdobBlock& next);
+  // Takes over from the block in force (see Crossfade): the signal histories, and Q's state from
+  // them (from rest when the old block was disabled: the estimate then starts at zero).
+  void initializeFrom(const DdobBlock& old) noexcept;
+  // The command actually applied this cycle (a blend while switching designs): N_n·e must see it.
+  void applied(double e) noexcept { e_history_.overwriteNewest(e); }
 
  private:
   bool enabled_ = false;

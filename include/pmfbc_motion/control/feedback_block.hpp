@@ -25,13 +25,12 @@ class FeedbackBlock {
     k_.reset();
     error_ = 0.0;
   }
-  // Bumpless switch to `next`'s controller; see IirFilter::adoptBumpless. Non-realtime callers
-  // should call prepareSwap(next) first so the orders agree.
-  bool adoptBumpless(FeedbackBlock& next) noexcept { return k_.adoptBumpless(next.k_); }
-  void prepareSwap(FeedbackBlock& next) {
-    k_.reserveOrder(next.k_.order());
-    next.k_.reserveOrder(k_.order());
+  // Takes over from the block in force (see Crossfade): K's state from the error history.
+  void initializeFrom(const FeedbackBlock& old) noexcept {
+    k_.initializeFrom(old.k_);
+    error_ = old.error_;
   }
+  void applied(double /*output*/) noexcept {}
 
  private:
   IirFilter k_;

@@ -21,6 +21,7 @@ class History {
     return data_[(head_ + Capacity - i) % Capacity];
   }
   void fill(double x) noexcept { data_.fill(x); }
+  void overwriteNewest(double x) noexcept { data_[head_] = x; }
 
  private:
   std::array<double, Capacity> data_{};

@@ -41,10 +41,10 @@ class ZpetcBlock {
   std::size_t maxPreview() const noexcept { return max_preview_; }
   std::size_t preview() const noexcept { return preview_; }
 
-  // Takes `next`'s design at this cycle, bumplessly. Both must have the same max_preview; call
-  // prepareSwap(next) first, off-cycle.
-  bool adoptBumpless(ZpetcBlock& next) noexcept;
-  void prepareSwap(ZpetcBlock& next);
+  // Takes over from the block in force (see Crossfade): the reference buffer, and the causal part's
+  // state from its history. Both must have the same max_preview (checked where designs are made).
+  void initializeFrom(const ZpetcBlock& old) noexcept;
+  void applied(double /*output*/) noexcept {}
 
  private:
   // The FIR on the history as it stands.

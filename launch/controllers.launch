@@ -1,0 +1,42 @@
+<!-- The cell's controllers: a nodelet manager with every axis's ZPETC, PMFBC and DDOB nodelets, and
+     the cell designer. Axes x and y (the paper's machine), plus z with z:=true and a 3-axis config. -->
+<launch>
+  <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>
+  <arg name="case" default="vi"/>          <!-- i .. vi -->
+  <arg name="z" default="false"/>
+  <arg name="state_rate" default="50"/>    <!-- [Hz]; 0 = every cycle -->
+  <arg name="max_preview" default="8"/>    <!-- [samples] the trajectory generator's lead -->
+  <arg name="switch_lead" default="100"/>  <!-- [cycles] from a new design to its switch -->
+  <arg name="blend_cycles" default="100"/> <!-- [cycles] the blocks blend into a new design -->
+  <arg name="start_manager" default="true"/>
+  <arg name="manager" default="/cell/manager"/>
+
+  <group ns="/cell">
+    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen">
+      <param name="num_worker_threads" value="2"/>
+    </node>
+    <node pkg="pmfbc_motion" type="cell_designer" name="designer" output="screen" required="true">
+      <param name="config" value="$(arg config)"/>
+      <param name="case" value="$(arg case)"/>
+      <param name="max_preview" value="$(arg max_preview)"/>
+      <param name="switch_lead" value="$(arg switch_lead)"/>
+      <param name="blend_cycles" value="$(arg blend_cycles)"/>
+    </node>
+  </group>
+
+  <include file="$(find pmfbc_motion)/launch/axis.launch">
+    <arg name="axis" value="x"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="state_rate" value="$(arg state_rate)"/>
+  </include>
+  <include file="$(find pmfbc_motion)/launch/axis.launch">
+    <arg name="axis" value="y"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="state_rate" value="$(arg state_rate)"/>
+  </include>
+  <include if="$(arg z)" file="$(find pmfbc_motion)/launch/axis.launch">
+    <arg name="axis" value="z"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="state_rate" value="$(arg state_rate)"/>
+  </include>
+</launch>

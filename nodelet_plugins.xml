@@ -1,0 +1,11 @@
+<library path="lib/libpmfbc_motion_nodelets">
+  <class name="pmfbc_motion/ZpetcNodelet" type="pmfbc_motion::ZpetcNodelet" base_class_type="nodelet::Nodelet">
+    <description>ZPETC feedforward of one axis: r(k + max_preview) in, r_f(k) out.</description>
+  </class>
+  <class name="pmfbc_motion/PmfbcNodelet" type="pmfbc_motion::PmfbcNodelet" base_class_type="nodelet::Nodelet">
+    <description>Position feedback of one axis (PMFBC or proportional): u(k) = K (r_f(k) - a(k)).</description>
+  </class>
+  <class name="pmfbc_motion/DdobNodelet" type="pmfbc_motion::DdobNodelet" base_class_type="nodelet::Nodelet">
+    <description>Digital disturbance observer of one axis: e(k) = u(k) - Q (D_n v - N_n e).</description>
+  </class>
+</library>

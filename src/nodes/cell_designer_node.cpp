@@ -1,0 +1,16 @@
+// The cell designer as a node (see src/ros/cell_designer_ros.hpp for its ROS API).
+#include <ros/ros.h>
+
+#include "../ros/cell_designer_ros.hpp"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "cell_designer");
+  try {
+    pmfbc_motion::CellDesignerRos designer(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("cell designer: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

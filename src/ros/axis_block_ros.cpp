@@ -1,0 +1,133 @@
+#include "axis_block_ros.hpp"
+
+#include <cmath>
+
+#include "design_conversion.hpp"
+#include "pmfbc_motion/design/design_error.hpp"
+
+namespace pmfbc_motion {
+
+AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& block)
+    : nh_(nh), pnh_(pnh), block_(block), updater_(nh, pnh) {
+  if (!pnh_.getParam("axis", axis_) || axis_.empty())
+    throw std::invalid_argument(pnh_.resolveName("axis") + ": required (the axis name, e.g. x)");
+  pnh_.param("state_rate", state_rate_, 50.0);
+  pnh_.param("late_after", late_after_, 5e-4);
+  if (!(state_rate_ >= 0.0) || !std::isfinite(state_rate_))
+    throw std::invalid_argument(pnh_.resolveName("state_rate") + ": must be >= 0 [Hz]");
+  updater_.setHardwareID("cell/" + axis_);
+  updater_.add(block_ + " " + axis_, this, &AxisBlockRos::diagnose);
+}
+
+void AxisBlockRos::start() {
+  std::string topic;
+  pnh_.param<std::string>("design_topic", topic, "/cell/design");
+  // Latched, one topic per block (all blocks of a manager share a process, and a latched topic
+  // keeps one message per process): a late listener sees every block's last answer. Advertised
+  // before the design subscription, whose callback answers on it.
+  ack_pub_ = nh_.advertise<DesignAck>(block_ + "/design_ack", 20, true);
+  design_sub_ = nh_.subscribe(topic, 2, &AxisBlockRos::onDesign, this);
+  diag_timer_ = nh_.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+}
+
+void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {
+  const AxisCoefficients* mine = findAxis(*msg, axis_);
+  try {
+    if (mine == nullptr) throw DesignError("it has no axis '" + axis_ + "'");
+    if (msg->design_id <= design_id_ && design_id_ != 0)
+      throw DesignError("its id is not newer than the design in force (" +
+                        std::to_string(design_id_) + ")");
+    prepare(fromMessage(*mine, msg->sample_time), msg->max_preview);
+  } catch (const std::exception& e) {
+    ++rejected_designs_;
+    ROS_ERROR("%s %s: rejected design %u (%s): %s; design %u stays in force", block_.c_str(),
+              axis_.c_str(), msg->design_id, msg->case_name.c_str(), e.what(), design_id_);
+    acknowledge(msg->design_id, false, e.what());
+    return;
+  }
+  pending_ = true;
+  pending_id_ = msg->design_id;
+  switch_cycle_ = msg->switch_cycle;
+  pending_sample_time_ = msg->sample_time;
+  pending_blend_ = msg->blend_cycles;
+  if (design_id_ == 0) beginCycle(switch_cycle_);  // nothing runs yet: in force at once
+  ROS_INFO("%s %s: design %u (%s) accepted, switching at cycle %lu", block_.c_str(), axis_.c_str(),
+           msg->design_id, msg->case_name.c_str(), static_cast<unsigned long>(switch_cycle_));
+  acknowledge(msg->design_id, true, "");
+}
+
+void AxisBlockRos::acknowledge(std::uint32_t design_id, bool accepted, const std::string& reason) {
+  auto ack = boost::make_shared<DesignAck>();
+  ack->design_id = design_id;
+  ack->axis = axis_;
+  ack->block = block_;
+  ack->accepted = accepted;
+  ack->reason = reason;
+  ack_pub_.publish(ack);
+}
+
+bool AxisBlockRos::beginCycle(std::uint64_t cycle) {
+  if (pending_ && (design_id_ == 0 || cycle >= switch_cycle_)) {
+    if (design_id_ != 0 && cycle > switch_cycle_) ++late_switches_;
+    adopt(pending_blend_);
+    design_id_ = pending_id_;
+    sample_time_ = pending_sample_time_;
+    decimation_ = state_rate_ > 0.0
+                      ? std::max<std::uint64_t>(1, std::llround(1.0 / (state_rate_ * sample_time_)))
+                      : 1;
+    pending_ = false;
+  }
+  if (design_id_ == 0) {
+    ++no_design_;
+    ROS_WARN_THROTTLE(1.0, "%s %s: cycle %lu arrived before any design", block_.c_str(),
+                      axis_.c_str(), static_cast<unsigned long>(cycle));
+    return false;
+  }
+  return true;
+}
+
+void AxisBlockRos::inputArrived(std::uint64_t cycle) {
+  if (cycle != first_input_cycle_) {
+    first_input_cycle_ = cycle;
+    first_input_time_ = ros::WallTime::now();
+  }
+}
+
+void AxisBlockRos::cycleDone(std::uint64_t cycle) {
+  ++done_;
+  if (cycle == first_input_cycle_ &&
+      (ros::WallTime::now() - first_input_time_).toSec() > late_after_)
+    ++late_;
+}
+
+void AxisBlockRos::rejectInput(const std::string& topic, std::uint64_t cycle, const char* why) {
+  ++invalid_;
+  ROS_ERROR_THROTTLE(1.0, "%s %s: rejected %s for cycle %lu: %s", block_.c_str(), axis_.c_str(),
+                     nh_.resolveName(topic).c_str(), static_cast<unsigned long>(cycle), why);
+}
+
+void AxisBlockRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  const JoinCounters& j = joinCounters();
+  if (design_id_ == 0) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no design yet");
+  } else if (invalid_ > 0 || rejected_designs_ > 0) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "inputs or designs rejected");
+  } else {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+  }
+  stat.add("design id", design_id_);
+  stat.add("cycles done", done_);
+  stat.add("dropped", j.dropped() + invalid_ + no_design_);
+  stat.add("stale", j.stale);
+  stat.add("duplicate", j.duplicate);
+  stat.add("out of order", j.out_of_order);
+  stat.add("missed", j.missed);
+  stat.add("invalid", invalid_);
+  stat.add("before any design", no_design_);
+  stat.add("late", late_);
+  stat.add("late design switches", late_switches_);
+  stat.add("rejected designs", rejected_designs_);
+}
+
+}  // namespace pmfbc_motion

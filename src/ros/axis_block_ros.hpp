@@ -1,0 +1,85 @@
+// What the ZPETC, PMFBC and DDOB nodes of one axis share: the axis name, the /cell/design
+// subscription with the switch at the design's cycle, state decimation, and diagnostics (cycles
+// done, dropped, late, invalid, the design in force). Shared by the nodelets and the nodes.
+//
+// Publishes <block>/design_ack (DesignAck, latched): the answer to each design.
+// Parameters (private): axis (string, required); design_topic (string, "/cell/design");
+// state_rate (double [Hz], 50; 0 = every cycle); late_after (double [s], 0.0005: a cycle is late
+// when its inputs complete later than this after its first input arrived).
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <pmfbc_motion/CellDesignCoefficients.h>
+#include <pmfbc_motion/DesignAck.h>
+#include <ros/ros.h>
+
+#include <cstdint>
+#include <string>
+
+#include "pmfbc_motion/control/axis_controller.hpp"
+#include "pmfbc_motion/control/cycle_join.hpp"
+
+namespace pmfbc_motion {
+
+class AxisBlockRos {
+ public:
+  AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& block);
+  virtual ~AxisBlockRos() = default;
+  AxisBlockRos(const AxisBlockRos&) = delete;
+  AxisBlockRos& operator=(const AxisBlockRos&) = delete;
+
+ protected:
+  // Builds the block's next design off-cycle; throws DesignError to reject it.
+  virtual void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) = 0;
+  // Makes the prepared design the one in force (realtime, at the switch cycle), blending from the
+  // old one over `blend_cycles` (Crossfade).
+  virtual void adopt(std::size_t blend_cycles) noexcept = 0;
+  virtual const JoinCounters& joinCounters() const = 0;
+
+  // Starts the subscriptions of the base; derived constructors call it last.
+  void start();
+  // To be called when every input of `cycle` is there, before computing it: adopts a pending
+  // design whose switch cycle has come. False when no design is in force yet (cycle not computed).
+  bool beginCycle(std::uint64_t cycle);
+  // Bookkeeping of an input's arrival and of a computed cycle (late detection, counters).
+  void inputArrived(std::uint64_t cycle);
+  void cycleDone(std::uint64_t cycle);
+  // Counts a message rejected for a non-finite value, with a throttled log line naming the topic.
+  void rejectInput(const std::string& topic, std::uint64_t cycle, const char* why);
+  bool stateDue(std::uint64_t cycle) const { return decimation_ <= 1 || cycle % decimation_ == 0; }
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  std::string block_;
+  std::string axis_;
+  double sample_time_ = 0.0;
+  std::uint32_t design_id_ = 0;  // in force; 0 = none yet
+
+ private:
+  void onDesign(const CellDesignCoefficients::ConstPtr& msg);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void acknowledge(std::uint32_t design_id, bool accepted, const std::string& reason);
+
+  ros::Subscriber design_sub_;
+  ros::Publisher ack_pub_;
+  diagnostic_updater::Updater updater_;
+  ros::WallTimer diag_timer_;
+  double state_rate_ = 50.0;
+  double late_after_ = 5e-4;
+  std::uint64_t decimation_ = 1;
+  bool pending_ = false;
+  std::uint32_t pending_id_ = 0;
+  std::uint64_t switch_cycle_ = 0;
+  double pending_sample_time_ = 0.0;
+  std::size_t pending_blend_ = 0;
+  std::uint64_t done_ = 0;
+  std::uint64_t late_ = 0;
+  std::uint64_t invalid_ = 0;
+  std::uint64_t no_design_ = 0;
+  std::uint64_t rejected_designs_ = 0;
+  std::uint64_t late_switches_ = 0;
+  std::uint64_t first_input_cycle_ = UINT64_MAX;
+  ros::WallTime first_input_time_;
+};
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,184 @@
+#include "cell_designer_ros.hpp"
+
+#include "design_conversion.hpp"
+#include "pmfbc_motion/design/design_error.hpp"
+
+namespace pmfbc_motion {
+
+CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), updater_(nh, pnh) {
+  std::string path;
+  if (!pnh_.getParam("config", path))
+    throw std::invalid_argument(pnh_.resolveName("config") +
+                                ": required (the machine config file)");
+  cfg_ = loadMachineConfig(path);
+  int max_preview = 8;
+  int lead = 100;
+  int blend = 100;
+  pnh_.param("max_preview", max_preview, 8);
+  pnh_.param("switch_lead", lead, 100);
+  pnh_.param("blend_cycles", blend, 100);
+  if (blend < 0 || blend > 100000)
+    throw std::invalid_argument(pnh_.resolveName("blend_cycles") +
+                                ": must be in [0, 100000], got " + std::to_string(blend));
+  blend_cycles_ = static_cast<std::size_t>(blend);
+  if (max_preview < 0 || max_preview > 100)
+    throw std::invalid_argument(pnh_.resolveName("max_preview") + ": must be in [0, 100], got " +
+                                std::to_string(max_preview));
+  if (lead < 1) throw std::invalid_argument(pnh_.resolveName("switch_lead") + ": must be >= 1");
+  max_preview_ = static_cast<std::size_t>(max_preview);
+  switch_lead_ = static_cast<std::uint64_t>(lead);
+  std::string initial_case;
+  pnh_.param<std::string>("case", initial_case, "vi");
+  std::string cycle_topic;
+  pnh_.param<std::string>("cycle_topic", cycle_topic,
+                          "/cell/" + cfg_.machine.axis_names.front() + "/feedback");
+  std::string design_topic;
+  pnh_.param<std::string>("design_topic", design_topic, "/cell/design");
+
+  design_pub_ = nh_.advertise<CellDesignCoefficients>(design_topic, 1, true);
+  cycle_sub_ =
+      nh_.subscribe<AxisFeedback>(cycle_topic, 10, [this](const AxisFeedback::ConstPtr& m) {
+        last_cycle_ = m->cycle;
+        seen_cycle_ = true;
+      });
+  updater_.setHardwareID("cell");
+  updater_.add("cell designer", this, &CellDesignerRos::diagnose);
+  diag_timer_ = nh_.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+
+  server_ = std::make_unique<dynamic_reconfigure::Server<CellDesignerConfig>>(mutex_, pnh_);
+  CellDesignerConfig initial = configForCase(initial_case, CellDesignerConfig::__getDefault__());
+  server_->updateConfig(initial);
+  server_->setCallback(
+      [this](CellDesignerConfig& c, std::uint32_t level) { onReconfigure(c, level); });
+  select_srv_ = pnh_.advertiseService("select_case", &CellDesignerRos::onSelectCase, this);
+  if (!have_in_force_)
+    throw DesignError("the initial case '" + initial_case + "' cannot be designed: " + last_error_);
+}
+
+CellDesignerConfig CellDesignerRos::configForCase(const std::string& name,
+                                                  const CellDesignerConfig& base) const {
+  const CaseSpec& spec = cfg_.caseSpec(name);
+  CellDesignerConfig c = base;
+  c.case_name = name;
+  if (spec.feedback == FeedbackKind::kPmfbc) c.alpha = spec.alpha[0];
+  c.unacceptable_zero_radius = cfg_.machine.unacceptable_zero_radius;
+  c.ddob = spec.ddob.has_value();
+  if (spec.ddob) {
+    c.lpf_order = spec.ddob->lpf_order;
+    c.lpf_cutoff = spec.ddob->lpf_cutoff;
+  }
+  c.zpetc = spec.zpetc.has_value();
+  if (spec.zpetc) {
+    c.zpetc_terms = static_cast<int>(spec.zpetc->terms);
+    if (spec.zpetc->terms > 0) c.zpetc_band = spec.zpetc->band;
+  }
+  return c;
+}
+
+bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, std::string* why) {
+  try {
+    CaseSpec spec = cfg_.caseSpec(c.case_name);
+    if (spec.feedback == FeedbackKind::kPmfbc) {
+      // alpha sets the constant term; a polynomial alpha keeps its shape.
+      spec.alpha = spec.alpha * (c.alpha / spec.alpha[0]);
+    }
+    spec.ddob =
+        c.ddob ? std::optional<DdobOptions>(DdobOptions{c.lpf_order, c.lpf_cutoff}) : std::nullopt;
+    if (c.zpetc) {
+      ZpetcOptions z = spec.zpetc.value_or(ZpetcOptions{});
+      z.terms = static_cast<std::size_t>(c.zpetc_terms);
+      z.band = c.zpetc_band;
+      spec.zpetc = z;
+    } else {
+      spec.zpetc.reset();
+    }
+    MachineModel machine = cfg_.machine;
+    machine.unacceptable_zero_radius = c.unacceptable_zero_radius;
+    const CellDesign d = designCell(machine, spec);
+    for (const AxisDesign& a : d.axes) {
+      if (a.zpetc && a.zpetc->preview > max_preview_)
+        throw DesignError("axis " + a.name + ": ZPETC needs a preview of " +
+                          std::to_string(a.zpetc->preview) + " samples, above max_preview " +
+                          std::to_string(max_preview_));
+      makeAxisBlocks(runtimeDesign(a), max_preview_);  // every filter realisable and stable
+    }
+    const std::uint64_t switch_cycle = seen_cycle_ ? last_cycle_ + switch_lead_ : 0;
+    const std::string description = cfg_.caseSpec(c.case_name).feedback == FeedbackKind::kPmfbc
+                                        ? "alpha " + std::to_string(c.alpha)
+                                        : std::string("proportional");
+    CellDesignCoefficients msg =
+        toMessage(d, ++design_id_, switch_cycle, max_preview_, description);
+    msg.blend_cycles = static_cast<std::uint32_t>(blend_cycles_);
+    design_pub_.publish(msg);
+    ROS_INFO("cell designer: design %u, case %s (%s%s%s), all axes switch at cycle %lu", design_id_,
+             c.case_name.c_str(), description.c_str(), c.ddob ? ", DDOB" : "",
+             c.zpetc ? ", ZPETC" : "", static_cast<unsigned long>(switch_cycle));
+    return true;
+  } catch (const std::exception& e) {
+    ++rejected_;
+    last_error_ = e.what();
+    *why = e.what();
+    ROS_ERROR("cell designer: design of case %s rejected: %s%s", c.case_name.c_str(), e.what(),
+              have_in_force_ ? "; the design in force stays" : "");
+    return false;
+  }
+}
+
+void CellDesignerRos::onReconfigure(CellDesignerConfig& config, std::uint32_t /*level*/) {
+  if (have_in_force_ && config.case_name != in_force_.case_name) {
+    try {
+      config = configForCase(config.case_name, config);
+    } catch (const ConfigError& e) {
+      ++rejected_;
+      last_error_ = e.what();
+      ROS_ERROR("cell designer: %s; the design in force stays", e.what());
+      config = in_force_;
+      return;
+    }
+  }
+  std::string why;
+  if (designAndPublish(config, &why)) {
+    in_force_ = config;
+    have_in_force_ = true;
+  } else if (have_in_force_) {
+    config = in_force_;
+  }
+}
+
+bool CellDesignerRos::onSelectCase(SelectCase::Request& req, SelectCase::Response& res) {
+  boost::recursive_mutex::scoped_lock lock(mutex_);
+  std::string why;
+  try {
+    const CellDesignerConfig c = configForCase(req.case_name, in_force_);
+    res.success = designAndPublish(c, &why);
+    if (res.success) {
+      in_force_ = c;
+      server_->updateConfig(c);
+    }
+  } catch (const ConfigError& e) {
+    res.success = false;
+    why = e.what();
+  }
+  res.design_id = design_id_;
+  res.message = res.success ? "design " + std::to_string(design_id_) + " published" : why;
+  return true;
+}
+
+void CellDesignerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  if (rejected_ > 0) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "last rejected: " + last_error_);
+  } else {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "case " + in_force_.case_name);
+  }
+  stat.add("design id", design_id_);
+  stat.add("case", in_force_.case_name);
+  stat.add("alpha", in_force_.alpha);
+  stat.add("ddob", in_force_.ddob);
+  stat.add("zpetc", in_force_.zpetc);
+  stat.add("rejected designs", rejected_);
+  stat.add("config", cfg_.source);
+}
+
+}  // namespace pmfbc_motion

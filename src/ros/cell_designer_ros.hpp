@@ -1,0 +1,70 @@
+// The cell designer: the one place designs are made (PMFBC needs every axis's plant). Loads the
+// machine config, designs the selected case and publishes every axis's coefficients, latched, with
+// a design id and the cycle at which all axes switch together.
+//
+//   publishes   /cell/design (CellDesignCoefficients, latched)
+//   subscribes  the cycle topic (AxisFeedback), to schedule switches ahead of the running cycle
+//   services    ~select_case (SelectCase)
+//   dynamic_reconfigure  case_name, alpha, unacceptable_zero_radius, ddob, lpf_order, lpf_cutoff,
+//                        zpetc, zpetc_terms, zpetc_band (cfg/CellDesigner.cfg)
+//   parameters  ~config (string, required: machine config file), ~case (string, "vi"),
+//               ~max_preview (int, 8 [samples], the trajectory generator's lead),
+//               ~switch_lead (int, 100 [cycles] after the last cycle seen),
+//               ~blend_cycles (int, 100 [cycles] over which the blocks blend into a new design),
+//               ~cycle_topic (string, "/cell/<first axis>/feedback"),
+//               ~design_topic (string, "/cell/design")
+// A design that fails (unstable loop, Lemma 3.1, preview above max_preview) is rejected with a log
+// line naming the reason; the design in force stays, and so do its parameters.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/CellDesignerConfig.h>
+#include <pmfbc_motion/SelectCase.h>
+#include <ros/ros.h>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <memory>
+#include <string>
+
+#include "pmfbc_motion/config/machine_config.hpp"
+
+namespace pmfbc_motion {
+
+class CellDesignerRos {
+ public:
+  CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onReconfigure(CellDesignerConfig& config, std::uint32_t level);
+  bool onSelectCase(SelectCase::Request& req, SelectCase::Response& res);
+  // The case's own parameters, in reconfigure form; throws ConfigError for an unknown case.
+  CellDesignerConfig configForCase(const std::string& name, const CellDesignerConfig& base) const;
+  // Designs and publishes; false (and `why`) when the design fails.
+  bool designAndPublish(const CellDesignerConfig& config, std::string* why);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  MachineConfig cfg_;
+  std::size_t max_preview_ = 8;
+  std::uint64_t switch_lead_ = 100;
+  std::size_t blend_cycles_ = 100;
+  std::uint32_t design_id_ = 0;
+  std::uint64_t last_cycle_ = 0;
+  bool seen_cycle_ = false;
+  bool have_in_force_ = false;
+  CellDesignerConfig in_force_;
+  std::uint64_t rejected_ = 0;
+  std::string last_error_;
+  ros::Publisher design_pub_;
+  ros::Subscriber cycle_sub_;
+  ros::ServiceServer select_srv_;
+  boost::recursive_mutex mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<CellDesignerConfig>> server_;
+  diagnostic_updater::Updater updater_;
+  ros::WallTimer diag_timer_;
+};
+
+}  // namespace pmfbc_motion

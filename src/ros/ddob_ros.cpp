@@ -1,0 +1,67 @@
+#include "ddob_ros.hpp"
+
+#include <pmfbc_motion/DdobState.h>
+
+#include <cmath>
+
+namespace pmfbc_motion {
+
+DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh, "ddob") {
+  command_pub_ = nh_.advertise<AxisCommand>("command", 100);
+  state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  control_sub_ = nh_.subscribe<AxisCommand>(
+      "control", 100,
+      [this](const AxisCommand::ConstPtr& m) {
+        if (!std::isfinite(m->velocity))
+          return rejectInput("control", m->cycle, "velocity is not finite");
+        offer(0, m->cycle, m->velocity);
+      },
+      ros::VoidConstPtr(), hints);
+  feedback_sub_ = nh_.subscribe<AxisFeedback>(
+      "feedback", 100,
+      [this](const AxisFeedback::ConstPtr& m) {
+        if (!std::isfinite(m->velocity))
+          return rejectInput("feedback", m->cycle, "velocity is not finite");
+        offer(1, m->cycle, m->velocity);
+      },
+      ros::VoidConstPtr(), hints);
+  start();
+}
+
+void DdobRos::prepare(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) {
+  DdobBlock next = design.ddob ? DdobBlock(design.q, design.nominal) : DdobBlock();
+  next_ = std::move(next);
+}
+
+void DdobRos::adopt(std::size_t blend_cycles) noexcept {
+  if (!block_) {
+    block_.emplace(std::move(*next_));
+  } else {
+    block_->adopt(*next_, blend_cycles);
+  }
+}
+
+void DdobRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
+  inputArrived(cycle);
+  if (join_.offer(slot, cycle, value) != JoinResult::kComplete) return;
+  if (!beginCycle(cycle)) return;
+  const double u = join_.value(0);
+  auto out = boost::make_shared<AxisCommand>();
+  out->cycle = cycle;
+  out->velocity = block_->step(u * sample_time_, join_.value(1) * sample_time_) / sample_time_;
+  command_pub_.publish(out);
+  cycleDone(cycle);
+  if (stateDue(cycle)) {
+    auto s = boost::make_shared<DdobState>();
+    s->cycle = cycle;
+    s->design_id = design_id_;
+    s->enabled = block_->current().enabled();
+    s->control = u;
+    s->command = out->velocity;
+    s->disturbance_estimate = block_->current().estimate() / sample_time_;
+    state_pub_.publish(s);
+  }
+}
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,69 @@
+#include "pmfbc_ros.hpp"
+
+#include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/PmfbcState.h>
+
+#include <cmath>
+
+namespace pmfbc_motion {
+
+PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh, "pmfbc") {
+  control_pub_ = nh_.advertise<AxisCommand>("control", 100);
+  state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  reference_sub_ = nh_.subscribe<AxisReference>(
+      "reference_filtered", 100,
+      [this](const AxisReference::ConstPtr& m) {
+        if (!std::isfinite(m->position))
+          return rejectInput("reference_filtered", m->cycle, "position is not finite");
+        offer(0, m->cycle, m->position);
+      },
+      ros::VoidConstPtr(), hints);
+  feedback_sub_ = nh_.subscribe<AxisFeedback>(
+      "feedback", 100,
+      [this](const AxisFeedback::ConstPtr& m) {
+        if (!std::isfinite(m->position))
+          return rejectInput("feedback", m->cycle, "position is not finite");
+        offer(1, m->cycle, m->position);
+      },
+      ros::VoidConstPtr(), hints);
+  start();
+}
+
+void PmfbcRos::prepare(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) {
+  FeedbackBlock next(design.feedback);
+  next_ = std::move(next);
+}
+
+void PmfbcRos::adopt(std::size_t blend_cycles) noexcept {
+  if (!block_) {
+    block_.emplace(std::move(*next_));
+  } else {
+    block_->adopt(*next_, blend_cycles);
+  }
+}
+
+void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
+  inputArrived(cycle);
+  if (join_.offer(slot, cycle, value) != JoinResult::kComplete) return;
+  if (!beginCycle(cycle)) return;
+  const double rf = join_.value(0);
+  const double a = join_.value(1);
+  auto out = boost::make_shared<AxisCommand>();
+  out->cycle = cycle;
+  out->velocity = block_->step(rf, a) / sample_time_;
+  control_pub_.publish(out);
+  cycleDone(cycle);
+  if (stateDue(cycle)) {
+    auto s = boost::make_shared<PmfbcState>();
+    s->cycle = cycle;
+    s->design_id = design_id_;
+    s->reference_filtered = rf;
+    s->position = a;
+    s->error = block_->current().error();
+    s->control = out->velocity;
+    state_pub_.publish(s);
+  }
+}
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,65 @@
+#include "zpetc_ros.hpp"
+
+#include <pmfbc_motion/ZpetcState.h>
+
+#include <cmath>
+
+namespace pmfbc_motion {
+
+ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh, "zpetc") {
+  filtered_pub_ = nh_.advertise<AxisReference>("reference_filtered", 100);
+  state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
+  reference_sub_ = nh_.subscribe("reference", 100, &ZpetcRos::onReference, this,
+                                 ros::TransportHints().tcpNoDelay());
+  start();
+}
+
+void ZpetcRos::prepare(const AxisRuntimeDesign& design, std::size_t max_preview) {
+  ZpetcBlock next = design.zpetc
+                        ? ZpetcBlock(max_preview, design.preview, design.fir, design.causal)
+                        : ZpetcBlock(max_preview);
+  next_ = std::move(next);
+}
+
+void ZpetcRos::adopt(std::size_t blend_cycles) noexcept {
+  if (!block_) {
+    block_.emplace(std::move(*next_));
+  } else {
+    block_->adopt(*next_, blend_cycles);
+  }
+}
+
+void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
+  if (!std::isfinite(msg->position))
+    return rejectInput("reference", msg->cycle, "position is not finite");
+  if (join_.offer(0, msg->cycle, msg->position) != JoinResult::kComplete) return;
+  inputArrived(msg->cycle);
+  const std::size_t max_preview =
+      block_ ? block_->current().maxPreview() : (next_ ? next_->maxPreview() : 0);
+  if (msg->cycle < max_preview)
+    return rejectInput("reference", msg->cycle, "cycle is below max_preview");
+  const std::uint64_t k = msg->cycle - max_preview;
+  if (!beginCycle(k)) return;
+  if (!primed_) {
+    block_->current().prime(msg->position);
+    primed_ = true;
+  }
+  auto out = boost::make_shared<AxisReference>();
+  out->cycle = k;
+  out->position = block_->step(msg->position);
+  filtered_pub_.publish(out);
+  cycleDone(msg->cycle);
+  if (stateDue(k)) {
+    auto s = boost::make_shared<ZpetcState>();
+    s->cycle = k;
+    s->design_id = design_id_;
+    s->enabled = block_->current().enabled();
+    s->preview = static_cast<std::uint32_t>(block_->current().preview());
+    s->max_preview = static_cast<std::uint32_t>(block_->current().maxPreview());
+    s->reference = block_->current().delayedReference();
+    s->reference_filtered = out->position;
+    state_pub_.publish(s);
+  }
+}
+
+}  // namespace pmfbc_motion
