@@ -1,6 +1,6 @@
 # The ROS-free part of pmfbc_motion, shared by the catkin build (../CMakeLists.txt) and the plain
 # CMake build (standalone/CMakeLists.txt) that proves the core needs no ROS:
-#   pmfbc_core    std + Eigen only: include/pmfbc_motion/{design,control,plant}, src/{design,control,plant}
+#   pmfbc_core    std + Eigen only: include/pmfbc_motion/{design,control,plant,drive}, src/...
 #   pmfbc_config  + yaml-cpp: config files into the core's structs, text reports
 #   pmfbc_design  the design tool
 # Callers set PMFBC_ROOT (the package source dir) and provide pmfbc_add_unit_test(name sources...).
@@ -25,6 +25,8 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/control/ddob_block.cpp
   ${PMFBC_ROOT}/src/control/iir_filter.cpp
   ${PMFBC_ROOT}/src/control/zpetc_block.cpp
+  ${PMFBC_ROOT}/src/drive/safety_supervisor.cpp
+  ${PMFBC_ROOT}/src/drive/simulated_drive.cpp
   ${PMFBC_ROOT}/src/design/balanced_truncation.cpp
   ${PMFBC_ROOT}/src/design/baseline_designer.cpp
   ${PMFBC_ROOT}/src/design/butterworth.cpp
@@ -38,6 +40,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/zero_split.cpp
   ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
   ${PMFBC_ROOT}/src/plant/linear_axis.cpp
+  ${PMFBC_ROOT}/src/plant/simulated_axis.cpp
 )
 target_include_directories(pmfbc_core PUBLIC ${PMFBC_ROOT}/include)
 target_link_libraries(pmfbc_core PUBLIC Eigen3::Eigen)
@@ -48,6 +51,7 @@ set_target_properties(pmfbc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(pmfbc_config
   ${PMFBC_ROOT}/src/config/design_report.cpp
   ${PMFBC_ROOT}/src/config/machine_config.cpp
+  ${PMFBC_ROOT}/src/config/simulation_config.cpp
 )
 target_link_libraries(pmfbc_config PUBLIC pmfbc_core yaml-cpp)
 target_compile_options(pmfbc_config PRIVATE ${PMFBC_WARNINGS})
@@ -65,6 +69,7 @@ set(PMFBC_UNIT_TESTS
   test_butterworth
   test_cycle_join
   test_runtime_blocks
+  test_simulated_axis
   test_paper_designs
   test_random_designs
   test_machine_config

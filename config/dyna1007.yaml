@@ -61,3 +61,20 @@ cases:
     alpha: [2.2e-5]
     ddob: {order: 5, cutoff: 500.0}
     zpetc: {terms: 1, band: 500.0}   # optimal ZPETC: one symmetric term fitted over [0, 500] rad/s
+
+# The simulated machine (drive bridge, simulated backend). Velocities in m/s, positions in m.
+simulation:
+  # Friction as an input disturbance, w the last position increment:
+  # f = sign(w) (Fc + (Fs - Fc) exp(-(w/ws)^2)) + viscous w; stuck at rest while |u| <= Fs.
+  friction: {coulomb: 0.8e-3, stiction: 1.2e-3, stribeck: 1.0e-3, viscous: 0.0, enabled: true}
+  encoder_resolution: 1.0e-6   # [m]
+  noise: 0.0                   # [m] standard deviation of the position measurement
+  seed: 1
+  # Per axis: friction, encoder_resolution, noise, seed, initial_position, load_steps
+  # ([{cycle, value [m/s]}]), freeze_encoder_at and drive_fault_at (cycles), for tests.
+  axes: {}
+
+# Drive bridge limits: velocity commands saturate at max_velocity and change by at most
+# max_acceleration; the following error may reach min_ferror at rest and ferror at max_velocity.
+limits:
+  default: {max_velocity: 0.15, max_acceleration: 20.0, ferror: 0.005, min_ferror: 0.001}

@@ -18,6 +18,11 @@ class LinearAxis {
     increment_ = advance_.step(command);
     position_ += increment_;
   }
+  // Stuck by static friction: the axis stays where it is and the velocity loop at rest.
+  void hold() noexcept {
+    advance_.reset();
+    increment_ = 0.0;
+  }
   double position() const noexcept { return position_; }            // a(k) [m]
   double velocityPerSample() const noexcept { return increment_; }  // a(k) - a(k-1) [m]
 

@@ -1,0 +1,115 @@
+#include "pmfbc_motion/config/simulation_config.hpp"
+
+#include "pmfbc_motion/config/machine_config.hpp"
+#include "yaml_field.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+void readFriction(const Field& f, FrictionParams& p) {
+  f.requireMap({"coulomb", "stiction", "stribeck", "viscous", "enabled"});
+  if (f.has("enabled")) p.enabled = f["enabled"].flag();
+  if (f.has("coulomb")) p.coulomb = f["coulomb"].number();
+  if (f.has("stiction")) p.stiction = f["stiction"].number();
+  if (f.has("stribeck")) p.stribeck = f["stribeck"].positive();
+  if (f.has("viscous")) p.viscous = f["viscous"].number();
+  if (p.coulomb < 0.0) f["coulomb"].fail("must be >= 0");
+  if (p.stiction < p.coulomb) f.fail("stiction must be >= coulomb");
+}
+
+void readAxis(const Field& f, SimulatedAxisParams& p) {
+  f.requireMap({"friction", "encoder_resolution", "noise", "seed", "initial_position", "load_steps",
+                "freeze_encoder_at", "drive_fault_at"});
+  if (f.has("friction")) readFriction(f["friction"], p.friction);
+  if (f.has("encoder_resolution")) {
+    p.encoder_resolution = f["encoder_resolution"].number();
+    if (p.encoder_resolution < 0.0)
+      f["encoder_resolution"].fail("must be >= 0 (0: no quantisation)");
+  }
+  if (f.has("noise")) {
+    p.noise = f["noise"].number();
+    if (p.noise < 0.0) f["noise"].fail("must be >= 0");
+  }
+  if (f.has("seed")) p.seed = static_cast<std::uint32_t>(f["seed"].count(0, 4294967295.0));
+  if (f.has("initial_position")) p.initial_position = f["initial_position"].number();
+  if (f.has("freeze_encoder_at"))
+    p.freeze_encoder_at = static_cast<std::int64_t>(f["freeze_encoder_at"].count(0, 1e15));
+  if (f.has("drive_fault_at"))
+    p.drive_fault_at = static_cast<std::int64_t>(f["drive_fault_at"].count(0, 1e15));
+  if (f.has("load_steps")) {
+    const Field steps = f["load_steps"];
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const Field s = steps.at(i);
+      s.requireMap({"cycle", "value"});
+      p.load_steps.push_back(
+          LoadStep{static_cast<std::uint64_t>(s["cycle"].count(0, 1e15)), s["value"].number()});
+    }
+  }
+}
+
+void readLimits(const Field& f, AxisLimits& l) {
+  f.requireMap({"max_velocity", "max_acceleration", "ferror", "min_ferror"});
+  if (f.has("max_velocity")) l.max_velocity = f["max_velocity"].positive();
+  if (f.has("max_acceleration")) l.max_acceleration = f["max_acceleration"].positive();
+  if (f.has("ferror")) l.ferror = f["ferror"].positive();
+  if (f.has("min_ferror")) l.min_ferror = f["min_ferror"].positive();
+  if (l.min_ferror > l.ferror) f.fail("min_ferror must not exceed ferror");
+}
+
+}  // namespace
+
+CellSimulationConfig parseSimulationConfig(const std::string& yaml_text,
+                                           const std::string& source) {
+  const MachineConfig machine = parseMachineConfig(yaml_text, source);
+  const Field top(parseYamlText(yaml_text, source), "", source);
+  CellSimulationConfig c;
+  c.axis_names = machine.machine.axis_names;
+  c.sample_time = machine.machine.sample_time;
+  SimulatedAxisParams defaults;
+  AxisLimits limit_defaults;
+  if (top.has("simulation")) {
+    const Field sim = top["simulation"];
+    sim.requireMap({"friction", "encoder_resolution", "noise", "seed", "axes"});
+    if (sim.has("friction")) readFriction(sim["friction"], defaults.friction);
+    if (sim.has("encoder_resolution")) {
+      defaults.encoder_resolution = sim["encoder_resolution"].number();
+      if (defaults.encoder_resolution < 0.0) sim["encoder_resolution"].fail("must be >= 0");
+    }
+    if (sim.has("noise")) {
+      defaults.noise = sim["noise"].number();
+      if (defaults.noise < 0.0) sim["noise"].fail("must be >= 0");
+    }
+    if (sim.has("seed"))
+      defaults.seed = static_cast<std::uint32_t>(sim["seed"].count(0, 4294967295.0));
+  }
+  if (top.has("limits")) {
+    const Field limits = top["limits"];
+    std::set<std::string> allowed(c.axis_names.begin(), c.axis_names.end());
+    allowed.insert("default");
+    limits.requireMap(allowed);
+    if (limits.has("default")) readLimits(limits["default"], limit_defaults);
+  }
+  for (std::size_t i = 0; i < c.axis_names.size(); ++i) {
+    const std::string& name = c.axis_names[i];
+    SimulatedAxisParams p = defaults;
+    p.velocity_loop = machine.machine.plants[i];
+    p.seed = defaults.seed + static_cast<std::uint32_t>(i);  // independent noise per axis
+    if (top.has("simulation") && top["simulation"].has("axes")) {
+      const Field axes = top["simulation"]["axes"];
+      std::set<std::string> names(c.axis_names.begin(), c.axis_names.end());
+      axes.requireMap(names);
+      if (axes.has(name)) readAxis(axes[name], p);
+    }
+    AxisLimits l = limit_defaults;
+    if (top.has("limits") && top["limits"].has(name)) readLimits(top["limits"][name], l);
+    c.axes.push_back(p);
+    c.limits.push_back(l);
+  }
+  return c;
+}
+
+CellSimulationConfig loadSimulationConfig(const std::string& path) {
+  return parseSimulationConfig(readTextFile(path), path);
+}
+
+}  // namespace pmfbc_motion

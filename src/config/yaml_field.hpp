@@ -1,0 +1,145 @@
+// A YAML node with the dotted key path that led to it, so that every config error names its file,
+// line, key and value. Private to the config library.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pmfbc_motion/config/machine_config.hpp"
+
+namespace pmfbc_motion {
+
+class Field {
+ public:
+  Field(YAML::Node node, std::string path, std::string source)
+      : node_(std::move(node)), path_(std::move(path)), source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& why) const {
+    std::ostringstream msg;
+    msg << source_;
+    if (node_ && node_.Mark().line >= 0) msg << ":" << node_.Mark().line + 1;
+    msg << ": " << (path_.empty() ? "(top level)" : path_) << ": " << why;
+    throw ConfigError(msg.str());
+  }
+
+  bool has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+
+  Field operator[](const std::string& key) const {
+    if (!node_.IsMap()) fail("expected a map with key '" + key + "'");
+    const YAML::Node child = node_[key];
+    if (!child) fail("missing key '" + key + "'");
+    return Field(child, path_.empty() ? key : path_ + "." + key, source_);
+  }
+
+  Field at(std::size_t i) const {
+    return Field(node_[i], path_ + "[" + std::to_string(i) + "]", source_);
+  }
+
+  void requireMap(const std::set<std::string>& allowed) const {
+    if (!node_.IsMap()) fail("expected a map");
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (allowed.count(key) == 0) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail("unknown key '" + key + "' (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  std::vector<std::string> keys() const {
+    if (!node_.IsMap() || node_.size() == 0) fail("expected a non-empty map");
+    std::vector<std::string> k;
+    for (const auto& kv : node_) k.push_back(kv.first.as<std::string>());
+    return k;
+  }
+
+  double number() const {
+    if (!node_.IsScalar()) fail("expected a number");
+    double v = 0.0;
+    try {
+      v = node_.as<double>();
+    } catch (const YAML::Exception&) {
+      fail("expected a number, got '" + node_.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) fail("must be finite, got " + node_.Scalar());
+    return v;
+  }
+
+  double positive() const {
+    const double v = number();
+    if (!(v > 0.0)) fail("must be > 0, got " + node_.Scalar());
+    return v;
+  }
+
+  std::size_t count(std::size_t min, std::size_t max) const {
+    const double v = number();
+    if (v != std::floor(v) || v < static_cast<double>(min) || v > static_cast<double>(max)) {
+      std::ostringstream msg;
+      msg << "must be an integer in [" << min << ", " << max << "], got " << node_.Scalar();
+      fail(msg.str());
+    }
+    return static_cast<std::size_t>(v);
+  }
+
+  bool flag() const {
+    if (!node_.IsScalar()) fail("expected true or false");
+    const std::string& v = node_.Scalar();
+    if (v == "true") return true;
+    if (v == "false") return false;
+    fail("expected true or false, got '" + v + "'");
+  }
+
+  std::string text() const {
+    if (!node_.IsScalar()) fail("expected a string");
+    return node_.Scalar();
+  }
+
+  // A number or a non-empty list of numbers.
+  std::vector<double> numbers() const {
+    if (node_.IsScalar()) return {number()};
+    if (!node_.IsSequence() || node_.size() == 0) fail("expected a non-empty list of numbers");
+    std::vector<double> v;
+    for (std::size_t i = 0; i < node_.size(); ++i) v.push_back(at(i).number());
+    return v;
+  }
+
+  std::size_t size() const {
+    if (!node_.IsSequence()) fail("expected a list");
+    return node_.size();
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  std::string source_;
+};
+
+inline YAML::Node parseYamlText(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1
+        << ": YAML syntax error: " << e.msg;
+    throw ConfigError(msg.str());
+  }
+}
+
+inline std::string readTextFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace pmfbc_motion
