@@ -9,11 +9,16 @@ find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs
   diagnostic_updater
   dynamic_reconfigure
+  geometry_msgs
   message_generation
   nodelet
   pluginlib
   roscpp
+  rosgraph_msgs
+  sensor_msgs
   std_msgs
+  std_srvs
+  tf2_ros
 )
 
 add_message_files(FILES
@@ -21,6 +26,7 @@ add_message_files(FILES
   AxisCommand.msg
   AxisFeedback.msg
   AxisReference.msg
+  BridgeStatus.msg
   CellDesignCoefficients.msg
   DdobState.msg
   DesignAck.msg
@@ -34,8 +40,8 @@ generate_dynamic_reconfigure_options(cfg/CellDesigner.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pmfbc_config pmfbc_core
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure message_runtime nodelet
-                 pluginlib roscpp std_msgs
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime
+                 nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_ros
 )
 
 # The ROS-free core (std + Eigen) and the config library, shared with the plain CMake build.
@@ -56,6 +62,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/cell_designer_ros.cpp
   src/ros/ddob_ros.cpp
   src/ros/design_conversion.cpp
+  src/ros/drive_bridge_ros.cpp
   src/ros/pmfbc_ros.cpp
   src/ros/zpetc_ros.cpp
 )
@@ -64,7 +71,8 @@ target_link_libraries(${PROJECT_NAME}_ros PUBLIC pmfbc_config ${catkin_LIBRARIES
 target_compile_options(${PROJECT_NAME}_ros PRIVATE ${PMFBC_WARNINGS})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-add_library(${PROJECT_NAME}_nodelets src/nodelets/axis_block_nodelets.cpp)
+add_library(${PROJECT_NAME}_nodelets src/nodelets/axis_block_nodelets.cpp
+  src/nodelets/drive_bridge_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets PRIVATE ${PROJECT_NAME}_ros)
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${PMFBC_WARNINGS})
@@ -74,6 +82,11 @@ target_include_directories(cell_designer SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(cell_designer PRIVATE ${PROJECT_NAME}_ros)
 target_compile_options(cell_designer PRIVATE ${PMFBC_WARNINGS})
 
+add_executable(drive_bridge src/nodes/drive_bridge_node.cpp)
+target_include_directories(drive_bridge SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(drive_bridge PRIVATE ${PROJECT_NAME}_ros)
+target_compile_options(drive_bridge PRIVATE ${PMFBC_WARNINGS})
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_closed_loop_lockstep test/rostest/closed_loop_lockstep.test
@@ -82,9 +95,20 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_closed_loop_lockstep ${PROJECT_NAME}_ros GTest::gtest)
   target_compile_options(test_closed_loop_lockstep PRIVATE ${PMFBC_WARNINGS})
   target_compile_definitions(test_closed_loop_lockstep PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
+
+  add_executable(test_bridge_faults EXCLUDE_FROM_ALL test/rostest/test_bridge_faults.cpp)
+  target_include_directories(test_bridge_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_bridge_faults ${catkin_LIBRARIES} GTest::gtest)
+  target_compile_options(test_bridge_faults PRIVATE ${PMFBC_WARNINGS})
+  add_dependencies(test_bridge_faults ${PROJECT_NAME}_generate_messages_cpp)
+  add_dependencies(tests test_bridge_faults)
+  foreach(scenario none estop halt nan missing frozen_encoder drive_fault realtime)
+    add_rostest(test/rostest/bridge_faults.test ARGS scenario:=${scenario}
+      DEPENDENCIES test_bridge_faults)
+  endforeach()
 endif()
 
-install(TARGETS cell_designer pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS cell_designer drive_bridge pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS pmfbc_config pmfbc_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

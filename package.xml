@@ -20,10 +20,15 @@
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
+  <depend>geometry_msgs</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
+  <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>tf2_ros</depend>
   <depend>yaml-cpp</depend>
 
   <test_depend>gtest</test_depend>

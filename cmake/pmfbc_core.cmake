@@ -25,8 +25,6 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/control/ddob_block.cpp
   ${PMFBC_ROOT}/src/control/iir_filter.cpp
   ${PMFBC_ROOT}/src/control/zpetc_block.cpp
-  ${PMFBC_ROOT}/src/drive/safety_supervisor.cpp
-  ${PMFBC_ROOT}/src/drive/simulated_drive.cpp
   ${PMFBC_ROOT}/src/design/balanced_truncation.cpp
   ${PMFBC_ROOT}/src/design/baseline_designer.cpp
   ${PMFBC_ROOT}/src/design/butterworth.cpp
@@ -39,6 +37,8 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/transfer_function.cpp
   ${PMFBC_ROOT}/src/design/zero_split.cpp
   ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
+  ${PMFBC_ROOT}/src/drive/safety_supervisor.cpp
+  ${PMFBC_ROOT}/src/drive/simulated_drive.cpp
   ${PMFBC_ROOT}/src/plant/linear_axis.cpp
   ${PMFBC_ROOT}/src/plant/simulated_axis.cpp
 )

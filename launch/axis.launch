@@ -4,6 +4,7 @@
   <arg name="axis"/>
   <arg name="manager" default="/cell/manager"/>
   <arg name="state_rate" default="50"/>  <!-- [Hz] block states for rostopic; 0 = every cycle -->
+  <arg name="command_topic" default="command"/>  <!-- where the DDOB publishes the drive command -->
 
   <group ns="/cell/$(arg axis)">
     <node pkg="nodelet" type="nodelet" name="zpetc" args="load pmfbc_motion/ZpetcNodelet $(arg manager)" output="screen">
@@ -15,6 +16,7 @@
       <param name="state_rate" value="$(arg state_rate)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="ddob" args="load pmfbc_motion/DdobNodelet $(arg manager)" output="screen">
+      <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
     </node>

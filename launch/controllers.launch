@@ -10,6 +10,7 @@
   <arg name="blend_cycles" default="100"/> <!-- [cycles] the blocks blend into a new design -->
   <arg name="start_manager" default="true"/>
   <arg name="manager" default="/cell/manager"/>
+  <arg name="x_command_topic" default="command"/>  <!-- tests put a relay between x's DDOB and the bridge -->
 
   <group ns="/cell">
     <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen">
@@ -28,6 +29,7 @@
     <arg name="axis" value="x"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
+    <arg name="command_topic" value="$(arg x_command_topic)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="y"/>

@@ -15,15 +15,15 @@ DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh
       [this](const AxisCommand::ConstPtr& m) {
         if (!std::isfinite(m->velocity))
           return rejectInput("control", m->cycle, "velocity is not finite");
-        offer(0, m->cycle, m->velocity);
+        offer(0, m->cycle, Measured{m->velocity, 0.0});
       },
       ros::VoidConstPtr(), hints);
   feedback_sub_ = nh_.subscribe<AxisFeedback>(
       "feedback", 100,
       [this](const AxisFeedback::ConstPtr& m) {
-        if (!std::isfinite(m->velocity))
-          return rejectInput("feedback", m->cycle, "velocity is not finite");
-        offer(1, m->cycle, m->velocity);
+        if (!std::isfinite(m->velocity) || !std::isfinite(m->applied_command))
+          return rejectInput("feedback", m->cycle, "velocity or applied_command is not finite");
+        offer(1, m->cycle, Measured{m->velocity, m->applied_command});
       },
       ros::VoidConstPtr(), hints);
   start();
@@ -42,14 +42,16 @@ void DdobRos::adopt(std::size_t blend_cycles) noexcept {
   }
 }
 
-void DdobRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
+void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const Measured& value) {
   inputArrived(cycle);
   if (join_.offer(slot, cycle, value) != JoinResult::kComplete) return;
   if (!beginCycle(cycle)) return;
-  const double u = join_.value(0);
+  const double u = join_.value(0).velocity;
+  const Measured& fb = join_.value(1);
+  if (cycle > 0) block_->applied(fb.applied_command * sample_time_);  // e(k - 1) as applied
   auto out = boost::make_shared<AxisCommand>();
   out->cycle = cycle;
-  out->velocity = block_->step(u * sample_time_, join_.value(1) * sample_time_) / sample_time_;
+  out->velocity = block_->step(u * sample_time_, fb.velocity * sample_time_) / sample_time_;
   command_pub_.publish(out);
   cycleDone(cycle);
   if (stateDue(cycle)) {

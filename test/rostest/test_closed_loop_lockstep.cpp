@@ -146,6 +146,7 @@ class LockstepCell {
         f->cycle = cycle_;
         f->position = plants_[i].position();
         f->velocity = plants_[i].velocityPerSample() / 1e-3;
+        f->applied_command = commands_[i].empty() ? 0.0 : commands_[i].back();
         positions_[i].push_back(f->position);
         feedback_pub_[i].publish(f);
       }

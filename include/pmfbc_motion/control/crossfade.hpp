@@ -39,6 +39,12 @@ class Crossfade {
     return blended;
   }
 
+  // Tells both blocks what was really applied last cycle (see DdobBlock::applied).
+  void applied(double output) noexcept {
+    current_.applied(output);
+    previous_.applied(output);
+  }
+
   bool blending() const noexcept { return fade_done_ < fade_length_; }
   Block& current() noexcept { return current_; }
   const Block& current() const noexcept { return current_; }

@@ -1,0 +1,22 @@
+<!-- The drive bridge (cycle master) with the simulated DYNA 1007 axes, as a nodelet in the cell's
+     manager. mode:=lockstep (simulation, tests: /clock, as fast as the controllers) or realtime. -->
+<launch>
+  <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>
+  <arg name="mode" default="lockstep"/>
+  <arg name="manager" default="/cell/manager"/>
+  <arg name="cycles" default="0"/>            <!-- stop after this many cycles; 0 = run -->
+  <arg name="record" default=""/>             <!-- file for the feedback stream -->
+  <arg name="command_timeout" default="1.0"/> <!-- [s] lockstep -->
+  <arg name="min_feedback_subscribers" default="1"/>
+
+  <group ns="/cell">
+    <node pkg="nodelet" type="nodelet" name="bridge" args="load pmfbc_motion/DriveBridgeNodelet $(arg manager)" output="screen">
+      <param name="config" value="$(arg config)"/>
+      <param name="mode" value="$(arg mode)"/>
+      <param name="cycles" value="$(arg cycles)"/>
+      <param name="record" value="$(arg record)"/>
+      <param name="command_timeout" value="$(arg command_timeout)"/>
+      <param name="min_feedback_subscribers" value="$(arg min_feedback_subscribers)"/>
+    </node>
+  </group>
+</launch>

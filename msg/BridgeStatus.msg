@@ -1,0 +1,15 @@
+# The drive bridge (/cell/bridge_status, latched; on every change of state and at status_rate).
+uint64 cycle
+string mode                       # lockstep or realtime
+string state                      # running, halted or faulted
+string reason                     # why halted or faulted ("" when running)
+uint64 fault_cycle
+uint64 missing_commands           # cycles a command did not arrive in time
+uint64 overruns                   # realtime: cycles whose commands missed the deadline
+uint64 velocity_saturated
+uint64 acceleration_limited
+float64 max_following_error       # [m] over the run
+float64 period_mean               # [s] realtime: measured cycle period
+float64 jitter_p99                # [s] realtime: wake-up lateness
+float64 jitter_p999
+float64 jitter_max

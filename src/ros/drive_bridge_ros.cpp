@@ -1,0 +1,529 @@
+#include "drive_bridge_ros.hpp"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <pthread.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sched.h>
+#include <sensor_msgs/JointState.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "pmfbc_motion/config/simulation_config.hpp"
+#include "pmfbc_motion/drive/simulated_drive.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+double monotonicNow() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+timespec toTimespec(double seconds) {
+  timespec t{};
+  t.tv_sec = static_cast<time_t>(std::floor(seconds));
+  t.tv_nsec = static_cast<long>((seconds - std::floor(seconds)) * 1e9);
+  return t;
+}
+
+std::uint64_t every(double rate_hz, double ts, const std::string& name) {
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
+    throw std::invalid_argument(name + ": must be > 0 [Hz]");
+  return std::max<std::uint64_t>(1, std::llround(1.0 / (rate_hz * ts)));
+}
+
+}  // namespace
+
+DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), updater_(nh, pnh) {
+  std::string path;
+  if (!pnh_.getParam("config", path))
+    throw std::invalid_argument(pnh_.resolveName("config") +
+                                ": required (the machine config file)");
+  CellSimulationConfig cfg = loadSimulationConfig(path);
+  axes_ = cfg.axis_names;
+  ts_ = cfg.sample_time;
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    int at = -1;
+    if (pnh_.getParam("inject/" + axes_[i] + "/drive_fault_at", at))
+      cfg.axes[i].drive_fault_at = at;
+    if (pnh_.getParam("inject/" + axes_[i] + "/freeze_encoder_at", at))
+      cfg.axes[i].freeze_encoder_at = at;
+  }
+  std::string backend;
+  pnh_.param<std::string>("backend", backend, "simulated");
+  if (backend != "simulated")
+    throw std::invalid_argument(pnh_.resolveName("backend") + ": unknown backend '" + backend +
+                                "' (available: simulated)");
+  drive_ = std::make_unique<SimulatedDrive>(axes_, cfg.axes);
+  safety_ = std::make_unique<SafetySupervisor>(axes_, cfg.limits, ts_);
+
+  std::string mode;
+  pnh_.param<std::string>("mode", mode, "lockstep");
+  if (mode != "lockstep" && mode != "realtime")
+    throw std::invalid_argument(pnh_.resolveName("mode") + ": '" + mode +
+                                "' is neither lockstep nor realtime");
+  lockstep_ = mode == "lockstep";
+  pnh_.param("command_timeout", command_timeout_, 1.0);
+  pnh_.param("startup_timeout", startup_timeout_, 10.0);
+  if (!(startup_timeout_ > 0.0))
+    throw std::invalid_argument(pnh_.resolveName("startup_timeout") + ": must be > 0 [s]");
+  pnh_.param("period", period_, ts_);
+  pnh_.param("deadline", deadline_, period_);
+  pnh_.param("overrun_hold", overrun_hold_, 3);
+  int grace = 500;
+  pnh_.param("startup_grace", grace, 500);
+  if (grace < 0)
+    throw std::invalid_argument(pnh_.resolveName("startup_grace") + ": must be >= 0 [cycles]");
+  startup_grace_ = static_cast<std::uint64_t>(grace);
+  pnh_.param("priority", priority_, 80);
+  int cycles = 0;
+  pnh_.param("cycles", cycles, 0);
+  if (!(command_timeout_ > 0.0))
+    throw std::invalid_argument(pnh_.resolveName("command_timeout") + ": must be > 0 [s]");
+  if (!(period_ > 0.0))
+    throw std::invalid_argument(pnh_.resolveName("period") + ": must be > 0 [s]");
+  if (!(deadline_ > 0.0) || deadline_ > period_)
+    throw std::invalid_argument(pnh_.resolveName("deadline") + ": must be in (0, period]");
+  if (overrun_hold_ < 0)
+    throw std::invalid_argument(pnh_.resolveName("overrun_hold") + ": must be >= 0");
+  if (cycles < 0) throw std::invalid_argument(pnh_.resolveName("cycles") + ": must be >= 0");
+  max_cycles_ = static_cast<std::uint64_t>(cycles);
+  double rate = 50.0;
+  pnh_.param("joint_state_rate", rate, 50.0);
+  joint_state_every_ = every(rate, ts_, pnh_.resolveName("joint_state_rate"));
+  pnh_.param("status_rate", rate, 10.0);
+  status_every_ = every(rate, ts_, pnh_.resolveName("status_rate"));
+  int min_subscribers = 1;
+  pnh_.param("min_feedback_subscribers", min_subscribers, 1);
+  if (min_subscribers < 1)
+    throw std::invalid_argument(pnh_.resolveName("min_feedback_subscribers") + ": must be >= 1");
+  min_feedback_subscribers_ = static_cast<std::uint32_t>(min_subscribers);
+  if (!pnh_.getParam("blocks", blocks_)) blocks_ = {"zpetc", "pmfbc", "ddob"};
+  pnh_.param<std::string>("machine_frame", machine_frame_, "machine");
+  pnh_.param<std::string>("tool_frame", tool_frame_, "tool");
+  std::string world_frame;
+  pnh_.param<std::string>("world_frame", world_frame, "world");
+  geometry_msgs::TransformStamped world;
+  world.header.stamp = ros::Time(0);
+  world.header.frame_id = world_frame;
+  world.child_frame_id = machine_frame_;
+  world.transform.rotation.w = 1.0;
+  static_tf_.sendTransform(world);
+  std::string record;
+  pnh_.param<std::string>("record", record, "");
+  if (!record.empty()) {
+    record_ = std::fopen(record.c_str(), "wb");
+    if (record_ == nullptr)
+      throw std::invalid_argument(pnh_.resolveName("record") + ": cannot write '" + record +
+                                  "': " + std::strerror(errno));
+  }
+
+  const std::size_t n = axes_.size();
+  readings_.resize(n);
+  commands_.assign(n, 0.0);
+  pending_.assign(n, 0.0);
+  have_.assign(n, false);
+  arrival_.assign(n, 0.0);
+  reference_now_.assign(n, NAN);
+  references_.resize(n);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  for (std::size_t i = 0; i < n; ++i) {
+    feedback_pub_.push_back(nh_.advertise<AxisFeedback>(axes_[i] + "/feedback", 100));
+    applied_pub_.push_back(nh_.advertise<AxisCommand>(axes_[i] + "/applied_command", 100));
+    subs_.push_back(nh_.subscribe<AxisCommand>(
+        axes_[i] + "/command", 100, [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); },
+        ros::VoidConstPtr(), hints));
+    subs_.push_back(nh_.subscribe<AxisReference>(
+        axes_[i] + "/reference", 100,
+        [this, i](const AxisReference::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          references_[i][m->cycle % kReferenceSlots] = ReferenceSlot{m->cycle, m->position};
+        },
+        ros::VoidConstPtr(), hints));
+    for (const std::string& b : blocks_) {
+      subs_.push_back(nh_.subscribe<DesignAck>(
+          axes_[i] + "/" + b + "/design_ack", 10, [this](const DesignAck::ConstPtr& m) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (m->accepted) acks_[m->design_id].insert(m->axis + "/" + m->block);
+            arrived_.notify_all();
+          }));
+    }
+  }
+  std::string design_topic;
+  pnh_.param<std::string>("design_topic", design_topic, "/cell/design");
+  subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
+      design_topic, 10, [this](const CellDesignCoefficients::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        design_switch_[m->design_id] = m->switch_cycle;
+      }));
+  subs_.push_back(
+      nh_.subscribe<std_msgs::Bool>("estop", 10, [this](const std_msgs::Bool::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        estop_ = m->data;
+        if (estop_) safety_->fault("e-stop pressed");
+        arrived_.notify_all();
+      }));
+  if (lockstep_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  status_pub_ = nh_.advertise<BridgeStatus>("bridge_status", 10, true);
+  halt_srv_ = nh_.advertiseService("halt", &DriveBridgeRos::onHalt, this);
+  recover_srv_ = nh_.advertiseService("recover", &DriveBridgeRos::onRecover, this);
+  updater_.setHardwareID("cell/drives");
+  updater_.add("drive bridge", this, &DriveBridgeRos::diagnose);
+  diag_timer_ = nh_.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  ROS_INFO("drive bridge: %zu axes, %s mode, sample time %g s, config %s", n, mode.c_str(), ts_,
+           path.c_str());
+  thread_ = std::thread([this] { lockstep_ ? lockstepLoop() : realtimeLoop(); });
+}
+
+DriveBridgeRos::~DriveBridgeRos() {
+  stop_ = true;
+  arrived_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  if (record_ != nullptr) std::fclose(record_);
+}
+
+void DriveBridgeRos::onCommand(std::size_t axis, const AxisCommand::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (m->cycle != awaited_) {
+    ++stale_commands_;
+    return;
+  }
+  if (have_[axis]) {
+    ++duplicate_commands_;
+    return;
+  }
+  pending_[axis] = m->velocity;
+  have_[axis] = true;
+  arrival_[axis] = monotonicNow();
+  arrived_.notify_all();
+}
+
+bool DriveBridgeRos::waitForDesignAcks(std::uint64_t k) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (const auto& [id, at] : design_switch_) {
+    if (at > k || designs_cleared_.count(id) != 0) continue;
+    const std::size_t expected = axes_.size() * blocks_.size();
+    const bool ok = arrived_.wait_for(lock, std::chrono::seconds(5),
+                                      [&] { return stop_ || acks_[id].size() >= expected; });
+    designs_cleared_.insert(id);
+    if (!ok) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf),
+                    "design %u was accepted by %zu of %zu blocks before its switch cycle", id,
+                    acks_[id].size(), expected);
+      safety_->fault(buf);
+      return false;
+    }
+  }
+  return true;
+}
+
+void DriveBridgeRos::sampleAndPublish(std::uint64_t k) {
+  drive_->read(readings_);
+  publishFeedback(k, true);
+}
+
+void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
+  if (lockstep_) {
+    auto clock = boost::make_shared<rosgraph_msgs::Clock>();
+    clock->clock = ros::Time(static_cast<double>(k) * ts_);
+    clock_pub_.publish(clock);
+  }
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    auto f = boost::make_shared<AxisFeedback>();
+    f->cycle = k;
+    f->position = readings_[i].position;
+    f->velocity = readings_[i].velocity;
+    f->applied_command = commands_[i];  // still the commands applied in cycle k - 1
+    feedback_pub_[i].publish(f);
+    if (record && record_ != nullptr) {
+      std::fwrite(&f->cycle, sizeof(f->cycle), 1, record_);
+      std::fwrite(&f->position, sizeof(double), 1, record_);
+      std::fwrite(&f->velocity, sizeof(double), 1, record_);
+    }
+  }
+}
+
+void DriveBridgeRos::apply(std::uint64_t k) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = 0; i < axes_.size(); ++i) {
+      const ReferenceSlot& r = references_[i][k % kReferenceSlots];
+      reference_now_[i] = r.cycle == k ? r.position : NAN;
+    }
+    safety_->process(k, readings_, reference_now_, commands_);
+  }
+  drive_->enable(safety_->running());
+  drive_->write(commands_);
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    auto a = boost::make_shared<AxisCommand>();
+    a->cycle = k;
+    a->velocity = commands_[i];
+    applied_pub_[i].publish(a);
+  }
+}
+
+void DriveBridgeRos::afterCycle(std::uint64_t k) {
+  cycle_ = k;
+  if (k % joint_state_every_ == 0) {
+    auto js = boost::make_shared<sensor_msgs::JointState>();
+    js->header.stamp = lockstep_ ? ros::Time(static_cast<double>(k) * ts_) : ros::Time::now();
+    js->name = axes_;
+    for (const AxisReading& r : readings_) {
+      js->position.push_back(r.position);
+      js->velocity.push_back(r.velocity);
+    }
+    joint_pub_.publish(js);
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = js->header.stamp;
+    t.header.frame_id = machine_frame_;
+    t.child_frame_id = tool_frame_;
+    t.transform.rotation.w = 1.0;
+    for (std::size_t i = 0; i < axes_.size(); ++i) {
+      if (axes_[i] == "x") t.transform.translation.x = readings_[i].position;
+      if (axes_[i] == "y") t.transform.translation.y = readings_[i].position;
+      if (axes_[i] == "z") t.transform.translation.z = readings_[i].position;
+    }
+    tf_.sendTransform(t);
+  }
+  const BridgeState state = safety_->state();
+  if (state != last_state_ || k % status_every_ == 0) {
+    if (state != last_state_) {
+      if (state == BridgeState::kRunning) {
+        ROS_INFO("drive bridge: running again at cycle %lu", static_cast<unsigned long>(k));
+      } else {
+        ROS_ERROR("drive bridge: %s at cycle %lu: %s; zero velocity commands, drives disabled",
+                  toString(state), static_cast<unsigned long>(k), safety_->reason());
+      }
+    }
+    last_state_ = state;
+    publishStatus(k);
+  }
+}
+
+void DriveBridgeRos::waitForControllers() {
+  // Start when the controllers are there: every feedback topic subscribed, every command published.
+  const auto connected = [this] {
+    for (std::size_t i = 0; i < axes_.size(); ++i) {
+      if (feedback_pub_[i].getNumSubscribers() < min_feedback_subscribers_) return false;
+    }
+    for (const ros::Subscriber& s : subs_)
+      if (s.getTopic().find("/command") != std::string::npos && s.getNumPublishers() == 0)
+        return false;
+    return true;
+  };
+  while (!stop_ && ros::ok() && !connected())
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
+void DriveBridgeRos::lockstepLoop() {
+  waitForControllers();
+  for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
+    waitForDesignAcks(k);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      awaited_ = k;
+      std::fill(have_.begin(), have_.end(), false);
+    }
+    sampleAndPublish(k);
+    // Halted or faulted with commands already missing (a controller gone), do not crawl at one
+    // cycle per timeout: wait a period, and the full timeout again once commands come back.
+    double timeout = command_timeout_;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!safety_->running() && !last_missing_.empty()) timeout = period_;
+    }
+    bool complete = false;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      const auto all_in = [this] {
+        return stop_ || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
+      };
+      if (k == 0) {
+        // Start-up: a block or the reference source may not be connected yet and miss feedback(0);
+        // publish it again every 100 ms (duplicates are dropped) until the commands come.
+        const auto end =
+            std::chrono::steady_clock::now() + std::chrono::duration<double>(startup_timeout_);
+        while (!all_in() && std::chrono::steady_clock::now() < end) {
+          if (arrived_.wait_for(lock, std::chrono::milliseconds(100), all_in)) break;
+          lock.unlock();
+          publishFeedback(k, false);
+          lock.lock();
+        }
+        timeout = 0.0;
+      }
+      complete = arrived_.wait_for(lock, std::chrono::duration<double>(timeout), all_in);
+      last_missing_.clear();
+      for (std::size_t i = 0; i < axes_.size(); ++i) {
+        commands_[i] = have_[i] ? pending_[i] : 0.0;
+        if (!have_[i]) last_missing_ += (last_missing_.empty() ? "" : ", ") + axes_[i];
+      }
+      if (!complete && !stop_) {
+        ++missing_;
+        char buf[200];
+        std::snprintf(buf, sizeof(buf), "no command from axis %s for cycle %llu within %g s",
+                      last_missing_.c_str(), static_cast<unsigned long long>(k), timeout);
+        safety_->fault(buf);
+      }
+    }
+    apply(k);
+    afterCycle(k);
+  }
+  if (!stop_)
+    ROS_INFO("drive bridge: stopped after %lu cycles", static_cast<unsigned long>(cycle_ + 1));
+}
+
+void DriveBridgeRos::realtimeLoop() {
+  sched_param sp{};
+  sp.sched_priority = priority_;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0) {
+    realtime_scheduling_ = true;
+  } else {
+    ROS_WARN(
+        "drive bridge: SCHED_FIFO priority %d not permitted (%s); running with normal scheduling, "
+        "expect more jitter",
+        priority_, std::strerror(errno));
+  }
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    memory_locked_ = true;
+  } else {
+    ROS_WARN("drive bridge: mlockall not permitted (%s); page faults may add latency",
+             std::strerror(errno));
+  }
+  waitForControllers();
+  double next = monotonicNow() + period_;
+  double last_wake = 0.0;
+  double published_at = 0.0;
+  int consecutive_overruns = 0;
+  std::vector<double> held(axes_.size(), 0.0);
+  for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
+    const timespec wake = toTimespec(next);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
+    }
+    const double now = monotonicNow();
+    jitter_stats_.add(now - next);
+    if (k > 0) period_stats_.add(now - last_wake);
+    last_wake = now;
+    if (k > 0) {
+      // The commands of cycle k - 1.
+      bool complete = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        // Complete only if every command came within the deadline after feedback(k - 1).
+        complete = std::all_of(have_.begin(), have_.end(), [](bool b) { return b; }) &&
+                   *std::max_element(arrival_.begin(), arrival_.end()) <= published_at + deadline_;
+        if (complete) held = pending_;
+      }
+      if (complete) {
+        consecutive_overruns = 0;
+      } else {
+        ++overruns_;
+        ++consecutive_overruns;
+        // During start-up the chain may still be connecting: hold, but do not fault.
+        if (consecutive_overruns > overrun_hold_ && safety_->running() && k > startup_grace_) {
+          char buf[160];
+          std::snprintf(buf, sizeof(buf),
+                        "commands of %d consecutive cycles missed the deadline (cycle %llu)",
+                        consecutive_overruns, static_cast<unsigned long long>(k - 1));
+          safety_->fault(buf);
+        }
+      }
+      commands_ = held;
+      apply(k - 1);
+      afterCycle(k - 1);
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      awaited_ = k;
+      std::fill(have_.begin(), have_.end(), false);
+    }
+    published_at = monotonicNow();
+    sampleAndPublish(k);
+    next += period_;
+    if (monotonicNow() > next) next = monotonicNow() + period_;  // fell behind: do not burst
+  }
+}
+
+void DriveBridgeRos::publishStatus(std::uint64_t k) {
+  auto s = boost::make_shared<BridgeStatus>();
+  s->cycle = k;
+  s->mode = lockstep_ ? "lockstep" : "realtime";
+  s->state = toString(safety_->state());
+  s->reason = safety_->reason();
+  s->fault_cycle = safety_->faultCycle();
+  s->missing_commands = missing_;
+  s->overruns = overruns_;
+  s->velocity_saturated = safety_->counters().velocity_saturated;
+  s->acceleration_limited = safety_->counters().acceleration_limited;
+  s->max_following_error = safety_->counters().max_following_error;
+  s->period_mean = period_stats_.mean();
+  s->jitter_p99 = jitter_stats_.quantile(0.99);
+  s->jitter_p999 = jitter_stats_.quantile(0.999);
+  s->jitter_max = jitter_stats_.max();
+  status_pub_.publish(s);
+}
+
+std::string DriveBridgeRos::causePresent() {
+  if (estop_) return "the e-stop is pressed";
+  if (drive_->faultPresent()) return drive_->faultReason();
+  if (!last_missing_.empty()) return "no command from axis " + last_missing_;
+  return "";
+}
+
+bool DriveBridgeRos::onHalt(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  safety_->halt("halt requested");
+  res.success = true;
+  res.message = std::string(toString(safety_->state())) + ": " + safety_->reason();
+  return true;
+}
+
+bool DriveBridgeRos::onRecover(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string why;
+  res.success = safety_->recover(causePresent(), &why);
+  res.message = why;
+  if (!res.success) ROS_WARN("drive bridge: recover %s", why.c_str());
+  return true;
+}
+
+void DriveBridgeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const BridgeState s = safety_->state();
+  stat.summary(
+      s == BridgeState::kRunning ? diagnostic_msgs::DiagnosticStatus::OK
+                                 : diagnostic_msgs::DiagnosticStatus::ERROR,
+      s == BridgeState::kRunning ? "running" : std::string(toString(s)) + ": " + safety_->reason());
+  stat.add("mode", lockstep_ ? "lockstep" : "realtime");
+  stat.add("cycle", cycle_);
+  stat.add("missing commands", missing_);
+  stat.add("stale commands", stale_commands_);
+  stat.add("duplicate commands", duplicate_commands_);
+  stat.add("overruns", overruns_);
+  stat.add("velocity saturated", safety_->counters().velocity_saturated);
+  stat.add("acceleration limited", safety_->counters().acceleration_limited);
+  stat.add("max following error [mm]", safety_->counters().max_following_error * 1e3);
+  if (!lockstep_) {
+    stat.add("SCHED_FIFO", realtime_scheduling_);
+    stat.add("mlockall", memory_locked_);
+    stat.add("period mean [us]", period_stats_.mean() * 1e6);
+    stat.add("period min [us]", period_stats_.min() * 1e6);
+    stat.add("period max [us]", period_stats_.max() * 1e6);
+    stat.add("jitter p99 [us]", jitter_stats_.quantile(0.99) * 1e6);
+    stat.add("jitter p99.9 [us]", jitter_stats_.quantile(0.999) * 1e6);
+    stat.add("jitter max [us]", jitter_stats_.max() * 1e6);
+  }
+}
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,159 @@
+// The drive bridge: the cycle master of the cell (DESIGN.md, The cycle). Each cycle k it samples
+// every axis at once and publishes feedback(k), joins every axis's command(k), checks them
+// (SafetySupervisor) and applies them together.
+//
+// Modes (~mode):
+//   lockstep  publishes /clock = k·T and steps as soon as every command of k is in; a command
+//             missing for ~command_timeout (wall clock) is a fault. Before a design's switch cycle
+//             it waits until every block has accepted the design, so no axis switches late.
+//   realtime  absolute clock_nanosleep on CLOCK_MONOTONIC at ~period, SCHED_FIFO ~priority and
+//             mlockall where permitted (a warning where not). Commands of k are applied at the
+//             start of k + 1; one that has not arrived is an overrun: the last command is held for
+//             ~overrun_hold cycles, then the bridge faults.
+//
+//   publishes   /cell/<axis>/feedback (AxisFeedback), /cell/<axis>/applied_command (AxisCommand,
+//               what the drive got after the limits: zero when halted), /cell/joint_states,
+//               /cell/bridge_status (BridgeStatus, latched), tf machine -> tool, /clock (lockstep),
+//               /diagnostics
+//   subscribes  /cell/<axis>/command (AxisCommand), /cell/<axis>/reference (AxisReference, for the
+//               following error), /cell/estop (std_msgs/Bool), /cell/design and the blocks' acks
+//   services    /cell/halt, /cell/recover (std_srvs/Trigger)
+//   parameters  ~config (string, required), ~mode (lockstep), ~command_timeout (1.0 s),
+//               ~startup_timeout (10 s: cycle 0 is published again every 100 ms until it is
+//               answered), ~startup_grace (500 cycles in realtime mode without overrun faults),
+//               ~period (s, the config's sample time), ~deadline (s, = period), ~overrun_hold (3),
+//               ~priority (80), ~cycles (0 = for ever), ~min_feedback_subscribers (1: lockstep
+//               starts when every feedback topic has that many subscriber nodes), ~joint_state_rate
+//               (50 Hz), ~status_rate (10 Hz), ~blocks ([zpetc, pmfbc, ddob]), ~max_preview (8),
+//               ~record (file of the feedback stream, "" = none), ~inject/<axis>/drive_fault_at,
+//               ~inject/<axis>/freeze_encoder_at (cycles, for tests), ~machine_frame (machine),
+//               ~tool_frame (tool), ~world_frame (world: a static identity world -> machine)
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/AxisReference.h>
+#include <pmfbc_motion/CellDesignCoefficients.h>
+#include <pmfbc_motion/DesignAck.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "pmfbc_motion/drive/cycle_statistics.hpp"
+#include "pmfbc_motion/drive/drive.hpp"
+#include "pmfbc_motion/drive/safety_supervisor.hpp"
+
+namespace pmfbc_motion {
+
+class DriveBridgeRos {
+ public:
+  DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~DriveBridgeRos();
+  DriveBridgeRos(const DriveBridgeRos&) = delete;
+  DriveBridgeRos& operator=(const DriveBridgeRos&) = delete;
+
+ private:
+  static constexpr std::size_t kReferenceSlots = 256;
+  struct ReferenceSlot {
+    std::uint64_t cycle = UINT64_MAX;
+    double position = 0.0;
+  };
+
+  void waitForControllers();
+  void lockstepLoop();
+  void realtimeLoop();
+  // Publishes feedback(k) (and /clock in lockstep) from a fresh reading of the drives.
+  void sampleAndPublish(std::uint64_t k);
+  void publishFeedback(std::uint64_t k, bool record);
+  // Checks and applies the commands of cycle k (held in commands_).
+  void apply(std::uint64_t k);
+  void afterCycle(std::uint64_t k);
+  bool waitForDesignAcks(std::uint64_t k);
+  void onCommand(std::size_t axis, const AxisCommand::ConstPtr& m);
+  void publishStatus(std::uint64_t k);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  std::string causePresent();
+  bool onHalt(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onRecover(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  std::unique_ptr<Drive> drive_;
+  std::unique_ptr<SafetySupervisor> safety_;
+  std::vector<std::string> axes_;
+  double ts_ = 0.001;
+  bool lockstep_ = true;
+  double command_timeout_ = 1.0;
+  double startup_timeout_ = 10.0;
+  double period_ = 0.001;
+  double deadline_ = 0.001;
+  int overrun_hold_ = 3;
+  std::uint64_t startup_grace_ = 500;
+  int priority_ = 80;
+  std::uint64_t max_cycles_ = 0;
+  std::uint64_t joint_state_every_ = 20;
+  std::uint64_t status_every_ = 100;
+  std::vector<std::string> blocks_;
+  std::uint32_t min_feedback_subscribers_ = 1;
+  std::string machine_frame_;
+  std::string tool_frame_;
+
+  std::vector<ros::Publisher> feedback_pub_;
+  std::vector<ros::Publisher> applied_pub_;
+  ros::Publisher clock_pub_;
+  ros::Publisher joint_pub_;
+  ros::Publisher status_pub_;
+  std::vector<ros::Subscriber> subs_;
+  ros::ServiceServer halt_srv_;
+  ros::ServiceServer recover_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  diagnostic_updater::Updater updater_;
+  ros::WallTimer diag_timer_;
+  std::FILE* record_ = nullptr;
+
+  // Shared with the subscription callbacks.
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::uint64_t awaited_ = 0;    // the cycle whose commands are being collected
+  std::vector<double> pending_;  // commands of awaited_
+  std::vector<bool> have_;
+  std::vector<double> arrival_;  // monotonic time each command arrived
+  std::uint64_t stale_commands_ = 0;
+  std::uint64_t duplicate_commands_ = 0;
+  std::vector<std::array<ReferenceSlot, kReferenceSlots>> references_;
+  std::map<std::uint32_t, std::uint64_t> design_switch_;  // design id -> switch cycle
+  std::map<std::uint32_t, std::set<std::string>> acks_;   // design id -> "axis/block"
+  std::set<std::uint32_t> designs_cleared_;
+  bool estop_ = false;
+  std::string last_missing_;
+
+  // Owned by the cycle thread (read by diagnostics under mutex_).
+  std::vector<AxisReading> readings_;
+  std::vector<double> commands_;
+  std::vector<double> reference_now_;
+  std::uint64_t cycle_ = 0;
+  std::uint64_t missing_ = 0;
+  std::uint64_t overruns_ = 0;
+  BridgeState last_state_ = BridgeState::kRunning;
+  CycleStatistics period_stats_;
+  CycleStatistics jitter_stats_;
+  bool realtime_scheduling_ = false;
+  bool memory_locked_ = false;
+
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace pmfbc_motion

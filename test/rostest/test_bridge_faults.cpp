@@ -1,0 +1,249 @@
+// rostest: the whole controller chain with the drive bridge and the simulated DYNA 1007 axes, in
+// lockstep. This node is the reference source (a slow 5 mm circle that pauses while the bridge is
+// not running, as the trajectory generator will) and the observer. Per scenario (~scenario) a fault
+// is provoked at cycle 500; the bridge must be halted with zero commands and the reason published
+// within the configured cycles, and recover only when the cause is gone. In scenario nan the x
+// DDOB's command is remapped to command_raw and relayed here, with a NaN for cycle 500.
+#include <gtest/gtest.h>
+#include <nodelet/NodeletUnload.h>
+#include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/AxisReference.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <std_srvs/Trigger.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+
+namespace pmfbc_motion {
+namespace {
+
+constexpr std::size_t kPreview = 8;
+constexpr std::uint64_t kFaultAt = 500;
+
+double reference(std::size_t axis, std::uint64_t k) {
+  const double t = 1e-3 * static_cast<double>(k);
+  const double theta = 2.0 * (t - 0.2 * (1.0 - std::exp(-t / 0.2)));  // from rest to 2 rad/s
+  return axis == 0 ? 0.005 * (1.0 - std::cos(theta)) : 0.005 * std::sin(theta);
+}
+
+class Observer {
+ public:
+  explicit Observer(std::string scenario) : scenario_(std::move(scenario)) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string ns = std::string("/cell/") + (i == 0 ? "x" : "y");
+      reference_pub_[i] = nh_.advertise<AxisReference>(ns + "/reference", 100);
+      command_pub_[i] = nh_.advertise<AxisCommand>(ns + "/command", 100);
+      subs_.push_back(nh_.subscribe<AxisFeedback>(
+          ns + "/feedback", 10000,
+          [this, i](const AxisFeedback::ConstPtr& m) { onFeedback(i, *m); }, ros::VoidConstPtr(),
+          ros::TransportHints().tcpNoDelay()));
+      subs_.push_back(nh_.subscribe<AxisCommand>(
+          ns + "/applied_command", 10000,
+          [this, i](const AxisCommand::ConstPtr& m) { applied_[i][m->cycle] = m->velocity; }));
+    }
+    if (scenario_ == "nan") {
+      subs_.push_back(nh_.subscribe<AxisCommand>(
+          "/cell/x/command_raw", 100,
+          [this](const AxisCommand::ConstPtr& m) {
+            auto c = boost::make_shared<AxisCommand>(*m);
+            if (c->cycle == kFaultAt) c->velocity = std::nan("");
+            command_pub_[0].publish(c);
+          },
+          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+    }
+    subs_.push_back(nh_.subscribe<BridgeStatus>(
+        "/cell/bridge_status", 100, [this](const BridgeStatus::ConstPtr& m) {
+          status_ = *m;
+          if (m->state != "running" && first_fault_.state.empty()) first_fault_ = *m;
+        }));
+    estop_pub_ = nh_.advertise<std_msgs::Bool>("/cell/estop", 1, true);
+  }
+
+  void onFeedback(std::size_t i, const AxisFeedback& f) {
+    // The path pauses while the bridge is halted or faulted (a status in hand saying so).
+    const bool stopped = status_.state == "halted" || status_.state == "faulted";
+    if (i == 0 && f.cycle > last_cycle_ && !stopped) ++path_cycle_;
+    auto r = boost::make_shared<AxisReference>();
+    r->cycle = f.cycle + kPreview;
+    r->position = reference(i, path_cycle_ + kPreview);
+    reference_pub_[i].publish(r);
+    positions_[i][f.cycle] = f.position;
+    velocities_[i][f.cycle] = f.velocity;
+    last_cycle_ = std::max(last_cycle_, f.cycle);
+  }
+
+  template <typename Done>
+  bool spinUntil(Done done, double timeout) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (!done()) {
+      if (ros::WallTime::now() > end || !ros::ok()) return false;
+      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
+    }
+    return true;
+  }
+
+  // Until the feedback and the applied commands of cycle k are in (separate topics: no order).
+  bool reachCycle(std::uint64_t k, double timeout = 30.0) {
+    return spinUntil(
+        [&] { return last_cycle_ >= k && applied_[0].count(k) && applied_[1].count(k); }, timeout);
+  }
+
+  std::string trigger(const std::string& service, bool* success) {
+    std_srvs::Trigger t;
+    if (!ros::service::call(service, t)) return "service call failed";
+    *success = t.response.success;
+    return t.response.message;
+  }
+
+  ros::NodeHandle nh_;
+  std::string scenario_;
+  std::array<ros::Publisher, 2> reference_pub_;
+  std::array<ros::Publisher, 2> command_pub_;
+  ros::Publisher estop_pub_;
+  std::vector<ros::Subscriber> subs_;
+  std::array<std::map<std::uint64_t, double>, 2> positions_;
+  std::array<std::map<std::uint64_t, double>, 2> velocities_;
+  std::array<std::map<std::uint64_t, double>, 2> applied_;
+  std::uint64_t last_cycle_ = 0;
+  std::uint64_t path_cycle_ = 0;  // advances only while the bridge runs
+  BridgeStatus status_;
+  BridgeStatus first_fault_;
+};
+
+// Zero applied commands after the fault cycle (the cycle the fault was detected in, or the last one
+// processed when it came from outside), and the axes come to rest.
+void expectSafe(Observer& o, std::uint64_t within) {
+  o.spinUntil([&] { return !o.first_fault_.state.empty(); }, 20.0);
+  ASSERT_FALSE(o.first_fault_.state.empty()) << "no fault was reported";
+  const std::uint64_t f = o.first_fault_.fault_cycle;
+  EXPECT_GE(f, kFaultAt - 1);
+  EXPECT_LE(f, kFaultAt + within) << "the fault came late";
+  ASSERT_TRUE(o.reachCycle(f + 400));
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (std::uint64_t k = f + 1; k < f + 400; ++k) {
+      ASSERT_TRUE(o.applied_[i].count(k)) << "applied command of cycle " << k << " missing";
+      ASSERT_EQ(o.applied_[i].at(k), 0.0)
+          << "axis " << i << " cycle " << k << ": a command while halted";
+    }
+    EXPECT_LT(std::abs(o.velocities_[i].at(f + 399)), 1e-9)
+        << "axis " << i << " has not come to rest";
+  }
+}
+
+TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
+  ros::NodeHandle pnh("~");
+  std::string scenario;
+  ASSERT_TRUE(pnh.getParam("scenario", scenario));
+  Observer o(scenario);
+  if (scenario == "realtime") {
+    // 10 s at 1 kHz: sane statistics only (the figures belong to the benchmark).
+    ASSERT_TRUE(o.spinUntil([&] { return o.status_.cycle >= 10000; }, 30.0))
+        << "realtime mode did not run";
+    EXPECT_EQ(o.status_.mode, "realtime");
+    EXPECT_GT(o.status_.period_mean, 0.95e-3);
+    EXPECT_LT(o.status_.period_mean, 1.05e-3);
+    EXPECT_GE(o.status_.jitter_p999, o.status_.jitter_p99);
+    EXPECT_GE(o.status_.jitter_max + 1e-6, o.status_.jitter_p999);
+    EXPECT_LT(o.status_.jitter_p99, 5e-3);
+    RecordProperty("state", o.status_.state);
+    RecordProperty("overruns", static_cast<int>(o.status_.overruns));
+    std::printf(
+        "realtime: state %s, overruns %lu, period mean %.1f us, jitter p99 %.0f us p99.9 %.0f us "
+        "max %.0f us\n",
+        o.status_.state.c_str(), static_cast<unsigned long>(o.status_.overruns),
+        o.status_.period_mean * 1e6, o.status_.jitter_p99 * 1e6, o.status_.jitter_p999 * 1e6,
+        o.status_.jitter_max * 1e6);
+    return;
+  }
+  ASSERT_TRUE(o.reachCycle(kFaultAt - 10)) << "the cell did not run";
+  EXPECT_EQ(o.status_.state, "running") << o.status_.reason;
+  bool ok = false;
+
+  if (scenario == "none") {
+    ASSERT_TRUE(o.reachCycle(2999));
+    EXPECT_EQ(o.status_.state, "running") << o.status_.reason;
+    EXPECT_TRUE(o.first_fault_.state.empty()) << o.first_fault_.reason;
+    double travelled = 0.0;
+    for (const auto& [k, v] : o.velocities_[0]) travelled += std::abs(v) * 1e-3;
+    EXPECT_GT(travelled, 1e-3) << "the axes followed the circle";
+    return;
+  } else if (scenario == "estop") {
+    std_msgs::Bool b;
+    b.data = true;
+    o.spinUntil([&] { return o.last_cycle_ >= kFaultAt; }, 10.0);
+    o.estop_pub_.publish(b);
+    expectSafe(o, 20);
+    EXPECT_NE(o.first_fault_.reason.find("e-stop"), std::string::npos) << o.first_fault_.reason;
+    EXPECT_NE(o.trigger("/cell/recover", &ok).find("e-stop is pressed"), std::string::npos);
+    EXPECT_FALSE(ok) << "recover refused while the e-stop is pressed";
+    b.data = false;
+    o.estop_pub_.publish(b);
+    o.spinUntil([&] { return false; }, 0.3);
+    o.trigger("/cell/recover", &ok);
+    EXPECT_TRUE(ok);
+  } else if (scenario == "halt") {
+    o.spinUntil([&] { return o.last_cycle_ >= kFaultAt; }, 10.0);
+    o.trigger("/cell/halt", &ok);
+    EXPECT_TRUE(ok);
+    expectSafe(o, 20);
+    EXPECT_EQ(o.first_fault_.state, "halted");
+    o.trigger("/cell/recover", &ok);
+    EXPECT_TRUE(ok);
+  } else if (scenario == "nan") {
+    expectSafe(o, 1);
+    EXPECT_NE(o.first_fault_.reason.find("axis x: non-finite command at cycle 500"),
+              std::string::npos)
+        << o.first_fault_.reason;
+    o.trigger("/cell/recover", &ok);
+    EXPECT_TRUE(ok) << "the cause (one NaN) is gone";
+  } else if (scenario == "missing") {
+    o.spinUntil([&] { return o.last_cycle_ >= kFaultAt; }, 10.0);
+    nodelet::NodeletUnload u;
+    u.request.name = "/cell/y/ddob";
+    ASSERT_TRUE(ros::service::call("/cell/manager/unload_nodelet", u));
+    EXPECT_TRUE(u.response.success);
+    expectSafe(o, 50);
+    EXPECT_NE(o.first_fault_.reason.find("no command from axis y"), std::string::npos)
+        << o.first_fault_.reason;
+    EXPECT_NE(o.trigger("/cell/recover", &ok).find("no command from axis y"), std::string::npos);
+    EXPECT_FALSE(ok) << "recover refused while the y commands are missing";
+    return;
+  } else if (scenario == "frozen_encoder") {
+    // Detected once the reference has moved the limit away from the frozen reading, which takes as
+    // long as this slow circle needs (the limit grows with the command the controllers build up).
+    expectSafe(o, 1000);
+    EXPECT_NE(o.first_fault_.reason.find("axis x: following error"), std::string::npos)
+        << o.first_fault_.reason;
+    return;
+  } else if (scenario == "drive_fault") {
+    expectSafe(o, 2);
+    EXPECT_NE(o.first_fault_.reason.find("axis y: drive fault"), std::string::npos)
+        << o.first_fault_.reason;
+    EXPECT_NE(o.trigger("/cell/recover", &ok).find("drive fault on axis y"), std::string::npos);
+    EXPECT_FALSE(ok);
+    return;
+  } else {
+    FAIL() << "unknown scenario " << scenario;
+  }
+  // Recovered: running again and the axes follow the reference again.
+  const std::uint64_t back = o.last_cycle_;
+  ASSERT_TRUE(o.reachCycle(back + 300));
+  EXPECT_EQ(o.status_.state, "running") << o.status_.reason;
+  bool moving = false;
+  for (std::uint64_t k = back + 100; k < back + 300; ++k) moving |= o.applied_[0].at(k) != 0.0;
+  EXPECT_TRUE(moving) << "commands reach the drives again after recover";
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_bridge_faults");
+  return RUN_ALL_TESTS();
+}
