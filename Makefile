@@ -1,5 +1,5 @@
 # The two commands of the README's Quick start, plus helpers. Everything builds under build/.
-.PHONY: run test bench format clean
+.PHONY: run test bench format tidy clean
 
 run:    ## design the paper's controllers (later: run the simulated cell headless)
 	@bash scripts/run
@@ -12,6 +12,10 @@ bench:  ## Google Benchmark figures (not a test)
 
 format: ## clang-format every C++ file in place
 	@find include src test benchmark -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
+
+tidy:   ## clang-tidy (ROS naming, bugprone, performance) over the ROS-free core
+	@cmake -S cmake/standalone -B build/core -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
+	@clang-tidy -p build/core $$(find src/design src/control src/plant src/drive src/config -name '*.cpp')
 
 clean:
 	rm -rf build

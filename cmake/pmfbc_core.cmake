@@ -8,6 +8,12 @@
 option(${PROJECT_NAME}_WERROR "Treat warnings as errors" OFF)
 option(${PROJECT_NAME}_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# An explicit -std=c++17 (GCC 12 defaults to it, so CMake would omit the flag and clang-tidy,
+# which defaults to C++14, would misread the compile database).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 

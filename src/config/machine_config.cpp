@@ -63,7 +63,7 @@ CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& m
       model.fail("unknown model '" + m + "' (expected plant or nominal)");
     }
   }
-  const auto axisIndex = [&machine](const Field& where, const std::string& axis) {
+  const auto axis_index = [&machine](const Field& where, const std::string& axis) {
     for (std::size_t i = 0; i < machine.axis_names.size(); ++i)
       if (machine.axis_names[i] == axis) return i;
     where.fail("unknown axis '" + axis + "'");
@@ -76,7 +76,7 @@ CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& m
   }
   if (spec.feedback == FeedbackKind::kMatchedDcGain) {
     const Field ref = f["reference_axis"];
-    spec.reference_axis = axisIndex(ref, ref.text());
+    spec.reference_axis = axis_index(ref, ref.text());
     spec.reference_gain = f["reference_gain"].positive();
   }
   if (spec.feedback == FeedbackKind::kPmfbc) {

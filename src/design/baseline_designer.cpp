@@ -37,13 +37,14 @@ std::vector<double> matchedDcGains(const std::vector<TransferFunction>& velocity
     }
   }
   std::vector<double> gains;
+  gains.reserve(dc.size());
   for (double g : dc) gains.push_back(reference_gain * dc[reference_axis] / g);
   return gains;
 }
 
 TransferFunction closedPositionLoop(const TransferFunction& controller,
                                     const TransferFunction& velocity_loop) {
-  const TransferFunction t = controller.series(positionPlant(velocity_loop)).feedback();
+  TransferFunction t = controller.series(positionPlant(velocity_loop)).feedback();
   if (!t.isStable()) {
     std::ostringstream msg;
     msg << "closed position loop is not stable (max pole radius " << t.maxPoleRadius() << ")";

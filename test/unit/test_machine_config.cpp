@@ -76,6 +76,26 @@ TEST(MachineConfig, EveryShippedFileLoadsAndDesigns) {
   EXPECT_GE(plants, 3u);
 }
 
+// The three-axis variant: every PMFBC case matches X, Y and Z, with the paper's loop gain.
+TEST(MachineConfig, ThreeAxisVariantMatchesAllThreeAxes) {
+  const MachineConfig cfg = loadMachineConfig(test::sourcePath("config/dyna1007_3axis.yaml"));
+  ASSERT_EQ(cfg.machine.axis_names.size(), 3u);
+  const CellDesign three = designCell(cfg.machine, cfg.caseSpec("vi"));
+  const CellDesign two = test::paperCase("vi");
+  for (double w : {1.0, 30.0, 300.0, 1000.0}) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Complex l = three.axes[i].feedback.at(w) * cfg.machine.nominal[i].at(w) /
+                        (1.0 - std::polar(1.0, -w * 1e-3));
+      EXPECT_LT(std::abs(l / (1.0 + l) - three.axes[0].closed_loop.at(w)), 1e-9) << "axis " << i;
+    }
+  }
+  EXPECT_NEAR(three.axes[0].closed_loop.dcGain(), 1.0, 1e-12);
+  // Same low-frequency loop gain as the paper's two axes (alpha chosen for it): same servo lag.
+  EXPECT_NEAR(std::abs(three.axes[0].closed_loop.at(5.0)),
+              std::abs(two.axes[0].closed_loop.at(5.0)), 1e-3);
+  EXPECT_LE(three.axes[2].zpetc->preview, 8u) << "fits the default max_preview";
+}
+
 TEST(MachineConfig, BalancedTruncationNominalModels) {
   const std::string text = std::regex_replace(
       shippedConfig(), std::regex("nominal_model: \\{method: given\\}"),

@@ -140,6 +140,10 @@ TEST(SimulationConfig, LoadsAndRejectsBadValues) {
   EXPECT_DOUBLE_EQ(cfg.axes[0].friction.stiction, 1.2e-3);
   EXPECT_DOUBLE_EQ(cfg.axes[1].encoder_resolution, 1e-6);
   EXPECT_DOUBLE_EQ(cfg.limits[1].ferror, 0.005);
+  const CellSimulationConfig three =
+      loadSimulationConfig(test::sourcePath("config/dyna1007_3axis.yaml"));
+  EXPECT_EQ(three.axis_names, (std::vector<std::string>{"x", "y", "z"}));
+  EXPECT_EQ(three.axes.size(), 3u);
   std::ifstream in(test::sourcePath("config/dyna1007.yaml"));
   std::ostringstream text;
   text << in.rdbuf();
