@@ -35,11 +35,7 @@ void DdobRos::prepare(const AxisRuntimeDesign& design, std::size_t /*max_preview
 }
 
 void DdobRos::adopt(std::size_t blend_cycles) noexcept {
-  if (!block_) {
-    block_.emplace(std::move(*next_));
-  } else {
-    block_->adopt(*next_, blend_cycles);
-  }
+  adoptInto(block_, *next_, blend_cycles);
 }
 
 void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const Measured& value) {

@@ -36,11 +36,7 @@ void PmfbcRos::prepare(const AxisRuntimeDesign& design, std::size_t /*max_previe
 }
 
 void PmfbcRos::adopt(std::size_t blend_cycles) noexcept {
-  if (!block_) {
-    block_.emplace(std::move(*next_));
-  } else {
-    block_->adopt(*next_, blend_cycles);
-  }
+  adoptInto(block_, *next_, blend_cycles);
 }
 
 void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {

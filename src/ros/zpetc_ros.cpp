@@ -22,11 +22,7 @@ void ZpetcRos::prepare(const AxisRuntimeDesign& design, std::size_t max_preview)
 }
 
 void ZpetcRos::adopt(std::size_t blend_cycles) noexcept {
-  if (!block_) {
-    block_.emplace(std::move(*next_));
-  } else {
-    block_->adopt(*next_, blend_cycles);
-  }
+  adoptInto(block_, *next_, blend_cycles);
 }
 
 void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <utility>
 
 namespace pmfbc_motion {
@@ -55,5 +56,17 @@ class Crossfade {
   std::size_t fade_length_ = 0;
   std::size_t fade_done_ = 0;
 };
+
+// Makes `next` the block in force in `slot`: the first design simply becomes it (that one
+// allocates: nothing runs yet), later ones cross-fade over `cycles` (and `next` gets the retired
+// block).
+template <typename Block>
+void adoptInto(std::optional<Crossfade<Block>>& slot, Block& next, std::size_t cycles) {
+  if (!slot) {
+    slot.emplace(std::move(next));
+  } else {
+    slot->adopt(next, cycles);
+  }
+}
 
 }  // namespace pmfbc_motion
