@@ -45,6 +45,9 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
   ${PMFBC_ROOT}/src/drive/safety_supervisor.cpp
   ${PMFBC_ROOT}/src/drive/simulated_drive.cpp
+  ${PMFBC_ROOT}/src/path/s_curve.cpp
+  ${PMFBC_ROOT}/src/path/segment.cpp
+  ${PMFBC_ROOT}/src/path/trajectory.cpp
   ${PMFBC_ROOT}/src/plant/linear_axis.cpp
   ${PMFBC_ROOT}/src/plant/simulated_axis.cpp
 )
@@ -73,10 +76,12 @@ set(PMFBC_UNIT_TESTS
   test_transfer_function
   test_balanced_truncation
   test_butterworth
+  test_core_cell
   test_cycle_join
   test_runtime_blocks
   test_simulated_axis
   test_paper_designs
+  test_path
   test_random_designs
   test_machine_config
   test_design_tool

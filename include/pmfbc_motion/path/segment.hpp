@@ -1,0 +1,46 @@
+// Contour primitives of a part program: a straight line or a circular arc (CW or CCW, up to a full
+// circle) in the XY, ZX or YZ plane (G17, G18, G19), positions in m. A segment is parametrised by
+// its arc length s in [0, length()]; distance() is the exact shortest distance from a point to it
+// (what the contour-error monitor reports).
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace pmfbc_motion {
+
+enum class Plane { kXY, kZX, kYZ };
+
+class Segment {
+ public:
+  // Throws DesignError for a zero-length line or a radius that is not > 0.
+  static Segment line(const Eigen::Vector3d& start, const Eigen::Vector3d& end);
+  // From `start` around `center` by `sweep` [rad] (> 0; 2 pi = a full circle), counter-clockwise
+  // seen from the plane's positive normal when `ccw`. A helical offset along the normal is
+  // not supported: start and center must lie in one plane.
+  static Segment arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center, double sweep,
+                     bool ccw, Plane plane);
+
+  bool isArc() const { return arc_; }
+  double length() const { return length_; }
+  Eigen::Vector3d point(double s) const;    // s clamped to [0, length()]
+  Eigen::Vector3d tangent(double s) const;  // unit
+  Eigen::Vector3d start() const { return point(0.0); }
+  Eigen::Vector3d end() const { return point(length_); }
+  double distance(const Eigen::Vector3d& p) const;
+  double radius() const { return radius_; }
+  const Eigen::Vector3d& center() const { return center_; }
+
+ private:
+  Segment() = default;
+  bool arc_ = false;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // line start, or arc center
+  Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d u_ = Eigen::Vector3d::UnitX();  // line direction, or arc start direction
+  Eigen::Vector3d v_ =
+      Eigen::Vector3d::UnitY();  // arc: u rotated by +90 deg in the direction of travel
+  double radius_ = 0.0;
+  double sweep_ = 0.0;
+  double length_ = 0.0;
+};
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,91 @@
+#include "pmfbc_motion/path/segment.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pmfbc_motion/design/design_error.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+Eigen::Vector3d normalOf(Plane plane) {
+  switch (plane) {
+    case Plane::kXY:
+      return Eigen::Vector3d::UnitZ();
+    case Plane::kZX:
+      return Eigen::Vector3d::UnitY();
+    case Plane::kYZ:
+      return Eigen::Vector3d::UnitX();
+  }
+  return Eigen::Vector3d::UnitZ();
+}
+
+}  // namespace
+
+Segment Segment::line(const Eigen::Vector3d& start, const Eigen::Vector3d& end) {
+  const Eigen::Vector3d d = end - start;
+  if (!d.allFinite() || !start.allFinite()) throw DesignError("line: non-finite point");
+  if (!(d.norm() > 0.0)) throw DesignError("line: start and end are the same point");
+  Segment s;
+  s.origin_ = start;
+  s.u_ = d / d.norm();
+  s.length_ = d.norm();
+  return s;
+}
+
+Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center, double sweep,
+                     bool ccw, Plane plane) {
+  if (!start.allFinite() || !center.allFinite() || !std::isfinite(sweep))
+    throw DesignError("arc: non-finite start, center or sweep");
+  const Eigen::Vector3d n = normalOf(plane);
+  const Eigen::Vector3d r = start - center;
+  if (std::abs(r.dot(n)) > 1e-12 * std::max(1.0, r.norm()))
+    throw DesignError(
+        "arc: start and center are not in the arc's plane (helices are not supported)");
+  const double radius = r.norm();
+  if (!(radius > 0.0)) throw DesignError("arc: radius must be > 0");
+  if (!(sweep > 0.0) || sweep > 2.0 * M_PI + 1e-12)
+    throw DesignError("arc: sweep must be in (0, 2 pi]");
+  Segment s;
+  s.arc_ = true;
+  s.origin_ = center;
+  s.center_ = center;
+  s.radius_ = radius;
+  s.sweep_ = sweep;
+  s.u_ = r / radius;
+  s.v_ = (ccw ? 1.0 : -1.0) * n.cross(s.u_);
+  s.length_ = radius * sweep;
+  return s;
+}
+
+Eigen::Vector3d Segment::point(double s) const {
+  s = std::clamp(s, 0.0, length_);
+  if (!arc_) return origin_ + s * u_;
+  const double phi = s / radius_;
+  return center_ + radius_ * (std::cos(phi) * u_ + std::sin(phi) * v_);
+}
+
+Eigen::Vector3d Segment::tangent(double s) const {
+  if (!arc_) return u_;
+  const double phi = std::clamp(s, 0.0, length_) / radius_;
+  return -std::sin(phi) * u_ + std::cos(phi) * v_;
+}
+
+double Segment::distance(const Eigen::Vector3d& p) const {
+  if (!arc_) {
+    const double t = std::clamp((p - origin_).dot(u_), 0.0, length_);
+    return (p - (origin_ + t * u_)).norm();
+  }
+  const Eigen::Vector3d q = p - center_;
+  const double a = q.dot(u_);
+  const double b = q.dot(v_);
+  const Eigen::Vector3d n = u_.cross(v_);
+  const double h = q.dot(n);
+  double phi = std::atan2(b, a);  // angle in the direction of travel, (-pi, pi]
+  if (phi < 0.0) phi += 2.0 * M_PI;
+  if (phi <= sweep_ && std::hypot(a, b) > 0.0) return std::hypot(h, std::hypot(a, b) - radius_);
+  if (std::hypot(a, b) == 0.0) return std::hypot(h, radius_);  // on the axis: every point is R away
+  return std::min((p - point(0.0)).norm(), (p - point(length_)).norm());
+}
+
+}  // namespace pmfbc_motion
