@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/control/axis_controller.hpp"
@@ -60,6 +61,9 @@ Errors runCircle(const std::string& case_name, double feed) {
   e.contour_rms = std::sqrt(e.contour_rms / static_cast<double>(n));
   e.tracking_rms = std::sqrt(e.tracking_rms / static_cast<double>(n));
   e.roundness = rmax - rmin;
+  std::printf(
+      "case %-3s circle %.1f m/min: contour RMS %.4f mm, tracking RMS %.4f mm, roundness %.4f mm\n",
+      case_name.c_str(), feed * 60.0, e.contour_rms * 1e3, e.tracking_rms * 1e3, e.roundness * 1e3);
   return e;
 }
 
