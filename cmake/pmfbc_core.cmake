@@ -45,6 +45,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
   ${PMFBC_ROOT}/src/drive/safety_supervisor.cpp
   ${PMFBC_ROOT}/src/drive/simulated_drive.cpp
+  ${PMFBC_ROOT}/src/path/gcode.cpp
   ${PMFBC_ROOT}/src/path/s_curve.cpp
   ${PMFBC_ROOT}/src/path/segment.cpp
   ${PMFBC_ROOT}/src/path/trajectory.cpp
@@ -81,6 +82,7 @@ set(PMFBC_UNIT_TESTS
   test_runtime_blocks
   test_simulated_axis
   test_paper_designs
+  test_gcode
   test_path
   test_random_designs
   test_machine_config

@@ -30,11 +30,12 @@ Segment Segment::line(const Eigen::Vector3d& start, const Eigen::Vector3d& end) 
   s.origin_ = start;
   s.u_ = d / d.norm();
   s.length_ = d.norm();
+  s.end_ = end;
   return s;
 }
 
 Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center, double sweep,
-                     bool ccw, Plane plane) {
+                     bool ccw, Plane plane, const std::optional<Eigen::Vector3d>& end) {
   if (!start.allFinite() || !center.allFinite() || !std::isfinite(sweep))
     throw DesignError("arc: non-finite start, center or sweep");
   const Eigen::Vector3d n = normalOf(plane);
@@ -55,10 +56,18 @@ Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center
   s.u_ = r / radius;
   s.v_ = (ccw ? 1.0 : -1.0) * n.cross(s.u_);
   s.length_ = radius * sweep;
+  s.end_ = center + radius * (std::cos(sweep) * s.u_ + std::sin(sweep) * s.v_);
+  if (sweep >= 2.0 * M_PI) s.end_ = start;  // a full circle closes exactly
+  if (end) {
+    if ((*end - s.end_).norm() > 1e-9)
+      throw DesignError("arc: the end point does not lie at the sweep");
+    s.end_ = *end;
+  }
   return s;
 }
 
 Eigen::Vector3d Segment::point(double s) const {
+  if (s >= length_) return end_;
   s = std::clamp(s, 0.0, length_);
   if (!arc_) return origin_ + s * u_;
   const double phi = s / radius_;

@@ -161,6 +161,8 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     return;
   }
   ASSERT_TRUE(o.reachCycle(kFaultAt - 10)) << "the cell did not run";
+  // The status topic connects on its own: its latched message may come after the first cycles.
+  ASSERT_TRUE(o.spinUntil([&] { return !o.status_.state.empty(); }, 10.0)) << "no bridge status";
   EXPECT_EQ(o.status_.state, "running") << o.status_.reason;
   bool ok = false;
 

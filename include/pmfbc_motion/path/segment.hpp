@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <optional>
 
 namespace pmfbc_motion {
 
@@ -16,16 +17,18 @@ class Segment {
   static Segment line(const Eigen::Vector3d& start, const Eigen::Vector3d& end);
   // From `start` around `center` by `sweep` [rad] (> 0; 2 pi = a full circle), counter-clockwise
   // seen from the plane's positive normal when `ccw`. A helical offset along the normal is
-  // not supported: start and center must lie in one plane.
+  // not supported: start and center must lie in one plane. `end`, when given (a programmed end
+  // point), is where point(length()) lands exactly; it must agree with the sweep to 1e-9 m.
   static Segment arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center, double sweep,
-                     bool ccw, Plane plane);
+                     bool ccw, Plane plane,
+                     const std::optional<Eigen::Vector3d>& end = std::nullopt);
 
   bool isArc() const { return arc_; }
   double length() const { return length_; }
   Eigen::Vector3d point(double s) const;    // s clamped to [0, length()]
   Eigen::Vector3d tangent(double s) const;  // unit
   Eigen::Vector3d start() const { return point(0.0); }
-  Eigen::Vector3d end() const { return point(length_); }
+  Eigen::Vector3d end() const { return end_; }
   double distance(const Eigen::Vector3d& p) const;
   double radius() const { return radius_; }
   const Eigen::Vector3d& center() const { return center_; }
@@ -41,6 +44,7 @@ class Segment {
   double radius_ = 0.0;
   double sweep_ = 0.0;
   double length_ = 0.0;
+  Eigen::Vector3d end_ = Eigen::Vector3d::Zero();  // exact: the programmed end point
 };
 
 }  // namespace pmfbc_motion
