@@ -22,8 +22,14 @@ def cases(path):
         skipped = case.find("skipped") is not None or status == "notrun"
         if skipped:
             continue
-        failed = case.find("failure") is not None or case.find("error") is not None
-        yield name, not failed
+        problem = case.find("failure")
+        if problem is None:
+            problem = case.find("error")
+        if problem is None:
+            yield name, True
+        else:
+            detail = (problem.get("message") or problem.text or "").strip().replace("\n", " | ")
+            yield f"{name} ({path.name}): {detail[:400]}", False
 
 
 def main(argv):

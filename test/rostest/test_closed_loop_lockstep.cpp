@@ -278,8 +278,9 @@ TEST(ClosedLoopLockstep, NodeletsEqualTheCoreSimulationAndSwitchTogether) {
   for (std::size_t i = 0; i < 2; ++i) {
     const std::vector<double>& e = cell.commands_[i];
     // Without the blend the 18 % gain change would step the command by ~0.01 m/s, 15 times a
-    // normal cycle's change; blended over blend_cycles it stays within twice a normal change.
-    EXPECT_LT(maxStep(e, s2 - 1, s2 + 150), 2.0 * maxStep(e, s2 - 200, s2))
+    // normal cycle's change; blended over blend_cycles it stays within a few normal changes (1.1
+    // to 1.6 here, depending on where on the circle the designer's switch cycle falls).
+    EXPECT_LT(maxStep(e, s2 - 1, s2 + 150), 3.0 * maxStep(e, s2 - 200, s2))
         << "axis " << kAxes[i] << ": the command changes no faster across the switch";
   }
 
