@@ -75,6 +75,25 @@ class Observer {
     positions_[i][f.cycle] = f.position;
     velocities_[i][f.cycle] = f.velocity;
     last_cycle_ = std::max(last_cycle_, f.cycle);
+    // The fault is provoked here, at cycle 500 itself: lockstep waits for this node's references,
+    // so the cell cannot run on while the request is under way.
+    if (i == 1 && f.cycle == kFaultAt) provoke();
+  }
+
+  void provoke() {
+    if (scenario_ == "estop") {
+      std_msgs::Bool b;
+      b.data = true;
+      estop_pub_.publish(b);
+    } else if (scenario_ == "halt") {
+      bool ok = false;
+      halt_answer_ = trigger("/cell/halt", &ok);
+      halt_ok_ = ok;
+    } else if (scenario_ == "missing") {
+      nodelet::NodeletUnload u;
+      u.request.name = "/cell/y/ddob";
+      unload_ok_ = ros::service::call("/cell/manager/unload_nodelet", u) && u.response.success;
+    }
   }
 
   template <typename Done>
@@ -111,6 +130,9 @@ class Observer {
   std::array<std::map<std::uint64_t, double>, 2> applied_;
   std::uint64_t last_cycle_ = 0;
   std::uint64_t path_cycle_ = 0;  // advances only while the bridge runs
+  std::string halt_answer_;
+  bool halt_ok_ = false;
+  bool unload_ok_ = false;
   BridgeStatus status_;
   BridgeStatus first_fault_;
 };
@@ -175,24 +197,19 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     EXPECT_GT(travelled, 1e-3) << "the axes followed the circle";
     return;
   } else if (scenario == "estop") {
-    std_msgs::Bool b;
-    b.data = true;
-    o.spinUntil([&] { return o.last_cycle_ >= kFaultAt; }, 10.0);
-    o.estop_pub_.publish(b);
     expectSafe(o, 20);
     EXPECT_NE(o.first_fault_.reason.find("e-stop"), std::string::npos) << o.first_fault_.reason;
     EXPECT_NE(o.trigger("/cell/recover", &ok).find("e-stop is pressed"), std::string::npos);
     EXPECT_FALSE(ok) << "recover refused while the e-stop is pressed";
+    std_msgs::Bool b;
     b.data = false;
     o.estop_pub_.publish(b);
     o.spinUntil([&] { return false; }, 0.3);
     o.trigger("/cell/recover", &ok);
     EXPECT_TRUE(ok);
   } else if (scenario == "halt") {
-    o.spinUntil([&] { return o.last_cycle_ >= kFaultAt; }, 10.0);
-    o.trigger("/cell/halt", &ok);
-    EXPECT_TRUE(ok);
     expectSafe(o, 20);
+    EXPECT_TRUE(o.halt_ok_) << o.halt_answer_;
     EXPECT_EQ(o.first_fault_.state, "halted");
     o.trigger("/cell/recover", &ok);
     EXPECT_TRUE(ok);
@@ -204,12 +221,8 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     o.trigger("/cell/recover", &ok);
     EXPECT_TRUE(ok) << "the cause (one NaN) is gone";
   } else if (scenario == "missing") {
-    o.spinUntil([&] { return o.last_cycle_ >= kFaultAt; }, 10.0);
-    nodelet::NodeletUnload u;
-    u.request.name = "/cell/y/ddob";
-    ASSERT_TRUE(ros::service::call("/cell/manager/unload_nodelet", u));
-    EXPECT_TRUE(u.response.success);
     expectSafe(o, 50);
+    EXPECT_TRUE(o.unload_ok_);
     EXPECT_NE(o.first_fault_.reason.find("no command from axis y"), std::string::npos)
         << o.first_fault_.reason;
     EXPECT_NE(o.trigger("/cell/recover", &ok).find("no command from axis y"), std::string::npos);
