@@ -314,17 +314,24 @@ void DriveBridgeRos::afterCycle(std::uint64_t k) {
 
 void DriveBridgeRos::waitForControllers() {
   // Start when the controllers are there: every feedback topic subscribed, every command published.
-  const auto connected = [this] {
+  const auto missing = [this] {
+    std::string m;
     for (std::size_t i = 0; i < axes_.size(); ++i) {
-      if (feedback_pub_[i].getNumSubscribers() < min_feedback_subscribers_) return false;
+      if (feedback_pub_[i].getNumSubscribers() < min_feedback_subscribers_)
+        m += " " + feedback_pub_[i].getTopic() + " (" +
+             std::to_string(feedback_pub_[i].getNumSubscribers()) + " of " +
+             std::to_string(min_feedback_subscribers_) + " subscribers)";
     }
     for (const ros::Subscriber& s : subs_)
       if (s.getTopic().find("/command") != std::string::npos && s.getNumPublishers() == 0)
-        return false;
-    return true;
+        m += " " + s.getTopic() + " (no publisher)";
+    return m;
   };
-  while (!stop_ && ros::ok() && !connected())
+  for (std::string m = missing(); !stop_ && ros::ok() && !m.empty(); m = missing()) {
+    ROS_WARN_THROTTLE(5.0, "drive bridge: waiting for the controllers before cycle 0:%s",
+                      m.c_str());
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 void DriveBridgeRos::lockstepLoop() {
