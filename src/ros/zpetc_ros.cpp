@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "pmfbc_motion/design/design_error.hpp"
+
 namespace pmfbc_motion {
 
 ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh, "zpetc") {
@@ -15,6 +17,10 @@ ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, p
 }
 
 void ZpetcRos::prepare(const AxisRuntimeDesign& design, std::size_t max_preview) {
+  // The block takes over the reference buffer of the one in force, indexed by max_preview.
+  if (block_ && max_preview != block_->current().maxPreview())
+    throw DesignError("max_preview " + std::to_string(max_preview) + " differs from the " +
+                      std::to_string(block_->current().maxPreview()) + " in force");
   ZpetcBlock next = design.zpetc
                         ? ZpetcBlock(max_preview, design.preview, design.fir, design.causal)
                         : ZpetcBlock(max_preview);
