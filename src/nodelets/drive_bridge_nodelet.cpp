@@ -1,26 +1,13 @@
 // pmfbc_motion/DriveBridgeNodelet: the drive bridge in a nodelet manager (zero-copy with the
 // controllers); see src/ros/drive_bridge_ros.hpp for its ROS API.
-#include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 
-#include <memory>
-
 #include "../ros/drive_bridge_ros.hpp"
+#include "ros_class_nodelet.hpp"
 
 namespace pmfbc_motion {
 
-class DriveBridgeNodelet : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    try {
-      bridge_ = std::make_unique<DriveBridgeRos>(getNodeHandle(), getPrivateNodeHandle());
-    } catch (const std::exception& e) {
-      NODELET_FATAL("%s: %s", getName().c_str(), e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<DriveBridgeRos> bridge_;
-};
+class DriveBridgeNodelet : public RosClassNodelet<DriveBridgeRos> {};
 
 }  // namespace pmfbc_motion
 

@@ -14,9 +14,11 @@
 #include <ros/ros.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "pmfbc_motion/control/axis_controller.hpp"
+#include "pmfbc_motion/control/crossfade.hpp"
 #include "pmfbc_motion/control/cycle_join.hpp"
 
 namespace pmfbc_motion {
@@ -80,6 +82,30 @@ class AxisBlockRos {
   std::uint64_t late_switches_ = 0;
   std::uint64_t first_input_cycle_ = UINT64_MAX;
   ros::WallTime first_input_time_;
+};
+
+// The part of a block that depends on its type: the input join, the block in force (cross-fading
+// into a new design) and the prepared next one. Derived classes say how a design becomes a block.
+template <typename Block, std::size_t Inputs, typename Value>
+class JoinedBlockRos : public AxisBlockRos {
+ public:
+  using AxisBlockRos::AxisBlockRos;
+
+ protected:
+  // Off-cycle: the block for a design; throws DesignError to reject it.
+  virtual Block make(const AxisRuntimeDesign& design, std::size_t max_preview) const = 0;
+
+  void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override {
+    next_ = make(design, max_preview);
+  }
+  void adopt(std::size_t blend_cycles) noexcept override {
+    adoptInto(block_, *next_, blend_cycles);
+  }
+  const JoinCounters& joinCounters() const override { return join_.counters(); }
+
+  CycleJoin<Inputs, Value> join_;
+  std::optional<Crossfade<Block>> block_;
+  std::optional<Block> next_;
 };
 
 }  // namespace pmfbc_motion

@@ -6,7 +6,7 @@
 
 namespace pmfbc_motion {
 
-DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh, "ddob") {
+DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "ddob") {
   command_pub_ = nh_.advertise<AxisCommand>("command", 100);
   state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -15,7 +15,7 @@ DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh
       [this](const AxisCommand::ConstPtr& m) {
         if (!std::isfinite(m->velocity))
           return rejectInput("control", m->cycle, "velocity is not finite");
-        offer(0, m->cycle, Measured{m->velocity, 0.0});
+        offer(0, m->cycle, DdobInput{m->velocity, 0.0});
       },
       ros::VoidConstPtr(), hints);
   feedback_sub_ = nh_.subscribe<AxisFeedback>(
@@ -23,27 +23,23 @@ DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh
       [this](const AxisFeedback::ConstPtr& m) {
         if (!std::isfinite(m->velocity) || !std::isfinite(m->applied_command))
           return rejectInput("feedback", m->cycle, "velocity or applied_command is not finite");
-        offer(1, m->cycle, Measured{m->velocity, m->applied_command});
+        offer(1, m->cycle, DdobInput{m->velocity, m->applied_command});
       },
       ros::VoidConstPtr(), hints);
   start();
 }
 
-void DdobRos::prepare(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) {
+DdobBlock DdobRos::make(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) const {
   DdobBlock next = design.ddob ? DdobBlock(design.q, design.nominal) : DdobBlock();
-  next_ = std::move(next);
+  return next;
 }
 
-void DdobRos::adopt(std::size_t blend_cycles) noexcept {
-  adoptInto(block_, *next_, blend_cycles);
-}
-
-void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const Measured& value) {
+void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& value) {
   inputArrived(cycle);
   if (join_.offer(slot, cycle, value) != JoinResult::kComplete) return;
   if (!beginCycle(cycle)) return;
   const double u = join_.value(0).velocity;
-  const Measured& fb = join_.value(1);
+  const DdobInput& fb = join_.value(1);
   if (cycle > 0) block_->applied(fb.applied_command * sample_time_);  // e(k - 1) as applied
   auto out = boost::make_shared<AxisCommand>();
   out->cycle = cycle;

@@ -10,31 +10,24 @@
 #include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/AxisFeedback.h>
 
-#include <optional>
-
 #include "axis_block_ros.hpp"
-#include "pmfbc_motion/control/crossfade.hpp"
 
 namespace pmfbc_motion {
 
-class DdobRos : public AxisBlockRos {
+// What the DDOB joins per cycle: u on input 0 (in .velocity), the feedback on input 1.
+struct DdobInput {
+  double velocity = 0.0;         // u(k) or v(k) [m/s]
+  double applied_command = 0.0;  // e(k - 1) as the drive applied it [m/s]
+};
+
+class DdobRos : public JoinedBlockRos<DdobBlock, 2, DdobInput> {  // 0: u, 1: the feedback
  public:
   DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
-  struct Measured {
-    double velocity = 0.0;         // v(k) [m/s]
-    double applied_command = 0.0;  // e(k - 1) as the drive applied it [m/s]
-  };
+  DdobBlock make(const AxisRuntimeDesign& design, std::size_t max_preview) const override;
+  void offer(std::size_t slot, std::uint64_t cycle, const DdobInput& value);
 
-  void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override;
-  void adopt(std::size_t blend_cycles) noexcept override;
-  const JoinCounters& joinCounters() const override { return join_.counters(); }
-  void offer(std::size_t slot, std::uint64_t cycle, const Measured& value);
-
-  CycleJoin<2, Measured> join_;  // 0: u [m/s] (in .velocity), 1: the feedback
-  std::optional<Crossfade<DdobBlock>> block_;
-  std::optional<DdobBlock> next_;
   ros::Subscriber control_sub_;
   ros::Subscriber feedback_sub_;
   ros::Publisher command_pub_;

@@ -7,7 +7,7 @@
 
 namespace pmfbc_motion {
 
-PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh, "pmfbc") {
+PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "pmfbc") {
   control_pub_ = nh_.advertise<AxisCommand>("control", 100);
   state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -30,13 +30,9 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, p
   start();
 }
 
-void PmfbcRos::prepare(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) {
+FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) const {
   FeedbackBlock next(design.feedback);
-  next_ = std::move(next);
-}
-
-void PmfbcRos::adopt(std::size_t blend_cycles) noexcept {
-  adoptInto(block_, *next_, blend_cycles);
+  return next;
 }
 
 void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {

@@ -8,26 +8,18 @@
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 
-#include <optional>
-
 #include "axis_block_ros.hpp"
-#include "pmfbc_motion/control/crossfade.hpp"
 
 namespace pmfbc_motion {
 
-class PmfbcRos : public AxisBlockRos {
+class PmfbcRos : public JoinedBlockRos<FeedbackBlock, 2, double> {  // 0: r_f, 1: a
  public:
   PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
-  void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override;
-  void adopt(std::size_t blend_cycles) noexcept override;
-  const JoinCounters& joinCounters() const override { return join_.counters(); }
+  FeedbackBlock make(const AxisRuntimeDesign& design, std::size_t max_preview) const override;
   void offer(std::size_t slot, std::uint64_t cycle, double value);
 
-  CycleJoin<2, double> join_;  // 0: r_f, 1: position
-  std::optional<Crossfade<FeedbackBlock>> block_;
-  std::optional<FeedbackBlock> next_;
   ros::Subscriber reference_sub_;
   ros::Subscriber feedback_sub_;
   ros::Publisher control_pub_;

@@ -8,7 +8,7 @@
 
 namespace pmfbc_motion {
 
-ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, pnh, "zpetc") {
+ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "zpetc") {
   filtered_pub_ = nh_.advertise<AxisReference>("reference_filtered", 100);
   state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
   reference_sub_ = nh_.subscribe("reference", 100, &ZpetcRos::onReference, this,
@@ -16,7 +16,7 @@ ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : AxisBlockRos(nh, p
   start();
 }
 
-void ZpetcRos::prepare(const AxisRuntimeDesign& design, std::size_t max_preview) {
+ZpetcBlock ZpetcRos::make(const AxisRuntimeDesign& design, std::size_t max_preview) const {
   // The block takes over the reference buffer of the one in force, indexed by max_preview.
   if (block_ && max_preview != block_->current().maxPreview())
     throw DesignError("max_preview " + std::to_string(max_preview) + " differs from the " +
@@ -24,11 +24,7 @@ void ZpetcRos::prepare(const AxisRuntimeDesign& design, std::size_t max_preview)
   ZpetcBlock next = design.zpetc
                         ? ZpetcBlock(max_preview, design.preview, design.fir, design.causal)
                         : ZpetcBlock(max_preview);
-  next_ = std::move(next);
-}
-
-void ZpetcRos::adopt(std::size_t blend_cycles) noexcept {
-  adoptInto(block_, *next_, blend_cycles);
+  return next;
 }
 
 void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {

@@ -7,26 +7,18 @@
 
 #include <pmfbc_motion/AxisReference.h>
 
-#include <optional>
-
 #include "axis_block_ros.hpp"
-#include "pmfbc_motion/control/crossfade.hpp"
 
 namespace pmfbc_motion {
 
-class ZpetcRos : public AxisBlockRos {
+class ZpetcRos : public JoinedBlockRos<ZpetcBlock, 1, double> {
  public:
   ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
-  void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override;
-  void adopt(std::size_t blend_cycles) noexcept override;
-  const JoinCounters& joinCounters() const override { return join_.counters(); }
+  ZpetcBlock make(const AxisRuntimeDesign& design, std::size_t max_preview) const override;
   void onReference(const AxisReference::ConstPtr& msg);
 
-  CycleJoin<1, double> join_;
-  std::optional<Crossfade<ZpetcBlock>> block_;
-  std::optional<ZpetcBlock> next_;
   bool primed_ = false;
   ros::Subscriber reference_sub_;
   ros::Publisher filtered_pub_;
