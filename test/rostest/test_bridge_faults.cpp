@@ -10,7 +10,6 @@
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/BridgeStatus.h>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
@@ -18,6 +17,8 @@
 #include <array>
 #include <cmath>
 #include <map>
+
+#include "spin_until.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -98,12 +99,7 @@ class Observer {
 
   template <typename Done>
   bool spinUntil(Done done, double timeout) {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
-    while (!done()) {
-      if (ros::WallTime::now() > end || !ros::ok()) return false;
-      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
-    }
-    return true;
+    return test::spinUntil(done, timeout);
   }
 
   // Until the feedback and the applied commands of cycle k are in (separate topics: no order).

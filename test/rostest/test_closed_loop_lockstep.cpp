@@ -18,13 +18,14 @@
 #include <pmfbc_motion/PmfbcState.h>
 #include <pmfbc_motion/SelectCase.h>
 #include <pmfbc_motion/ZpetcState.h>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <array>
 #include <cmath>
 #include <map>
+
 #include <set>
+#include "spin_until.hpp"
 
 #include "../../src/ros/design_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
@@ -89,12 +90,7 @@ class LockstepCell {
   // Spins until `done` or the timeout; false on timeout.
   template <typename Done>
   bool spinUntil(Done done, double timeout = 10.0) {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
-    while (!done()) {
-      if (ros::WallTime::now() > end || !ros::ok()) return false;
-      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
-    }
-    return true;
+    return test::spinUntil(done, timeout);
   }
 
   // What is still missing, for the failure message.
