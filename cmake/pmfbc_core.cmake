@@ -62,6 +62,7 @@ add_library(pmfbc_config
   ${PMFBC_ROOT}/src/config/design_report.cpp
   ${PMFBC_ROOT}/src/config/machine_config.cpp
   ${PMFBC_ROOT}/src/config/simulation_config.cpp
+  ${PMFBC_ROOT}/src/config/trajectory_config.cpp
 )
 target_link_libraries(pmfbc_config PUBLIC pmfbc_core yaml-cpp)
 target_compile_options(pmfbc_config PRIVATE ${PMFBC_WARNINGS})
@@ -78,6 +79,7 @@ set(PMFBC_UNIT_TESTS
   test_balanced_truncation
   test_butterworth
   test_core_cell
+  test_feed_override
   test_cycle_join
   test_runtime_blocks
   test_simulated_axis

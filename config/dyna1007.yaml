@@ -78,3 +78,14 @@ simulation:
 # max_acceleration; the following error may reach min_ferror at rest and ferror at max_velocity.
 limits:
   default: {max_velocity: 0.15, max_acceleration: 20.0, ferror: 0.005, min_ferror: 0.001}
+
+# Trajectory generator: the tangential feed's acceleration and jerk (DESIGN.md), the planner's
+# per-axis limits (below the bridge's: the planner never asks for what the bridge would clip), the
+# rapid feed of G0 and the largest feed override (1.5 = 150 %).
+trajectory:
+  acceleration: 1.0   # [m/s^2]
+  jerk: 20.0          # [m/s^3]
+  rapid_feed: 0.1     # [m/s]
+  max_override: 1.5
+  axes:
+    default: {max_velocity: 0.12, max_acceleration: 2.0}

@@ -90,3 +90,13 @@ simulation:
 # max_acceleration; the following error may reach min_ferror at rest and ferror at max_velocity.
 limits:
   default: {max_velocity: 0.15, max_acceleration: 20.0, ferror: 0.005, min_ferror: 0.001}
+
+# Trajectory generator (see dyna1007.yaml); the invented Z axis is slower.
+trajectory:
+  acceleration: 1.0   # [m/s^2]
+  jerk: 20.0          # [m/s^3]
+  rapid_feed: 0.1     # [m/s]
+  max_override: 1.5
+  axes:
+    default: {max_velocity: 0.12, max_acceleration: 2.0}
+    z: {max_velocity: 0.08, max_acceleration: 1.0}

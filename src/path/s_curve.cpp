@@ -8,85 +8,158 @@
 namespace pmfbc_motion {
 namespace {
 
-// Phases of the speed-up from rest to speed v under (a_max, j): jerk time, constant-acceleration
-// time, the acceleration reached and the distance covered.
-struct Ramp {
-  double tj, ta, a, distance;
-};
-
-Ramp ramp(double v, double a_max, double j) {
-  Ramp r{};
-  if (v * j >= a_max * a_max) {
-    r.a = a_max;
-    r.tj = a_max / j;
-    r.ta = v / a_max - r.tj;
-  } else {
-    r.a = std::sqrt(v * j);
-    r.tj = r.a / j;
-    r.ta = 0.0;
-  }
-  r.distance = v * (r.ta + 2.0 * r.tj) / 2.0;  // by symmetry of the speed curve
-  return r;
+void checkLimits(const MotionLimits& l) {
+  for (double x : {l.acceleration, l.jerk})
+    if (!(x > 0.0) || !std::isfinite(x))
+      throw DesignError("S-curve: acceleration and jerk limits must be finite and > 0");
+  if (!(l.velocity >= 0.0) || !std::isfinite(l.velocity))
+    throw DesignError("S-curve: the target velocity must be finite and >= 0");
 }
 
 }  // namespace
 
-SCurve::SCurve(double distance, const MotionLimits& l) : distance_(distance), j_(l.jerk) {
-  for (double x : {l.velocity, l.acceleration, l.jerk})
-    if (!(x > 0.0) || !std::isfinite(x))
-      throw DesignError("S-curve: velocity, acceleration and jerk limits must be finite and > 0");
-  if (!(distance >= 0.0) || !std::isfinite(distance))
-    throw DesignError("S-curve: distance must be finite and >= 0");
-  if (distance == 0.0) return;
-  double v = l.velocity;
-  Ramp r = ramp(v, l.acceleration, l.jerk);
-  if (2.0 * r.distance > distance) {
-    // Too short for the feed: the largest peak speed whose two ramps fit (monotonic: bisection).
-    double lo = 0.0;
-    double hi = v;
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (2.0 * ramp(mid, l.acceleration, l.jerk).distance > distance ? hi : lo) = mid;
-    }
-    v = lo;
-    r = ramp(v, l.acceleration, l.jerk);
-  }
-  v_ = v;
-  a_ = r.a;
-  tj_ = r.tj;
-  ta_ = r.ta;
-  tv_ = std::max(0.0, (distance - 2.0 * r.distance) / v);
+void SCurve::add(double duration, double jerk) {
+  if (duration > 0.0) phases_[static_cast<std::size_t>(n_++)] = Phase{duration, jerk};
 }
 
-SCurve::State SCurve::at(double t) const {
-  if (distance_ == 0.0) return {0.0, 0.0, 0.0};
-  t = std::clamp(t, 0.0, duration());
-  // Integrate the piecewise-constant jerk exactly, phase by phase.
-  const double jerks[7] = {j_, 0.0, -j_, 0.0, -j_, 0.0, j_};
-  const double times[7] = {tj_, ta_, tj_, tv_, tj_, ta_, tj_};
-  State x{0.0, 0.0, 0.0};
-  for (int i = 0; i < 7 && t > 0.0; ++i) {
-    const double dt = std::min(t, times[i]);
-    const double jk = jerks[i];
-    x.s += x.v * dt + x.a * dt * dt / 2.0 + jk * dt * dt * dt / 6.0;
-    x.v += x.a * dt + jk * dt * dt / 2.0;
-    x.a += jk * dt;
+// From (v0, a0) to (v1, 0) in the least time: bring the acceleration to a peak (at most a_max),
+// hold it, and back to zero. Mirrored (sigma = -1) when the speed must come down.
+void SCurve::addSpeedChange(double v0, double a0, double v1, double a_max) {
+  const double flat = v0 + a0 * std::abs(a0) / (2.0 * j_);  // speed when a0 is brought to 0 at once
+  if (std::abs(v1 - flat) <= 1e-15 * std::max({1.0, std::abs(v0), std::abs(v1)})) {
+    add(std::abs(a0) / j_, a0 > 0.0 ? -j_ : j_);
+    return;
+  }
+  const double sigma = v1 > flat ? 1.0 : -1.0;
+  const double w = sigma * (v1 - v0);  // the speed to gain, mirrored
+  const double b0 = sigma * a0;
+  double peak = std::sqrt((2.0 * j_ * w + b0 * b0) / 2.0);
+  double hold = 0.0;
+  if (peak > a_max) {
+    peak = a_max;
+    hold = (w - (2.0 * a_max * a_max - b0 * b0) / (2.0 * j_)) / a_max;
+  }
+  add((peak - b0) / j_, sigma * j_);
+  add(std::max(0.0, hold), 0.0);
+  add(peak / j_, -sigma * j_);
+}
+
+void SCurve::addStop(double v, double a_max) {
+  addSpeedChange(v, 0.0, 0.0, a_max);
+}
+
+SCurve::State SCurve::integrate(double t) const {
+  t = std::clamp(t, 0.0, duration_);
+  State x{0.0, v0_, a0_};
+  for (int i = 0; i < n_ && t > 0.0; ++i) {
+    const Phase& p = phases_[static_cast<std::size_t>(i)];
+    const double dt = std::min(t, p.duration);
+    x.s += x.v * dt + x.a * dt * dt / 2.0 + p.jerk * dt * dt * dt / 6.0;
+    x.v += x.a * dt + p.jerk * dt * dt / 2.0;
+    x.a += p.jerk * dt;
     t -= dt;
   }
   return x;
 }
 
+void SCurve::finish(double distance) {
+  duration_ = 0.0;
+  for (int i = 0; i < n_; ++i) duration_ += phases_[static_cast<std::size_t>(i)].duration;
+  distance_ = distance;
+  end_s_ = integrate(duration_).s;
+  // The speed peaks where the acceleration crosses zero, at a phase boundary; the acceleration
+  // peaks at one too.
+  State x{0.0, v0_, a0_};
+  peak_v_ = v0_;
+  peak_a_ = std::abs(a0_);
+  double t = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    t += phases_[static_cast<std::size_t>(i)].duration;
+    x = integrate(t);
+    peak_v_ = std::max(peak_v_, x.v);
+    peak_a_ = std::max(peak_a_, std::abs(x.a));
+  }
+}
+
+std::optional<SCurve> SCurve::fromState(double distance, double v0, double a0,
+                                        const MotionLimits& l) {
+  checkLimits(l);
+  if (!(distance >= 0.0) || !std::isfinite(distance))
+    throw DesignError("S-curve: distance must be finite and >= 0");
+  if (!std::isfinite(v0) || !std::isfinite(a0) || v0 < -1e-12 ||
+      std::abs(a0) > l.acceleration * (1.0 + 1e-9))
+    throw DesignError("S-curve: the initial speed must be >= 0 and |a0| <= a_max");
+  v0 = std::max(0.0, v0);  // rounding at the end of a stop
+  a0 = std::clamp(a0, -l.acceleration, l.acceleration);
+  const auto plan = [&](double cruise_speed, bool stop) {
+    SCurve c;
+    c.v0_ = v0;
+    c.a0_ = a0;
+    c.j_ = l.jerk;
+    c.addSpeedChange(v0, a0, cruise_speed, l.acceleration);
+    const int change_phases = c.n_;
+    if (stop) c.addStop(cruise_speed, l.acceleration);
+    c.finish(distance);
+    return std::make_pair(c, change_phases);
+  };
+  if (l.velocity == 0.0) {  // feed hold
+    SCurve hold = plan(0.0, false).first;
+    if (hold.end_s_ > distance) return std::nullopt;
+    hold.reaches_end_ = false;
+    return hold;
+  }
+  double speed = l.velocity;
+  if (plan(speed, true).first.end_s_ > distance) {
+    if (plan(0.0, true).first.end_s_ > distance) return std::nullopt;  // already stopping
+    // Too short for the target: the largest cruise speed whose change and stop fit (the distance
+    // grows with it: bisection).
+    double lo = 0.0;
+    double hi = speed;
+    for (int i = 0; i < 200 && hi - lo > 0.0; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (mid <= lo || mid >= hi) break;
+      (plan(mid, true).first.end_s_ > distance ? hi : lo) = mid;
+    }
+    speed = lo;
+  }
+  auto [c, change_phases] = plan(speed, true);
+  // Cruise over what is left, so that the phases end on the distance itself. A cruise speed that
+  // is nearly zero leaves only rounding to cover: the end snap takes it.
+  if (speed > 1e-9 * std::max(l.velocity, v0)) {
+    const double cruise = (distance - c.end_s_) / speed;
+    if (cruise > 0.0) {
+      for (int i = c.n_; i > change_phases; --i)
+        c.phases_[static_cast<std::size_t>(i)] = c.phases_[static_cast<std::size_t>(i - 1)];
+      c.phases_[static_cast<std::size_t>(change_phases)] = Phase{cruise, 0.0};
+      ++c.n_;
+    }
+  }
+  c.finish(distance);
+  c.end_s_ = distance;
+  return c;
+}
+
+SCurve::SCurve(double distance, const MotionLimits& limits) {
+  if (!(limits.velocity > 0.0) || !std::isfinite(limits.velocity))
+    throw DesignError("S-curve: velocity, acceleration and jerk limits must be finite and > 0");
+  *this = *fromState(distance, 0.0, 0.0, limits);
+}
+
+SCurve::State SCurve::at(double t) const {
+  if (t >= duration_) return {end_s_, 0.0, 0.0};
+  State x = integrate(t);
+  x.s = std::min(x.s, end_s_);
+  return x;
+}
+
 double SCurve::position(double t) const {
-  if (t >= duration()) return distance_;  // exactly on the end point
-  return std::min(at(t).s, distance_);
+  return at(t).s;
 }
-
 double SCurve::velocity(double t) const {
-  return t >= duration() ? 0.0 : at(t).v;
+  return at(t).v;
 }
-
 double SCurve::acceleration(double t) const {
-  return t >= duration() ? 0.0 : at(t).a;
+  return at(t).a;
 }
 
 }  // namespace pmfbc_motion

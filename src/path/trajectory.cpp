@@ -2,30 +2,86 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "pmfbc_motion/design/design_error.hpp"
 
 namespace pmfbc_motion {
+namespace {
 
-Trajectory::Trajectory(std::vector<Segment> segments, const MotionLimits& limits,
-                       double sample_time, std::vector<double> feeds)
+// The machine axes an arc in `plane` moves.
+std::array<int, 2> planeAxes(const Segment& arc) {
+  const Eigen::Vector3d n = (arc.start() - arc.center()).cross(arc.tangent(0.0));
+  if (std::abs(n.x()) > std::abs(n.y()) && std::abs(n.x()) > std::abs(n.z())) return {1, 2};
+  if (std::abs(n.y()) > std::abs(n.z())) return {0, 2};
+  return {0, 1};
+}
+
+PathLimits fromMotion(const MotionLimits& l) {
+  PathLimits p;
+  p.acceleration = l.acceleration;
+  p.jerk = l.jerk;
+  return p;
+}
+
+}  // namespace
+
+SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) {
+  if (!(feed > 0.0) || !std::isfinite(feed))
+    throw DesignError("trajectory: the feed must be finite and > 0");
+  for (double x : {l.acceleration, l.jerk})
+    if (!(x > 0.0) || !std::isfinite(x))
+      throw DesignError("trajectory: acceleration and jerk must be finite and > 0");
+  for (int i = 0; i < 3; ++i)
+    if (!(l.axis_velocity[i] > 0.0) || !(l.axis_acceleration[i] > 0.0))
+      throw DesignError("trajectory: axis velocity and acceleration limits must be > 0");
+  double vmax = std::numeric_limits<double>::infinity();
+  double amax = l.acceleration;
+  if (!s.isArc()) {
+    const Eigen::Vector3d t = s.tangent(0.0).cwiseAbs();
+    for (int i = 0; i < 3; ++i) {
+      if (t[i] < 1e-12) continue;
+      vmax = std::min(vmax, l.axis_velocity[i] / t[i]);
+      amax = std::min(amax, l.axis_acceleration[i] / t[i]);
+    }
+  } else {
+    const std::array<int, 2> ax = planeAxes(s);
+    const double va = std::min(l.axis_velocity[ax[0]], l.axis_velocity[ax[1]]);
+    const double aa = std::min(l.axis_acceleration[ax[0]], l.axis_acceleration[ax[1]]);
+    vmax = va;
+    if (std::isfinite(aa)) {
+      vmax = std::min(vmax, std::sqrt(0.5 * aa * s.radius()));
+      const double centripetal = vmax * vmax / s.radius();
+      amax = std::min(amax, std::sqrt(aa * aa - centripetal * centripetal));
+    }
+  }
+  SegmentLimits out;
+  out.feed = feed;
+  out.max_velocity = vmax;
+  out.motion = MotionLimits{std::min(feed, vmax), amax, l.jerk};
+  return out;
+}
+
+Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
+                       const PathLimits& limits, double sample_time)
     : segments_(std::move(segments)), ts_(sample_time) {
   if (segments_.empty()) throw DesignError("trajectory: no segments");
-  if (!(sample_time > 0.0)) throw DesignError("trajectory: sample_time must be > 0");
-  if (feeds.empty()) feeds.assign(segments_.size(), limits.velocity);
+  if (!(sample_time > 0.0) || !std::isfinite(sample_time))
+    throw DesignError("trajectory: sample_time must be > 0");
   if (feeds.size() != segments_.size()) throw DesignError("trajectory: one feed per segment");
   starts_.push_back(0.0);
   for (std::size_t i = 0; i < segments_.size(); ++i) {
-    if (!(feeds[i] > 0.0) || !std::isfinite(feeds[i]))
-      throw DesignError("trajectory: the feed must be > 0");
-    MotionLimits l = limits;
-    l.velocity = feeds[i];
-    moves_.emplace_back(segments_[i].length(), l);
+    limits_.push_back(segmentLimits(segments_[i], feeds[i], limits));
+    moves_.emplace_back(segments_[i].length(), limits_.back().motion);
     starts_.push_back(starts_.back() + moves_.back().duration());
   }
   cycles_ = static_cast<std::size_t>(std::ceil(duration() / ts_ - 1e-9)) + 1;
 }
+
+Trajectory::Trajectory(std::vector<Segment> segments, const MotionLimits& limits,
+                       double sample_time, std::vector<double> feeds)
+    : Trajectory(segments,
+                 feeds.empty() ? std::vector<double>(segments.size(), limits.velocity) : feeds,
+                 fromMotion(limits), sample_time) {}
 
 Eigen::Vector3d Trajectory::at(std::int64_t k) const {
   const double t = static_cast<double>(k) * ts_;
@@ -37,10 +93,81 @@ Eigen::Vector3d Trajectory::at(std::int64_t k) const {
   return segments_[i].point(moves_[i].position(t - starts_[i]));
 }
 
+double Trajectory::length() const {
+  double l = 0.0;
+  for (const Segment& s : segments_) l += s.length();
+  return l;
+}
+
 double Trajectory::distance(const Eigen::Vector3d& p) const {
   double d = std::numeric_limits<double>::infinity();
   for (const Segment& s : segments_) d = std::min(d, s.distance(p));
   return d;
+}
+
+TrajectoryRunner::TrajectoryRunner(const Trajectory& trajectory, double max_override)
+    : trajectory_(trajectory),
+      max_override_(max_override),
+      move_(trajectory.segments().front().length(), trajectory.limits().front().motion) {
+  if (!(max_override >= 1.0) || !std::isfinite(max_override))
+    throw DesignError("trajectory runner: max_override must be finite and >= 1");
+}
+
+void TrajectoryRunner::setOverride(double scale) {
+  if (!(scale >= 0.0) || !(scale <= max_override_))
+    throw DesignError("feed override must be in [0, " + std::to_string(max_override_) + "], got " +
+                      std::to_string(scale));
+  if (scale == override_) return;
+  override_ = scale;
+  replan_ = true;
+}
+
+MotionLimits TrajectoryRunner::target(std::size_t i) const {
+  const SegmentLimits& l = trajectory_.limits()[i];
+  MotionLimits m = l.motion;
+  m.velocity = std::min(override_ * l.feed, l.max_velocity);
+  return m;
+}
+
+void TrajectoryRunner::replan(double t) noexcept {
+  const Segment& seg = trajectory_.segments()[segment_];
+  const SCurve::State x = move_.at(t - move_start_);
+  try {
+    std::optional<SCurve> next =
+        SCurve::fromState(seg.length() - move_offset_ - x.s, x.v, x.a, target(segment_));
+    if (!next) return;  // already in the final stop: it ends where it must
+    move_offset_ += x.s;
+    move_start_ = t;
+    move_ = *next;
+  } catch (const DesignError&) {
+    // Unreachable with validated limits; the move in force stays.
+  }
+}
+
+Eigen::Vector3d TrajectoryRunner::next() noexcept {
+  const std::vector<Segment>& segs = trajectory_.segments();
+  const double t = static_cast<double>(k_++) * trajectory_.sampleTime();
+  while (segment_ < segs.size() && move_.reachesEnd() && t >= move_start_ + move_.duration()) {
+    move_start_ += move_.duration();
+    move_offset_ = 0.0;
+    done_length_ += segs[segment_].length();
+    if (++segment_ < segs.size()) {
+      // From rest: a plan always exists.
+      move_ = *SCurve::fromState(segs[segment_].length(), 0.0, 0.0, target(segment_));
+    }
+  }
+  if (segment_ >= segs.size()) {
+    path_position_ = done_length_;
+    return segs.back().end();
+  }
+  if (replan_) {
+    replan_ = false;
+    replan(t);
+  }
+  const double s = move_offset_ + move_.position(t - move_start_);
+  path_position_ = done_length_ + s;
+  if (t <= 0.0) return segs.front().start();
+  return segs[segment_].point(s);
 }
 
 }  // namespace pmfbc_motion

@@ -6,6 +6,7 @@
 
 #include "pmfbc_motion/path/gcode.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
+#include "trajectory_check.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -55,12 +56,10 @@ TEST(Gcode, AProgramRunsWithinTheLimits) {
   }
   const MotionLimits l{0.05, 1.0, 20.0};
   const Trajectory tr(segs, l, 1e-3, feeds);
-  double vmax = 0.0;
-  for (std::int64_t k = 1; k < static_cast<std::int64_t>(tr.cycles()); ++k)
-    vmax = std::max(vmax, (tr.at(k) - tr.at(k - 1)).norm() / 1e-3);
-  EXPECT_LE(vmax, 0.05 * (1.0 + 1e-9));
-  EXPECT_EQ((tr.at(static_cast<std::int64_t>(tr.cycles()) - 1) - Eigen::Vector3d::Zero()).norm(),
-            0.0);
+  // Tangential speed, acceleration and jerk on every sample (the feed F3000 = 0.05 m/s).
+  const test::Samples x = test::sample(tr);
+  test::expectWithinLimits(x, test::Bounds{0.05, 1.0, 20.0, PathLimits{}}, 1e-3);
+  EXPECT_EQ((x.p.back() - Eigen::Vector3d::Zero()).norm(), 0.0);
   for (const Segment& s : segs) EXPECT_LT(tr.distance(s.end()), 1e-15);
 }
 

@@ -5,6 +5,8 @@
 #include <regex>
 #include <sstream>
 
+#include "pmfbc_motion/config/simulation_config.hpp"
+#include "pmfbc_motion/config/trajectory_config.hpp"
 #include "test_support.hpp"
 
 namespace pmfbc_motion {
@@ -63,6 +65,8 @@ TEST(MachineConfig, EveryShippedFileLoadsAndDesigns) {
     const MachineConfig cfg = loadMachineConfig(entry.path().string());
     for (const std::string& name : cfg.case_names)
       EXPECT_NO_THROW(designCell(cfg.machine, cfg.caseSpec(name))) << "case " << name;
+    EXPECT_NO_THROW(loadSimulationConfig(entry.path().string()));
+    EXPECT_NO_THROW(loadTrajectoryConfig(entry.path().string()));
     ++configs;
   }
   EXPECT_GE(configs, 1u);
@@ -140,6 +144,38 @@ TEST(MachineConfig, RejectsBadValuesNamingTheKey) {
   expectRejected("\\{method: given\\}", "{method: balanced_truncation, order: 3, match_dc_gain: 1}",
                  {"nominal_model.match_dc_gain", "true or false"});
   expectRejected("cases:", "cases: [", {"broken.yaml:", "YAML syntax error"});
+}
+
+TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {
+  const TrajectoryConfig t = loadTrajectoryConfig(test::sourcePath("config/dyna1007.yaml"));
+  EXPECT_EQ(t.limits.acceleration, 1.0);
+  EXPECT_EQ(t.limits.jerk, 20.0);
+  EXPECT_EQ(t.limits.axis_velocity[1], 0.12);
+  EXPECT_EQ(t.max_override, 1.5);
+  const TrajectoryConfig z = loadTrajectoryConfig(test::sourcePath("config/dyna1007_3axis.yaml"));
+  EXPECT_EQ(z.limits.axis_velocity[2], 0.08) << "z's own limit over the default";
+  EXPECT_EQ(z.limits.axis_acceleration[0], 2.0);
+  const auto rejected = [](const std::string& from, const std::string& to,
+                           const std::vector<std::string>& parts) {
+    const std::string text = shippedConfig();
+    const std::string broken =
+        std::regex_replace(text, std::regex(from), to, std::regex_constants::format_first_only);
+    ASSERT_NE(broken, text) << from;
+    try {
+      parseTrajectoryConfig(broken, "broken.yaml");
+      FAIL() << "accepted " << to;
+    } catch (const ConfigError& e) {
+      for (const std::string& part : parts)
+        EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  rejected("jerk: 20.0", "jerk: 0", {"broken.yaml:", "trajectory.jerk", "> 0"});
+  rejected("rapid_feed: 0.1", "rapid_feed: .inf", {"trajectory.rapid_feed", "finite"});
+  rejected("max_override: 1.5", "max_override: 20", {"trajectory.max_override", "[1, 10]"});
+  rejected("max_override: 1.5", "max_overide: 1.5", {"trajectory", "unknown key 'max_overide'"});
+  rejected("default: \\{max_velocity: 0.12", "q: {max_velocity: 0.12",
+           {"trajectory.axes", "unknown key 'q'"});
+  rejected("max_acceleration: 2.0", "max_acceleration: -2", {"max_acceleration", "> 0"});
 }
 
 TEST(MachineConfig, UnknownCaseNamesTheCasesThatExist) {

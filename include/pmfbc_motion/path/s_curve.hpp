@@ -1,8 +1,14 @@
-// Jerk-limited (S-curve) motion of a given distance from rest to rest: seven phases, jerk +-j_max,
-// acceleration up to a_max, speed up to v_max (the feed). When the distance is too short to reach
-// the feed (or a_max), the peak speed (and acceleration) is lowered so that every limit still
-// holds. Units are SI (m, m/s, m/s^2, m/s^3) along the path.
+// Jerk-limited (S-curve) motion along a path of a given distance: piecewise-constant jerk
+// (+-j_max), acceleration within +-a_max, speed up to a target (the feed). From rest it is the
+// classic seven phases, rest to rest; from a moving state (v0, a0) it first changes the speed to
+// the target (the feed override does this), cruises, and stops exactly at the end. When the
+// distance is too short for the target (or for a_max), the cruise speed (and the peak acceleration)
+// is lowered so that every limit still holds. A target of 0 is a feed hold: the motion stops as
+// soon as the limits allow, before the end. Units are SI (m, m/s, m/s^2, m/s^3) along the path.
 #pragma once
+
+#include <array>
+#include <optional>
 
 namespace pmfbc_motion {
 
@@ -14,31 +20,56 @@ struct MotionLimits {
 
 class SCurve {
  public:
-  // Throws DesignError for a distance < 0 or limits that are not finite and > 0.
+  // Rest to rest. Throws DesignError for a distance < 0 or limits that are not finite and > 0.
   SCurve(double distance, const MotionLimits& limits);
 
-  double duration() const { return 4.0 * tj_ + 2.0 * ta_ + tv_; }
+  // From speed v0 >= 0 and acceleration a0 (|a0| <= limits.acceleration) with `distance` to go, at
+  // the target speed limits.velocity (>= 0; 0 = feed hold). Empty when stopping within `distance`
+  // is no longer possible (the motion is already in its final ramp: keep that one). Throws
+  // DesignError for invalid arguments.
+  static std::optional<SCurve> fromState(double distance, double v0, double a0,
+                                         const MotionLimits& limits);
+
+  double duration() const { return duration_; }
   double distance() const { return distance_; }
-  double peakVelocity() const { return v_; }
-  double peakAcceleration() const { return a_; }
-  // At time t from the start (clamped to [0, duration()]).
+  // False for a feed hold that stops before the end.
+  bool reachesEnd() const { return reaches_end_; }
+  double peakVelocity() const { return peak_v_; }
+  double peakAcceleration() const { return peak_a_; }
+  // At time t from the start (clamped to [0, duration()]); exactly distance() at the end.
   double position(double t) const;
   double velocity(double t) const;
   double acceleration(double t) const;
 
- private:
   struct State {
     double s, v, a;
   };
   State at(double t) const;
 
-  double distance_;
-  double j_;
-  double a_ = 0.0;   // peak acceleration
-  double v_ = 0.0;   // peak velocity
-  double tj_ = 0.0;  // each jerk phase
-  double ta_ = 0.0;  // constant-acceleration phase
-  double tv_ = 0.0;  // cruise phase
+ private:
+  struct Phase {
+    double duration, jerk;
+  };
+  static constexpr int kMaxPhases = 8;  // speed change (3), cruise, stop (3)
+
+  SCurve() = default;
+  void add(double duration, double jerk);
+  void addSpeedChange(double v0, double a0, double v1, double a_max);
+  void addStop(double v, double a_max);
+  State integrate(double t) const;  // without the end snap
+  void finish(double distance);
+
+  double v0_ = 0.0;
+  double a0_ = 0.0;
+  double j_ = 0.0;
+  std::array<Phase, kMaxPhases> phases_{};
+  int n_ = 0;
+  double duration_ = 0.0;
+  double distance_ = 0.0;
+  double end_s_ = 0.0;  // where the phases end: distance_ or, for a feed hold, before it
+  bool reaches_end_ = true;
+  double peak_v_ = 0.0;
+  double peak_a_ = 0.0;
 };
 
 }  // namespace pmfbc_motion

@@ -1,11 +1,12 @@
-// A path of segments run as rest-to-rest S-curve moves (exact stop at every segment end, as G61),
-// sampled at the cycle time: the reference r(k) of every cycle. Before the start it is the start
-// point, after the end the end point, so a trajectory can be sampled ahead by the ZPETC preview.
+// A path of segments run as jerk-limited moves, rest to rest (exact stop at every segment end, as
+// G61), sampled at the cycle time: the reference r(k) of every cycle. Before the start it is the
+// start point, after the end the end point, so a trajectory can be sampled ahead by the ZPETC
+// preview. TrajectoryRunner samples the same moves cycle by cycle under a feed override.
 //
-// Not yet here (trajectory generator issue): blending through tangent-continuous joints, per-axis
-// velocity/acceleration limits, the feed override.
+// Not here: blending through tangent-continuous joints (every segment ends at rest).
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "pmfbc_motion/path/s_curve.hpp"
@@ -13,27 +14,94 @@
 
 namespace pmfbc_motion {
 
+struct PathLimits {
+  double acceleration = 1.0;  // tangential [m/s^2]
+  double jerk = 20.0;         // tangential [m/s^3]
+  // Per machine axis (x, y, z); infinite = no limit.
+  Eigen::Vector3d axis_velocity =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d axis_acceleration =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+};
+
+// What one segment runs under. On a line, axis i moves |t_i| of the path: the speed is capped at
+// min v_i / |t_i| and the tangential acceleration at min a_i / |t_i|. On an arc, an axis's
+// velocity is at most the path speed and its acceleration at most sqrt(a_t^2 + (v^2/R)^2): the
+// speed is capped so that the centripetal part v^2/R stays within half of the smallest axis
+// acceleration of the plane, and the tangential acceleration at sqrt(a^2 - (v_cap^2/R)^2). The
+// caps hold for any speed up to max_velocity, so a feed override cannot break them.
+struct SegmentLimits {
+  MotionLimits motion;  // velocity = min(feed, max_velocity)
+  double feed;          // as programmed [m/s]
+  double max_velocity;  // [m/s] the most any override may ask for
+};
+SegmentLimits segmentLimits(const Segment& segment, double feed, const PathLimits& limits);
+
 class Trajectory {
  public:
-  // One feed per segment (limits.velocity is the default). Throws DesignError for no segments, a
-  // feed that is not > 0, or a sample time that is not > 0.
+  // One feed per segment. Throws DesignError for no segments, a feed that is not finite and > 0,
+  // invalid limits, or a sample time that is not > 0.
+  Trajectory(std::vector<Segment> segments, std::vector<double> feeds, const PathLimits& limits,
+             double sample_time);
+  // Every segment at limits.velocity, no axis limits.
   Trajectory(std::vector<Segment> segments, const MotionLimits& limits, double sample_time,
              std::vector<double> feeds = {});
 
   // Cycles from the first sample (k = 0, at rest on the start) to the first at rest on the end.
   std::size_t cycles() const { return cycles_; }
   double duration() const { return starts_.back(); }
+  double sampleTime() const { return ts_; }
   Eigen::Vector3d at(std::int64_t k) const;
   const std::vector<Segment>& segments() const { return segments_; }
+  const std::vector<SegmentLimits>& limits() const { return limits_; }
+  double length() const;
   // Shortest distance from p to the path.
   double distance(const Eigen::Vector3d& p) const;
 
  private:
   std::vector<Segment> segments_;
+  std::vector<SegmentLimits> limits_;
   std::vector<SCurve> moves_;
   std::vector<double> starts_;  // start time of each move; back() = total duration
   double ts_;
   std::size_t cycles_ = 0;
+};
+
+// Samples a trajectory one cycle after the other under a feed override (a scale of every
+// segment's feed, 0 = feed hold, up to max_override): a change re-plans the move from its current
+// speed and acceleration, so the feed changes smoothly and no limit of the trajectory is broken
+// (the override never raises a segment above its max_velocity). With the override at 1 it gives
+// exactly Trajectory::at(k). Not realtime-safe only in its constructor.
+class TrajectoryRunner {
+ public:
+  explicit TrajectoryRunner(const Trajectory& trajectory, double max_override = 1.5);
+
+  // Throws DesignError outside [0, max_override] or for a non-finite scale.
+  void setOverride(double scale);
+  double feedOverride() const { return override_; }
+  // The sample of the next cycle (k = 0, 1, ...).
+  Eigen::Vector3d next() noexcept;
+  // The last sample returned was at rest on the end point.
+  bool done() const { return segment_ >= trajectory_.segments().size(); }
+  std::int64_t cycle() const { return k_; }
+  // Arc length from the path's start to the last sample returned [m].
+  double pathPosition() const { return path_position_; }
+
+ private:
+  MotionLimits target(std::size_t segment) const;
+  void replan(double t) noexcept;
+
+  const Trajectory& trajectory_;
+  double max_override_;
+  double override_ = 1.0;
+  bool replan_ = false;
+  std::size_t segment_ = 0;
+  SCurve move_;
+  double move_start_ = 0.0;   // [s] time of move_'s start
+  double move_offset_ = 0.0;  // [m] where on the segment move_ starts
+  std::int64_t k_ = 0;
+  double done_length_ = 0.0;  // [m] of the segments before segment_
+  double path_position_ = 0.0;
 };
 
 }  // namespace pmfbc_motion

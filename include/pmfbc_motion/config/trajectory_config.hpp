@@ -1,0 +1,26 @@
+// The trajectory generator's part of the machine config (section `trajectory`): the tangential
+// acceleration and jerk of the feed, per-axis velocity and acceleration limits of the planner (a
+// machine axis per config axis, in order: the first is X, then Y, Z), the rapid feed of G0 and the
+// largest feed override. Validated once, here; errors name the file, line, key and value.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pmfbc_motion/path/trajectory.hpp"
+
+namespace pmfbc_motion {
+
+struct TrajectoryConfig {
+  std::vector<std::string> axis_names;  // at most 3: X, Y, Z
+  double sample_time = 0.001;
+  PathLimits limits;          // defaults: DESIGN.md's 1 m/s^2 and 20 m/s^3, no axis limits
+  double rapid_feed = 0.1;    // [m/s]
+  double max_override = 1.5;  // [1] 150 %
+};
+
+// Throws ConfigError.
+TrajectoryConfig loadTrajectoryConfig(const std::string& path);
+TrajectoryConfig parseTrajectoryConfig(const std::string& yaml_text, const std::string& source);
+
+}  // namespace pmfbc_motion
