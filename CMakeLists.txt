@@ -11,6 +11,7 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure
   geometry_msgs
   message_generation
+  nav_msgs
   nodelet
   pluginlib
   roscpp
@@ -30,18 +31,21 @@ add_message_files(FILES
   CellDesignCoefficients.msg
   DdobState.msg
   DesignAck.msg
+  PathSegment.msg
   PmfbcState.msg
+  ProgrammedPath.msg
+  TrajectoryEvent.msg
   ZpetcState.msg
 )
-add_service_files(FILES SelectCase.srv)
-generate_messages(DEPENDENCIES std_msgs)
+add_service_files(FILES RunContour.srv SelectCase.srv)
+generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 generate_dynamic_reconfigure_options(cfg/CellDesigner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pmfbc_config pmfbc_core
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime
-                 nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_ros
+                 nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_ros
 )
 
 # The ROS-free core (std + Eigen) and the config library, shared with the plain CMake build.
@@ -63,7 +67,9 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ddob_ros.cpp
   src/ros/design_conversion.cpp
   src/ros/drive_bridge_ros.cpp
+  src/ros/path_conversion.cpp
   src/ros/pmfbc_ros.cpp
+  src/ros/trajectory_generator_ros.cpp
   src/ros/zpetc_ros.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -72,7 +78,7 @@ target_compile_options(${PROJECT_NAME}_ros PRIVATE ${PMFBC_WARNINGS})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_library(${PROJECT_NAME}_nodelets src/nodelets/axis_block_nodelets.cpp
-  src/nodelets/drive_bridge_nodelet.cpp)
+  src/nodelets/drive_bridge_nodelet.cpp src/nodelets/trajectory_generator_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets PRIVATE ${PROJECT_NAME}_ros)
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${PMFBC_WARNINGS})
@@ -95,6 +101,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_closed_loop_lockstep ${PROJECT_NAME}_ros GTest::gtest)
   target_compile_options(test_closed_loop_lockstep PRIVATE ${PMFBC_WARNINGS})
   target_compile_definitions(test_closed_loop_lockstep PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
+
+  add_rostest_gtest(test_trajectory_generator test/rostest/trajectory_generator.test
+    test/rostest/test_trajectory_generator.cpp)
+  target_include_directories(test_trajectory_generator SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_trajectory_generator ${PROJECT_NAME}_ros GTest::gtest)
+  target_compile_options(test_trajectory_generator PRIVATE ${PMFBC_WARNINGS})
 
   add_executable(test_bridge_faults EXCLUDE_FROM_ALL test/rostest/test_bridge_faults.cpp)
   target_include_directories(test_bridge_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

@@ -11,4 +11,7 @@
   <class name="pmfbc_motion/DriveBridgeNodelet" type="pmfbc_motion::DriveBridgeNodelet" base_class_type="nodelet::Nodelet">
     <description>The drive bridge: cycle master, simulated or real drives, safety.</description>
   </class>
+  <class name="pmfbc_motion/TrajectoryGeneratorNodelet" type="pmfbc_motion::TrajectoryGeneratorNodelet" base_class_type="nodelet::Nodelet">
+    <description>The trajectory generator: contours and G-code, every axis's reference max_preview cycles ahead.</description>
+  </class>
 </library>

@@ -21,6 +21,7 @@
   <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>rosgraph_msgs</depend>

@@ -5,14 +5,15 @@ file(GLOB_RECURSE core_files
   ${ROOT}/include/pmfbc_motion/control/*.hpp ${ROOT}/src/control/*.cpp
   ${ROOT}/include/pmfbc_motion/plant/*.hpp ${ROOT}/src/plant/*.cpp
   ${ROOT}/include/pmfbc_motion/drive/*.hpp ${ROOT}/src/drive/*.cpp
-  ${ROOT}/include/pmfbc_motion/path/*.hpp ${ROOT}/src/path/*.cpp)
+  ${ROOT}/include/pmfbc_motion/path/*.hpp ${ROOT}/src/path/*.cpp
+  ${ROOT}/include/pmfbc_motion/metrics/*.hpp ${ROOT}/src/metrics/*.cpp)
 set(bad "")
 foreach(f ${core_files})
   file(STRINGS ${f} includes REGEX "^[ \t]*#[ \t]*include")
   foreach(line ${includes})
     if(line MATCHES "#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"]")
       set(h ${CMAKE_MATCH_1})
-      if(NOT h MATCHES "^(Eigen/[A-Za-z]+|pmfbc_motion/(design|control|plant|drive|path)/[a-z_]+\\.hpp|[a-z_]+)$")
+      if(NOT h MATCHES "^(Eigen/[A-Za-z]+|pmfbc_motion/(design|control|plant|drive|path|metrics)/[a-z_]+\\.hpp|[a-z_]+)$")
         list(APPEND bad "${f}: ${h}")
       endif()
     endif()

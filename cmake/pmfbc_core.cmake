@@ -45,6 +45,8 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
   ${PMFBC_ROOT}/src/drive/safety_supervisor.cpp
   ${PMFBC_ROOT}/src/drive/simulated_drive.cpp
+  ${PMFBC_ROOT}/src/metrics/contour_metrics.cpp
+  ${PMFBC_ROOT}/src/path/contours.cpp
   ${PMFBC_ROOT}/src/path/gcode.cpp
   ${PMFBC_ROOT}/src/path/s_curve.cpp
   ${PMFBC_ROOT}/src/path/segment.cpp
@@ -78,6 +80,7 @@ set(PMFBC_UNIT_TESTS
   test_transfer_function
   test_balanced_truncation
   test_butterworth
+  test_contour_metrics
   test_core_cell
   test_feed_override
   test_cycle_join

@@ -53,6 +53,8 @@ Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center
   s.center_ = center;
   s.radius_ = radius;
   s.sweep_ = sweep;
+  s.ccw_ = ccw;
+  s.plane_ = plane;
   s.u_ = r / radius;
   s.v_ = (ccw ? 1.0 : -1.0) * n.cross(s.u_);
   s.length_ = radius * sweep;
@@ -95,6 +97,20 @@ double Segment::distance(const Eigen::Vector3d& p) const {
   if (phi <= sweep_ && std::hypot(a, b) > 0.0) return std::hypot(h, std::hypot(a, b) - radius_);
   if (std::hypot(a, b) == 0.0) return std::hypot(h, radius_);  // on the axis: every point is R away
   return std::min((p - point(0.0)).norm(), (p - point(length_)).norm());
+}
+
+Eigen::Vector3d Segment::closest(const Eigen::Vector3d& p) const {
+  if (!arc_) return origin_ + std::clamp((p - origin_).dot(u_), 0.0, length_) * u_;
+  const Eigen::Vector3d q = p - center_;
+  const double a = q.dot(u_);
+  const double b = q.dot(v_);
+  const double r = std::hypot(a, b);
+  if (r == 0.0) return point(0.0);
+  double phi = std::atan2(b, a);
+  if (phi < 0.0) phi += 2.0 * M_PI;
+  if (phi <= sweep_) return center_ + radius_ * (a * u_ + b * v_) / r;
+  const Eigen::Vector3d s = point(0.0);
+  return (p - s).norm() <= (p - end_).norm() ? s : end_;
 }
 
 }  // namespace pmfbc_motion

@@ -85,8 +85,9 @@ class AxisBlockRos {
 };
 
 // The part of a block that depends on its type: the input join, the block in force (cross-fading
-// into a new design) and the prepared next one. Derived classes say how a design becomes a block.
-template <typename Block, std::size_t Inputs, typename Value>
+// into a new design), the prepared next one and the output topic. Derived classes say how a design
+// becomes a block.
+template <typename Block, std::size_t Inputs, typename Value, typename Output>
 class JoinedBlockRos : public AxisBlockRos {
  public:
   using AxisBlockRos::AxisBlockRos;
@@ -103,9 +104,28 @@ class JoinedBlockRos : public AxisBlockRos {
   }
   const JoinCounters& joinCounters() const override { return join_.counters(); }
 
+  // Offers an input (join cycle numbering); true when its cycle is complete and to be computed.
+  // A repeat of the cycle computed last is answered with the same output again: the bridge
+  // publishes feedback(0) again at start-up until it is answered, and an output lost before its
+  // subscriber had connected would otherwise stall the start.
+  bool offerInput(std::size_t slot, std::uint64_t cycle, const Value& value) {
+    const JoinResult r = join_.offer(slot, cycle, value);
+    if (r == JoinResult::kStale && cycle == join_.cycle() && last_output_)
+      output_pub_.publish(last_output_);
+    return r == JoinResult::kComplete;
+  }
+  void publishOutput(const boost::shared_ptr<Output>& out) {
+    last_output_ = out;
+    output_pub_.publish(out);
+  }
+
+  ros::Publisher output_pub_;
   CycleJoin<Inputs, Value> join_;
   std::optional<Crossfade<Block>> block_;
   std::optional<Block> next_;
+
+ private:
+  boost::shared_ptr<const Output> last_output_;
 };
 
 }  // namespace pmfbc_motion

@@ -7,7 +7,7 @@
 namespace pmfbc_motion {
 
 DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "ddob") {
-  command_pub_ = nh_.advertise<AxisCommand>("command", 100);
+  output_pub_ = nh_.advertise<AxisCommand>("command", 100);
   state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   control_sub_ = nh_.subscribe<AxisCommand>(
@@ -36,7 +36,7 @@ DdobBlock DdobRos::make(const AxisRuntimeDesign& design, std::size_t /*max_previ
 
 void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& value) {
   inputArrived(cycle);
-  if (join_.offer(slot, cycle, value) != JoinResult::kComplete) return;
+  if (!offerInput(slot, cycle, value)) return;
   if (!beginCycle(cycle)) return;
   const double u = join_.value(0).velocity;
   const DdobInput& fb = join_.value(1);
@@ -44,7 +44,7 @@ void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& valu
   auto out = boost::make_shared<AxisCommand>();
   out->cycle = cycle;
   out->velocity = block_->step(u * sample_time_, fb.velocity * sample_time_) / sample_time_;
-  command_pub_.publish(out);
+  publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle)) {
     auto s = boost::make_shared<DdobState>();

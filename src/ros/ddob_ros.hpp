@@ -20,7 +20,8 @@ struct DdobInput {
   double applied_command = 0.0;  // e(k - 1) as the drive applied it [m/s]
 };
 
-class DdobRos : public JoinedBlockRos<DdobBlock, 2, DdobInput> {  // 0: u, 1: the feedback
+class DdobRos
+    : public JoinedBlockRos<DdobBlock, 2, DdobInput, AxisCommand> {  // 0: u, 1: the feedback
  public:
   DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh);
 
@@ -30,7 +31,6 @@ class DdobRos : public JoinedBlockRos<DdobBlock, 2, DdobInput> {  // 0: u, 1: th
 
   ros::Subscriber control_sub_;
   ros::Subscriber feedback_sub_;
-  ros::Publisher command_pub_;
   ros::Publisher state_pub_;
 };
 

@@ -137,8 +137,8 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   references_.resize(n);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   for (std::size_t i = 0; i < n; ++i) {
-    feedback_pub_.push_back(nh_.advertise<AxisFeedback>(axes_[i] + "/feedback", 100));
-    applied_pub_.push_back(nh_.advertise<AxisCommand>(axes_[i] + "/applied_command", 100));
+    feedback_pub_.push_back(nh_.advertise<AxisFeedback>(axes_[i] + "/feedback", kTopicQueue));
+    applied_pub_.push_back(nh_.advertise<AxisCommand>(axes_[i] + "/applied_command", kTopicQueue));
     subs_.push_back(nh_.subscribe<AxisCommand>(
         axes_[i] + "/command", 100, [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); },
         ros::VoidConstPtr(), hints));
@@ -380,7 +380,8 @@ void DriveBridgeRos::lockstepLoop() {
         ++missing_;
         char buf[200];
         std::snprintf(buf, sizeof(buf), "no command from axis %s for cycle %llu within %g s",
-                      last_missing_.c_str(), static_cast<unsigned long long>(k), timeout);
+                      last_missing_.c_str(), static_cast<unsigned long long>(k),
+                      k == 0 ? startup_timeout_ : timeout);
         safety_->fault(buf);
       }
     }

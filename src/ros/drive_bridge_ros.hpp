@@ -65,6 +65,10 @@ class DriveBridgeRos {
 
  private:
   static constexpr std::size_t kReferenceSlots = 256;
+  // Outgoing queue per subscriber of the per-cycle topics: lockstep runs as fast as the controllers
+  // (zero-copy, in the manager), so a subscriber over TCP on a busy machine lags by bursts; a
+  // short queue would drop its cycles silently.
+  static constexpr std::uint32_t kTopicQueue = 10000;
   struct ReferenceSlot {
     std::uint64_t cycle = UINT64_MAX;
     double position = 0.0;

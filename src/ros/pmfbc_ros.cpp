@@ -8,7 +8,7 @@
 namespace pmfbc_motion {
 
 PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "pmfbc") {
-  control_pub_ = nh_.advertise<AxisCommand>("control", 100);
+  output_pub_ = nh_.advertise<AxisCommand>("control", 100);
   state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   reference_sub_ = nh_.subscribe<AxisReference>(
@@ -37,14 +37,14 @@ FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_
 
 void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
   inputArrived(cycle);
-  if (join_.offer(slot, cycle, value) != JoinResult::kComplete) return;
+  if (!offerInput(slot, cycle, value)) return;
   if (!beginCycle(cycle)) return;
   const double rf = join_.value(0);
   const double a = join_.value(1);
   auto out = boost::make_shared<AxisCommand>();
   out->cycle = cycle;
   out->velocity = block_->step(rf, a) / sample_time_;
-  control_pub_.publish(out);
+  publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle)) {
     auto s = boost::make_shared<PmfbcState>();

@@ -5,6 +5,7 @@
 // Parameters: see AxisBlockRos.
 #pragma once
 
+#include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 
@@ -12,7 +13,7 @@
 
 namespace pmfbc_motion {
 
-class PmfbcRos : public JoinedBlockRos<FeedbackBlock, 2, double> {  // 0: r_f, 1: a
+class PmfbcRos : public JoinedBlockRos<FeedbackBlock, 2, double, AxisCommand> {  // 0: r_f, 1: a
  public:
   PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh);
 
@@ -22,7 +23,6 @@ class PmfbcRos : public JoinedBlockRos<FeedbackBlock, 2, double> {  // 0: r_f, 1
 
   ros::Subscriber reference_sub_;
   ros::Subscriber feedback_sub_;
-  ros::Publisher control_pub_;
   ros::Publisher state_pub_;
 };
 

@@ -9,7 +9,7 @@
 namespace pmfbc_motion {
 
 ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "zpetc") {
-  filtered_pub_ = nh_.advertise<AxisReference>("reference_filtered", 100);
+  output_pub_ = nh_.advertise<AxisReference>("reference_filtered", 100);
   state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
   reference_sub_ = nh_.subscribe("reference", 100, &ZpetcRos::onReference, this,
                                  ros::TransportHints().tcpNoDelay());
@@ -30,7 +30,7 @@ ZpetcBlock ZpetcRos::make(const AxisRuntimeDesign& design, std::size_t max_previ
 void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
   if (!std::isfinite(msg->position))
     return rejectInput("reference", msg->cycle, "position is not finite");
-  if (join_.offer(0, msg->cycle, msg->position) != JoinResult::kComplete) return;
+  if (!offerInput(0, msg->cycle, msg->position)) return;
   inputArrived(msg->cycle);
   const std::size_t max_preview =
       block_ ? block_->current().maxPreview() : (next_ ? next_->maxPreview() : 0);
@@ -45,7 +45,7 @@ void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
   auto out = boost::make_shared<AxisReference>();
   out->cycle = k;
   out->position = block_->step(msg->position);
-  filtered_pub_.publish(out);
+  publishOutput(out);
   cycleDone(msg->cycle);
   if (stateDue(k)) {
     auto s = boost::make_shared<ZpetcState>();

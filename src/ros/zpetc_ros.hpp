@@ -11,7 +11,7 @@
 
 namespace pmfbc_motion {
 
-class ZpetcRos : public JoinedBlockRos<ZpetcBlock, 1, double> {
+class ZpetcRos : public JoinedBlockRos<ZpetcBlock, 1, double, AxisReference> {
  public:
   ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh);
 
@@ -21,7 +21,6 @@ class ZpetcRos : public JoinedBlockRos<ZpetcBlock, 1, double> {
 
   bool primed_ = false;
   ros::Subscriber reference_sub_;
-  ros::Publisher filtered_pub_;
   ros::Publisher state_pub_;
 };
 

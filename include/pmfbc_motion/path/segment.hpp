@@ -30,7 +30,12 @@ class Segment {
   Eigen::Vector3d start() const { return point(0.0); }
   Eigen::Vector3d end() const { return end_; }
   double distance(const Eigen::Vector3d& p) const;
+  // The point of the segment nearest to p (on an arc's axis: the start point).
+  Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
   double radius() const { return radius_; }
+  double sweep() const { return sweep_; }  // arc [rad]
+  bool ccw() const { return ccw_; }        // arc
+  Plane plane() const { return plane_; }   // arc
   const Eigen::Vector3d& center() const { return center_; }
 
  private:
@@ -43,6 +48,8 @@ class Segment {
       Eigen::Vector3d::UnitY();  // arc: u rotated by +90 deg in the direction of travel
   double radius_ = 0.0;
   double sweep_ = 0.0;
+  bool ccw_ = true;
+  Plane plane_ = Plane::kXY;
   double length_ = 0.0;
   Eigen::Vector3d end_ = Eigen::Vector3d::Zero();  // exact: the programmed end point
 };

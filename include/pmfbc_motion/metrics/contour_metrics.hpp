@@ -1,0 +1,58 @@
+// The figures of a contour run (DESIGN.md, Test contours and metrics; the paper's Tables 1-4),
+// accumulated one cycle at a time from the programmed path, the reference r(k) and the actual
+// position a(k):
+//   contour error   e_c(k) = shortest distance from a(k) to the programmed path (exact);
+//   tracking error  |r(k) - a(k)| (and per axis r_i(k) - a_i(k));
+//   roundness       (circles) max - min of |a(k) - c| about the programmed centre c;
+//   circular deviation (ISO 230-4 G) max - min of |a(k) - c_ls| about the least-squares centre
+//                   c_ls of the actual points (Kasa fit in the circle's plane), i.e. the radial
+//                   width of the band of concentric circles enclosing the actual path.
+// RMS values are over every sample added. Lengths in m. Per-cycle add() is O(segments), no
+// allocation beyond the first contour's.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <vector>
+
+#include "pmfbc_motion/path/segment.hpp"
+
+namespace pmfbc_motion {
+
+struct ContourFigures {
+  std::uint64_t samples = 0;
+  double contour_rms = 0.0, contour_max = 0.0;
+  double tracking_rms = 0.0, tracking_max = 0.0;
+  Eigen::Vector3d tracking_rms_axis = Eigen::Vector3d::Zero();
+  bool circle = false;              // the path is a single full circle
+  double roundness = 0.0;           // circles only
+  double circular_deviation = 0.0;  // circles only
+};
+
+class ContourMetrics {
+ public:
+  // Throws DesignError for an empty path.
+  explicit ContourMetrics(std::vector<Segment> path);
+
+  // The contour error of a(k), and accumulates the sample.
+  double add(const Eigen::Vector3d& reference, const Eigen::Vector3d& actual);
+  // Shortest distance from p to the path; the nearest point of the path.
+  double distance(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
+  ContourFigures figures() const;
+  const std::vector<Segment>& path() const { return path_; }
+
+ private:
+  std::vector<Segment> path_;
+  bool circle_ = false;
+  std::uint64_t n_ = 0;
+  double contour_sq_ = 0.0, contour_max_ = 0.0;
+  double tracking_sq_ = 0.0, tracking_max_ = 0.0;
+  Eigen::Vector3d tracking_sq_axis_ = Eigen::Vector3d::Zero();
+  double rmin_ = 0.0, rmax_ = 0.0;
+  // Circle: the actual points in the circle's plane (u, v about the programmed centre), kept for
+  // the least-squares fit at the end.
+  std::vector<Eigen::Vector2d> plane_points_;
+};
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,14 @@
+<!-- The trajectory generator as a nodelet in the cell's manager: contours and G-code on
+     /cell/trajectory/run, every axis's reference max_preview cycles ahead of the bridge. -->
+<launch>
+  <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>
+  <arg name="manager" default="/cell/manager"/>
+  <arg name="max_preview" default="8"/>  <!-- [samples] as the designer's -->
+
+  <group ns="/cell">
+    <node pkg="nodelet" type="nodelet" name="trajectory_generator" args="load pmfbc_motion/TrajectoryGeneratorNodelet $(arg manager)" output="screen">
+      <param name="config" value="$(arg config)"/>
+      <param name="max_preview" value="$(arg max_preview)"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,11 @@
+# The contour the trajectory generator runs (/cell/path, latched): its exact geometry and when its
+# references run. The reference of cycle start_cycle is at rest on the first segment's start; at
+# 100 % feed override the one of end_cycle is the first at rest on the last segment's end.
+uint32 contour_id
+string name           # circle, line or gcode
+string frame_id       # the machine frame
+uint64 start_cycle
+uint64 end_cycle      # at 100 % override
+float64 feed          # [m/s] the largest programmed feed
+float64 length        # [m]
+PathSegment[] segments

@@ -1,0 +1,92 @@
+#include "pmfbc_motion/metrics/contour_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pmfbc_motion/design/design_error.hpp"
+
+namespace pmfbc_motion {
+
+ContourMetrics::ContourMetrics(std::vector<Segment> path) : path_(std::move(path)) {
+  if (path_.empty()) throw DesignError("contour metrics: empty path");
+  circle_ = path_.size() == 1 && path_[0].isArc() && path_[0].sweep() >= 2.0 * M_PI - 1e-12;
+  rmin_ = std::numeric_limits<double>::infinity();
+  rmax_ = 0.0;
+}
+
+double ContourMetrics::distance(const Eigen::Vector3d& p) const {
+  double d = std::numeric_limits<double>::infinity();
+  for (const Segment& s : path_) d = std::min(d, s.distance(p));
+  return d;
+}
+
+Eigen::Vector3d ContourMetrics::closest(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d best = path_.front().closest(p);
+  double d = (p - best).norm();
+  for (std::size_t i = 1; i < path_.size(); ++i) {
+    const Eigen::Vector3d c = path_[i].closest(p);
+    if ((p - c).norm() < d) {
+      d = (p - c).norm();
+      best = c;
+    }
+  }
+  return best;
+}
+
+double ContourMetrics::add(const Eigen::Vector3d& r, const Eigen::Vector3d& a) {
+  const double e = distance(a);
+  ++n_;
+  contour_sq_ += e * e;
+  contour_max_ = std::max(contour_max_, e);
+  const Eigen::Vector3d t = r - a;
+  tracking_sq_ += t.squaredNorm();
+  tracking_max_ = std::max(tracking_max_, t.norm());
+  tracking_sq_axis_ += t.cwiseAbs2();
+  if (circle_) {
+    const Segment& c = path_[0];
+    const Eigen::Vector3d q = a - c.center();
+    const Eigen::Vector3d u = (c.start() - c.center()).normalized();
+    const Eigen::Vector3d v = c.tangent(0.0);
+    const Eigen::Vector2d p(q.dot(u), q.dot(v));
+    rmin_ = std::min(rmin_, p.norm());
+    rmax_ = std::max(rmax_, p.norm());
+    plane_points_.push_back(p);
+  }
+  return e;
+}
+
+ContourFigures ContourMetrics::figures() const {
+  ContourFigures f;
+  f.samples = n_;
+  if (n_ == 0) return f;
+  const double n = static_cast<double>(n_);
+  f.contour_rms = std::sqrt(contour_sq_ / n);
+  f.contour_max = contour_max_;
+  f.tracking_rms = std::sqrt(tracking_sq_ / n);
+  f.tracking_max = tracking_max_;
+  f.tracking_rms_axis = (tracking_sq_axis_ / n).cwiseSqrt();
+  f.circle = circle_;
+  if (!circle_ || plane_points_.size() < 3) return f;
+  f.roundness = rmax_ - rmin_;
+  // Kasa fit: x^2 + y^2 + D x + E y + F = 0 in the least-squares sense; centre (-D/2, -E/2).
+  Eigen::MatrixXd A(plane_points_.size(), 3);
+  Eigen::VectorXd b(plane_points_.size());
+  for (std::size_t i = 0; i < plane_points_.size(); ++i) {
+    const Eigen::Vector2d& p = plane_points_[i];
+    A.row(static_cast<Eigen::Index>(i)) << p.x(), p.y(), 1.0;
+    b[static_cast<Eigen::Index>(i)] = -p.squaredNorm();
+  }
+  const Eigen::Vector3d x = A.colPivHouseholderQr().solve(b);
+  const Eigen::Vector2d centre(-x[0] / 2.0, -x[1] / 2.0);
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = 0.0;
+  for (const Eigen::Vector2d& p : plane_points_) {
+    lo = std::min(lo, (p - centre).norm());
+    hi = std::max(hi, (p - centre).norm());
+  }
+  f.circular_deviation = hi - lo;
+  return f;
+}
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,321 @@
+#include "trajectory_generator_ros.hpp"
+
+#include <nav_msgs/Path.h>
+#include <pmfbc_motion/AxisReference.h>
+#include <pmfbc_motion/ProgrammedPath.h>
+#include <pmfbc_motion/TrajectoryEvent.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "path_conversion.hpp"
+#include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/path/contours.hpp"
+#include "pmfbc_motion/path/gcode.hpp"
+
+namespace pmfbc_motion {
+
+TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh) {
+  std::string config;
+  if (!pnh_.getParam("config", config))
+    throw std::invalid_argument(pnh_.resolveName("config") + ": required (the machine config)");
+  config_ = loadTrajectoryConfig(config);
+  int preview = 8;
+  pnh_.param("max_preview", preview, 8);
+  if (preview < 0 || preview > 100)
+    throw std::invalid_argument(pnh_.resolveName("max_preview") + ": must be in [0, 100], got " +
+                                std::to_string(preview));
+  max_preview_ = static_cast<std::size_t>(preview);
+  pnh_.param<std::string>("frame_id", frame_id_, "machine");
+
+  const std::size_t n = config_.axis_names.size();
+  feedback_cycle_.assign(n, 0);
+  feedback_position_.assign(n, 0.0);
+  feedback_seen_.assign(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string& axis = config_.axis_names[i];
+    // A long outgoing queue: a subscriber over TCP must not lose cycles in lockstep bursts.
+    reference_pub_.push_back(nh_.advertise<AxisReference>(axis + "/reference", 10000));
+    subs_.push_back(nh_.subscribe<AxisFeedback>(
+        axis + "/feedback", 100, [this, i](const AxisFeedback::ConstPtr& m) { onFeedback(i, m); },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+  }
+  subs_.push_back(nh_.subscribe("bridge_status", 10, &TrajectoryGeneratorRos::onStatus, this));
+  subs_.push_back(nh_.subscribe("feed_override", 10, &TrajectoryGeneratorRos::onOverride, this));
+  path_pub_ = nh_.advertise<ProgrammedPath>("path", 1, true);
+  display_pub_ = nh_.advertise<nav_msgs::Path>("path_display", 1, true);
+  event_pub_ = nh_.advertise<TrajectoryEvent>("trajectory/events", 10, true);
+  run_srv_ = nh_.advertiseService("trajectory/run", &TrajectoryGeneratorRos::onRun, this);
+  updater_.setHardwareID("pmfbc_motion");
+  updater_.add("trajectory generator", this, &TrajectoryGeneratorRos::diagnose);
+  diag_timer_ = nh_.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  ROS_INFO("trajectory generator: %zu axes, preview %zu cycles, a %.3g m/s^2, j %.3g m/s^3", n,
+           max_preview_, config_.limits.acceleration, config_.limits.jerk);
+}
+
+void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!std::isfinite(m->position)) {
+    ROS_ERROR_THROTTLE(1.0, "trajectory generator: %s: non-finite position at cycle %lu, ignored",
+                       subs_[axis].getTopic().c_str(), static_cast<unsigned long>(m->cycle));
+    return;
+  }
+  feedback_cycle_[axis] = m->cycle;
+  feedback_position_[axis] = m->position;
+  feedback_seen_[axis] = true;
+  for (std::size_t i = 0; i < feedback_cycle_.size(); ++i)
+    if (!feedback_seen_[i] || feedback_cycle_[i] != m->cycle) return;
+  publishReferences(m->cycle);
+}
+
+void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
+  const std::uint64_t ref_cycle = k + max_preview_;
+  if (last_cycle_ && k <= *last_cycle_) {
+    // Cycle 0 published again (lockstep start-up) or a duplicate: answer with the same references.
+    if (k != *last_cycle_) return;
+  } else {
+    if (last_cycle_ && k != *last_cycle_ + 1) {
+      skipped_cycles_ += k - *last_cycle_ - 1;
+      ROS_WARN_THROTTLE(1.0, "trajectory generator: feedback jumped from cycle %lu to %lu",
+                        static_cast<unsigned long>(*last_cycle_), static_cast<unsigned long>(k));
+    }
+    Eigen::Vector3d actual = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < feedback_position_.size(); ++i)
+      actual[static_cast<Eigen::Index>(i)] = feedback_position_[i];
+    if (!hold_valid_ || (!bridge_state_.empty() && bridge_state_ != "running")) {
+      hold_ = actual;  // halted: follow the axes, so recovering steps nothing
+      hold_valid_ = true;
+    }
+    Eigen::Vector3d r = hold_;
+    if (contour_) {
+      r = contour_->runner->next();
+      if (contour_->runner->done()) {
+        hold_ = r;
+        ++contours_done_;
+        std::ostringstream msg;
+        msg << contour_->name << " done in " << ref_cycle - contour_->start_cycle << " cycles";
+        publishEvent(TrajectoryEvent::DONE, ref_cycle, msg.str());
+        ROS_INFO("trajectory generator: contour %u %s", contour_->id, msg.str().c_str());
+        contour_.reset();
+      }
+    }
+    last_reference_ = r;
+    last_cycle_ = k;
+  }
+  for (std::size_t i = 0; i < reference_pub_.size(); ++i) {
+    AxisReference::Ptr msg(new AxisReference);
+    msg->cycle = ref_cycle;
+    msg->position = last_reference_[static_cast<Eigen::Index>(i)];
+    reference_pub_[i].publish(msg);
+  }
+}
+
+void TrajectoryGeneratorRos::onStatus(const BridgeStatus::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  bridge_state_ = m->state;
+  bridge_reason_ = m->reason;
+  if (m->state != "running" && contour_) {
+    const std::string why = "bridge " + m->state + (m->reason.empty() ? "" : ": " + m->reason);
+    ROS_WARN("trajectory generator: contour %u %s aborted: %s", contour_->id,
+             contour_->name.c_str(), why.c_str());
+    ++contours_aborted_;
+    publishEvent(TrajectoryEvent::ABORTED, last_cycle_ ? *last_cycle_ + max_preview_ : 0, why);
+    contour_.reset();
+  }
+}
+
+void TrajectoryGeneratorRos::onOverride(const std_msgs::Float64::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!(m->data >= 0.0) || !(m->data <= config_.max_override)) {
+    ++overrides_rejected_;
+    ROS_ERROR(
+        "trajectory generator: %s: %g is outside [0, %g] (1 = 100 %%); the override stays "
+        "at %g",
+        subs_[subs_.size() - 1].getTopic().c_str(), m->data, config_.max_override, override_);
+    return;
+  }
+  override_ = m->data;
+  if (contour_) contour_->runner->setOverride(override_);
+  ROS_INFO("trajectory generator: feed override %.0f %%", override_ * 100.0);
+}
+
+std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Request& req,
+                                                          const Eigen::Vector3d& here,
+                                                          std::string& name) const {
+  std::vector<Segment> segments;
+  std::vector<double> feeds;
+  name = req.contour;
+  try {
+    if (req.contour == "circle" || req.contour == "line") {
+      if (!(req.feed > 0.0) || !std::isfinite(req.feed))
+        throw std::runtime_error("feed must be finite and > 0 [m/s], got " +
+                                 std::to_string(req.feed));
+      if (req.contour == "circle") {
+        segments.push_back(circleFrom(here, req.radius, req.start_angle, !req.clockwise));
+        if (!req.center.empty()) {
+          if (req.center.size() != 2) throw std::runtime_error("center: expected x and y");
+          const Eigen::Vector3d c(req.center[0], req.center[1], here.z());
+          if ((segments.back().center() - c).norm() > 1e-6) {
+            std::ostringstream msg;
+            msg << "center (" << c.x() << ", " << c.y() << ") m is not radius " << req.radius
+                << " m from the axes at (" << here.x() << ", " << here.y() << ") m at start_angle "
+                << req.start_angle << " rad";
+            throw std::runtime_error(msg.str());
+          }
+        }
+      } else {
+        segments.push_back(lineFrom(here, req.length, req.angle));
+      }
+      feeds.push_back(req.feed);
+    } else if (req.contour == "gcode") {
+      std::string program = req.program;
+      if (program.empty()) {
+        if (req.file.empty()) throw std::runtime_error("gcode: give program or file");
+        std::ifstream in(req.file);
+        if (!in) throw std::runtime_error("gcode: cannot read file '" + req.file + "'");
+        std::ostringstream s;
+        s << in.rdbuf();
+        program = s.str();
+        name = "gcode " + req.file;
+      }
+      GcodeOptions options;
+      options.start = here;
+      options.rapid_feed = config_.rapid_feed;
+      std::vector<GcodeMove> moves;
+      try {
+        moves = parseGcode(program, options);
+      } catch (const GcodeError& e) {
+        throw std::runtime_error("gcode " + (req.file.empty() ? "" : req.file + " ") + e.what());
+      }
+      if (moves.empty()) throw std::runtime_error("gcode: the program has no moves");
+      for (const GcodeMove& m : moves) {
+        segments.push_back(m.segment);
+        feeds.push_back(m.feed);
+      }
+    } else {
+      throw std::runtime_error("contour: unknown '" + req.contour +
+                               "' (expected circle, line or gcode)");
+    }
+  } catch (const DesignError& e) {
+    throw std::runtime_error(e.what());
+  }
+  // Every point the path can reach must lie in the machine's axes.
+  const std::size_t n = config_.axis_names.size();
+  for (const Segment& s : segments) {
+    for (Eigen::Index i = static_cast<Eigen::Index>(n); i < 3; ++i) {
+      const bool moves_axis = std::abs(s.start()[i]) > 1e-12 || std::abs(s.end()[i]) > 1e-12 ||
+                              (s.isArc() && (s.center()[i] != 0.0 || s.plane() != Plane::kXY));
+      if (moves_axis)
+        throw std::runtime_error(std::string("the path moves axis ") + "XYZ"[i] +
+                                 " but the machine has " + std::to_string(n) + " axes");
+    }
+  }
+  try {
+    return std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time);
+  } catch (const DesignError& e) {
+    throw std::runtime_error(e.what());
+  }
+}
+
+bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto refuse = [&](const std::string& why) {
+    ++requests_refused_;
+    res.success = false;
+    res.message = why;
+    ROS_WARN("trajectory generator: %s refused: %s", req.contour.c_str(), why.c_str());
+    return true;
+  };
+  if (contour_)
+    return refuse("contour " + std::to_string(contour_->id) + " (" + contour_->name +
+                  ") is running");
+  if (bridge_state_.empty()) return refuse("no bridge status yet (bridge_status)");
+  if (bridge_state_ != "running")
+    return refuse("the bridge is " + bridge_state_ +
+                  (bridge_reason_.empty() ? "" : " (" + bridge_reason_ + ")") +
+                  ": call recover first");
+  if (!hold_valid_ || !last_cycle_) return refuse("no feedback from every axis yet");
+  Contour c;
+  try {
+    c.trajectory = build(req, hold_, c.name);
+  } catch (const std::exception& e) {
+    return refuse(e.what());
+  }
+  c.runner = std::make_unique<TrajectoryRunner>(*c.trajectory, config_.max_override);
+  c.runner->setOverride(override_);
+  c.id = next_id_++;
+  c.start_cycle = *last_cycle_ + max_preview_ + 1;
+  const std::uint64_t end_cycle = c.start_cycle + c.trajectory->cycles() - 1;
+
+  ProgrammedPath path;
+  path.contour_id = c.id;
+  path.name = c.name;
+  path.frame_id = frame_id_;
+  path.start_cycle = c.start_cycle;
+  path.end_cycle = end_cycle;
+  path.length = c.trajectory->length();
+  for (std::size_t i = 0; i < c.trajectory->segments().size(); ++i) {
+    const double feed = c.trajectory->limits()[i].feed;
+    path.segments.push_back(toMsg(c.trajectory->segments()[i], feed));
+    path.feed = std::max(path.feed, feed);
+  }
+  path_pub_.publish(path);
+  nav_msgs::Path display = displayPath(c.trajectory->segments(), frame_id_);
+  display.header.stamp = ros::Time::now();
+  display_pub_.publish(display);
+
+  res.success = true;
+  res.contour_id = c.id;
+  res.start_cycle = c.start_cycle;
+  res.end_cycle = end_cycle;
+  res.duration = c.trajectory->duration();
+  std::ostringstream msg;
+  msg << c.name << ": " << c.trajectory->segments().size() << " segments, "
+      << c.trajectory->length() * 1e3 << " mm, " << c.trajectory->duration() << " s at 100 %";
+  res.message = msg.str();
+  contour_ = std::move(c);
+  publishEvent(TrajectoryEvent::STARTED, contour_->start_cycle, res.message);
+  ROS_INFO("trajectory generator: contour %u %s, cycles %lu-%lu", contour_->id, res.message.c_str(),
+           static_cast<unsigned long>(res.start_cycle), static_cast<unsigned long>(end_cycle));
+  return true;
+}
+
+void TrajectoryGeneratorRos::publishEvent(const std::string& event, std::uint64_t cycle,
+                                          const std::string& message) {
+  TrajectoryEvent e;
+  e.event = event;
+  e.contour_id = contour_ ? contour_->id : 0;
+  e.name = contour_ ? contour_->name : "";
+  e.start_cycle = contour_ ? contour_->start_cycle : 0;
+  e.cycle = cycle;
+  e.message = message;
+  event_pub_.publish(e);
+  last_event_ = event + " " + e.name;
+}
+
+void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!last_cycle_)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no feedback yet");
+  else if (contour_)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running " + contour_->name);
+  else
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "idle");
+  stat.add("last cycle", last_cycle_ ? std::to_string(*last_cycle_) : "none");
+  stat.add("feed override", override_);
+  stat.add("contour id", contour_ ? contour_->id : 0u);
+  stat.add("contours done", contours_done_);
+  stat.add("contours aborted", contours_aborted_);
+  stat.add("requests refused", requests_refused_);
+  stat.add("overrides rejected", overrides_rejected_);
+  stat.add("cycles skipped", skipped_cycles_);
+  stat.add("last event", last_event_);
+  stat.add("bridge", bridge_state_);
+}
+
+}  // namespace pmfbc_motion

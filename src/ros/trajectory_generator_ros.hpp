@@ -1,0 +1,100 @@
+// The trajectory generator: runs a named contour (circle, line) or a G-code program from where the
+// axes are, and feeds every axis's reference ahead of the cycle by the preview ZPETC needs. When
+// every axis's feedback of cycle k is in (a join by cycle index), it publishes the reference of
+// cycle k + max_preview; with no contour running that is the hold position, and while the bridge
+// is halted or faulted it is the axes' actual position (so that recovering steps nothing).
+//
+//   subscribes  <axis>/feedback (AxisFeedback), bridge_status (BridgeStatus), feed_override
+//               (std_msgs/Float64: a scale, 1 = 100 %, in [0, trajectory.max_override]; 0 = feed
+//               hold; stays in force for the next contours)
+//   publishes   <axis>/reference (AxisReference, cycle k + max_preview), path (ProgrammedPath,
+//               latched: the exact geometry), path_display (nav_msgs/Path, latched, for rviz),
+//               trajectory/events (TrajectoryEvent, latched), /diagnostics
+//   services    trajectory/run (RunContour): refused, with the reason, while a contour runs, while
+//               the bridge is not running, before feedback has arrived, or for bad arguments; a
+//               contour that is running when the bridge halts or faults is aborted
+//   parameters  ~config (string, required: the machine config, its `trajectory` section),
+//               ~max_preview (int, 8: as the designer's), ~frame_id (string, machine)
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/RunContour.h>
+#include <ros/ros.h>
+#include <std_msgs/Float64.h>
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pmfbc_motion/config/trajectory_config.hpp"
+#include "pmfbc_motion/path/trajectory.hpp"
+
+namespace pmfbc_motion {
+
+class TrajectoryGeneratorRos {
+ public:
+  TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  TrajectoryGeneratorRos(const TrajectoryGeneratorRos&) = delete;
+  TrajectoryGeneratorRos& operator=(const TrajectoryGeneratorRos&) = delete;
+
+ private:
+  struct Contour {
+    std::string name;
+    std::unique_ptr<Trajectory> trajectory;
+    std::unique_ptr<TrajectoryRunner> runner;
+    std::uint32_t id = 0;
+    std::uint64_t start_cycle = 0;
+  };
+
+  void onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& msg);
+  void onStatus(const BridgeStatus::ConstPtr& msg);
+  void onOverride(const std_msgs::Float64::ConstPtr& msg);
+  bool onRun(RunContour::Request& req, RunContour::Response& res);
+  // Builds the contour of a request from `here`; throws std::runtime_error naming what is wrong.
+  std::unique_ptr<Trajectory> build(const RunContour::Request& req, const Eigen::Vector3d& here,
+                                    std::string& name) const;
+  void publishReferences(std::uint64_t cycle);
+  void publishEvent(const std::string& event, std::uint64_t cycle, const std::string& message);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  TrajectoryConfig config_;
+  std::size_t max_preview_ = 8;
+  std::string frame_id_;
+
+  std::mutex mutex_;
+  std::vector<std::uint64_t> feedback_cycle_;
+  std::vector<double> feedback_position_;
+  std::vector<bool> feedback_seen_;
+  std::optional<std::uint64_t> last_cycle_;  // the last feedback cycle answered
+  Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();
+  bool hold_valid_ = false;
+  Eigen::Vector3d last_reference_ = Eigen::Vector3d::Zero();
+  std::string bridge_state_;  // "" until the first status
+  std::string bridge_reason_;
+  double override_ = 1.0;
+  std::optional<Contour> contour_;
+  std::uint32_t next_id_ = 1;
+  std::uint64_t contours_done_ = 0;
+  std::uint64_t contours_aborted_ = 0;
+  std::uint64_t requests_refused_ = 0;
+  std::uint64_t overrides_rejected_ = 0;
+  std::uint64_t skipped_cycles_ = 0;  // feedback cycles that never completed (a gap)
+  std::string last_event_;
+
+  std::vector<ros::Subscriber> subs_;
+  std::vector<ros::Publisher> reference_pub_;
+  ros::Publisher path_pub_;
+  ros::Publisher display_pub_;
+  ros::Publisher event_pub_;
+  ros::ServiceServer run_srv_;
+  diagnostic_updater::Updater updater_;
+  ros::WallTimer diag_timer_;
+};
+
+}  // namespace pmfbc_motion

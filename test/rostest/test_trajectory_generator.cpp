@@ -1,0 +1,292 @@
+// rostest: the trajectory generator in the simulated cell, in lockstep. The 5 m/min circle's
+// references equal the core Trajectory sample for sample, one per cycle, max_preview ahead of the
+// feedback; the programmed path is latched; a second contour, bad arguments and malformed G-code
+// are refused with the reason; the feed override stretches a contour; a halt aborts the contour,
+// contours are refused while halted, and after recover the next one runs.
+#include <gtest/gtest.h>
+#include <nav_msgs/Path.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/AxisReference.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/ProgrammedPath.h>
+#include <pmfbc_motion/RunContour.h>
+#include <pmfbc_motion/TrajectoryEvent.h>
+#include <ros/ros.h>
+#include <std_msgs/Float64.h>
+#include <std_srvs/Trigger.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "pmfbc_motion/config/trajectory_config.hpp"
+#include "pmfbc_motion/path/contours.hpp"
+#include "spin_until.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+constexpr std::uint64_t kPreview = 8;
+constexpr double kFeed = 5.0 / 60.0;
+
+class Cell {
+ public:
+  Cell() {
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string ns = std::string("/cell/") + (i == 0 ? "x" : "y");
+      subs_.push_back(nh_.subscribe<AxisReference>(
+          ns + "/reference", 100000,
+          [this, i](const AxisReference::ConstPtr& m) {
+            if (references_[i].count(m->cycle) && references_[i][m->cycle] != m->position)
+              ++conflicting_;
+            references_[i][m->cycle] = m->position;
+          },
+          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+      subs_.push_back(nh_.subscribe<AxisFeedback>(
+          ns + "/feedback", 100000,
+          [this, i](const AxisFeedback::ConstPtr& m) {
+            feedback_[i][m->cycle] = m->position;
+            if (i == 0) last_cycle_ = std::max(last_cycle_, m->cycle);
+          },
+          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+    }
+    subs_.push_back(nh_.subscribe<TrajectoryEvent>(
+        "/cell/trajectory/events", 100,
+        [this](const TrajectoryEvent::ConstPtr& m) { events_.push_back(*m); }));
+    subs_.push_back(nh_.subscribe<ProgrammedPath>(
+        "/cell/path", 10, [this](const ProgrammedPath::ConstPtr& m) { path_ = *m; }));
+    subs_.push_back(nh_.subscribe<nav_msgs::Path>(
+        "/cell/path_display", 10, [this](const nav_msgs::Path::ConstPtr& m) { display_ = *m; }));
+    subs_.push_back(nh_.subscribe<BridgeStatus>(
+        "/cell/bridge_status", 10, [this](const BridgeStatus::ConstPtr& m) { status_ = *m; }));
+    override_pub_ = nh_.advertise<std_msgs::Float64>("/cell/feed_override", 10, true);
+  }
+
+  template <typename Done>
+  bool spinUntil(Done done, double timeout = 60.0) {
+    return test::spinUntil(done, timeout);
+  }
+
+  RunContour run(const std::string& contour, double feed = kFeed) {
+    RunContour r;
+    r.request.contour = contour;
+    r.request.feed = feed;
+    r.request.radius = 0.03;
+    r.request.length = 0.02;
+    r.request.angle = M_PI / 4.0;
+    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r)) << "service call failed";
+    return r;
+  }
+
+  RunContour gcode(const std::string& program) {
+    RunContour r;
+    r.request.contour = "gcode";
+    r.request.program = program;
+    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
+    return r;
+  }
+
+  // Until the feedback of cycle k and the references of k + max_preview of both axes are in
+  // (separate topics: no order between them).
+  bool reach(std::uint64_t k, double timeout = 60.0) {
+    return spinUntil(
+        [&] {
+          for (std::size_t i = 0; i < 2; ++i)
+            if (!feedback_[i].count(k) || !references_[i].count(k + kPreview)) return false;
+          return true;
+        },
+        timeout);
+  }
+
+  // Until the event `event` of contour `id` has come.
+  const TrajectoryEvent* waitFor(const std::string& event, std::uint32_t id,
+                                 double timeout = 60.0) {
+    const auto find = [&]() -> const TrajectoryEvent* {
+      for (const TrajectoryEvent& e : events_)
+        if (e.event == event && e.contour_id == id) return &e;
+      return nullptr;
+    };
+    spinUntil([&] { return find() != nullptr; }, timeout);
+    return find();
+  }
+
+  void setOverride(double scale) {
+    std_msgs::Float64 m;
+    m.data = scale;
+    override_pub_.publish(m);
+  }
+
+  std::string trigger(const std::string& service) {
+    std_srvs::Trigger t;
+    EXPECT_TRUE(ros::service::call(service, t));
+    return t.response.message;
+  }
+
+  ros::NodeHandle nh_;
+  std::vector<ros::Subscriber> subs_;
+  ros::Publisher override_pub_;
+  std::array<std::map<std::uint64_t, double>, 2> references_;
+  std::array<std::map<std::uint64_t, double>, 2> feedback_;
+  std::uint64_t last_cycle_ = 0;
+  int conflicting_ = 0;
+  std::vector<TrajectoryEvent> events_;
+  ProgrammedPath path_;
+  nav_msgs::Path display_;
+  BridgeStatus status_;
+};
+
+Cell* cell = nullptr;
+
+TEST(TrajectoryGenerator, TheCircleIsTheCoreTrajectoryOneReferencePerCycleAhead) {
+  Cell& c = *cell;
+  ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "running" && c.last_cycle_ > 50; }))
+      << "the cell did not start";
+  const RunContour r = c.run("circle");
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  const RunContour again = c.run("line");
+  EXPECT_FALSE(again.response.success);
+  EXPECT_NE(again.response.message.find("is running"), std::string::npos) << again.response.message;
+
+  const TrajectoryEvent* done = c.waitFor(TrajectoryEvent::DONE, r.response.contour_id);
+  ASSERT_NE(done, nullptr) << "no done event";
+  EXPECT_EQ(done->cycle, r.response.end_cycle) << "done on the planned cycle at 100 %";
+  const std::uint64_t s = r.response.start_cycle;
+  const std::uint64_t e = r.response.end_cycle;
+  ASSERT_TRUE(c.reach(e + 300));
+
+  // The same trajectory from the core, from where the axes were held.
+  ros::NodeHandle pnh("~");
+  std::string config;
+  ASSERT_TRUE(pnh.getParam("config", config));
+  const TrajectoryConfig cfg = loadTrajectoryConfig(config);
+  const Eigen::Vector3d here(c.references_[0].at(s - 1), c.references_[1].at(s - 1), 0.0);
+  const Trajectory tr({circleFrom(here, 0.03, 0.0, true)}, {kFeed}, cfg.limits, 1e-3);
+  EXPECT_EQ(e - s + 1, tr.cycles());
+  for (std::uint64_t k = s; k <= e + 100; ++k) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      ASSERT_TRUE(c.references_[i].count(k)) << "no reference for cycle " << k;
+      ASSERT_EQ(c.references_[i].at(k),
+                tr.at(static_cast<std::int64_t>(k - s))[static_cast<Eigen::Index>(i)])
+          << "axis " << i << " cycle " << k;
+    }
+  }
+  // One reference per cycle, max_preview ahead: cycle k + 8 came for every feedback cycle k.
+  for (const auto& [k, p] : c.feedback_[0]) {
+    if (k > e + 300) break;
+    ASSERT_TRUE(c.references_[0].count(k + kPreview)) << k;
+  }
+  EXPECT_EQ(c.conflicting_, 0) << "a cycle answered twice with different references";
+  // The axes followed the circle (case vi: a few um).
+  double worst = 0.0;
+  for (std::uint64_t k = s; k <= e + 300; ++k) {
+    const Eigen::Vector3d a(c.feedback_[0].at(k), c.feedback_[1].at(k), 0.0);
+    worst = std::max(worst, tr.distance(a));
+  }
+  EXPECT_LT(worst, 20e-6) << "largest contour error of the feedback";
+  // The programmed path, latched: exact geometry and a display path.
+  ASSERT_TRUE(c.spinUntil([&] { return c.path_.contour_id == r.response.contour_id; }, 5.0));
+  ASSERT_EQ(c.path_.segments.size(), 1u);
+  EXPECT_EQ(c.path_.segments[0].type, PathSegment::ARC);
+  EXPECT_NEAR(c.path_.segments[0].sweep, 2.0 * M_PI, 1e-12);
+  EXPECT_EQ(c.path_.start_cycle, s);
+  EXPECT_EQ(c.path_.end_cycle, e);
+  EXPECT_EQ(c.path_.frame_id, "machine");
+  ASSERT_TRUE(c.spinUntil([&] { return !c.display_.poses.empty(); }, 5.0));
+  EXPECT_GT(c.display_.poses.size(), 180u);
+  for (const auto& pose : c.display_.poses) {
+    const Eigen::Vector3d p(pose.pose.position.x, pose.pose.position.y, pose.pose.position.z);
+    ASSERT_LT(tr.distance(p), 1e-12);
+  }
+  const TrajectoryEvent* started = c.waitFor(TrajectoryEvent::STARTED, r.response.contour_id, 1.0);
+  ASSERT_NE(started, nullptr);
+  EXPECT_EQ(started->cycle, s);
+}
+
+TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
+  Cell& c = *cell;
+  const auto refused = [&](RunContour r, const std::string& part) {
+    EXPECT_FALSE(r.response.success) << "accepted: " << part;
+    EXPECT_NE(r.response.message.find(part), std::string::npos) << r.response.message;
+  };
+  RunContour r;
+  r.request.contour = "circle";
+  r.request.feed = kFeed;
+  r.request.radius = 0.0;
+  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
+  refused(r, "radius must be finite and > 0");
+  refused(c.run("line", 0.0), "feed must be finite and > 0");
+  refused(c.run("line", std::nan("")), "feed");
+  refused(c.run("spiral"), "unknown 'spiral'");
+  refused(c.gcode("G1 X10 F100\nG1 Q5\n"), "line 2, column 4: unknown word 'Q'");
+  refused(c.gcode("G1 X10 F0\n"), "F must be > 0");
+  refused(c.gcode("G1 X10 F100\nG2 X20 Y5 I5 J0\n"), "inconsistent arc");
+  refused(c.gcode("G1 Z5 F100\n"), "moves axis Z");
+  refused(c.gcode("(nothing)\n"), "no moves");
+  RunContour f;
+  f.request.contour = "gcode";
+  f.request.file = "/nonexistent/part.ngc";
+  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", f));
+  refused(f, "cannot read file '/nonexistent/part.ngc'");
+  c.spinUntil([] { return false; }, 0.2);
+  for (const TrajectoryEvent& e : c.events_) EXPECT_NE(e.contour_id, 0u);
+  EXPECT_EQ(c.events_.back().event, TrajectoryEvent::DONE) << "nothing started";
+}
+
+TEST(TrajectoryGenerator, TheFeedOverrideStretchesTheContourAndBadValuesAreIgnored) {
+  Cell& c = *cell;
+  c.setOverride(0.5);
+  c.spinUntil([] { return false; }, 0.3);
+  c.setOverride(2.0);  // above max_override: rejected, 0.5 stays
+  c.spinUntil([] { return false; }, 0.3);
+  const RunContour r = c.gcode("G91 G1 X20 F5000\n");  // 20 mm at 5 m/min, incremental
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  const TrajectoryEvent* done = c.waitFor(TrajectoryEvent::DONE, r.response.contour_id);
+  ASSERT_NE(done, nullptr);
+  // At 50 % from the start: the length over half the feed plus the ramps to half the feed
+  // (2 sqrt(v / j), since v j < a^2 there), DESIGN.md's a = 1 m/s^2 and j = 20 m/s^3.
+  const double v = 0.5 * kFeed;
+  const double expected = (0.02 / v + 2.0 * std::sqrt(v / 20.0)) / 1e-3;
+  const double ran = static_cast<double>(done->cycle - r.response.start_cycle);
+  EXPECT_NEAR(ran, expected, 1.0) << "planned at 100 %: "
+                                  << r.response.end_cycle - r.response.start_cycle;
+  c.setOverride(1.0);
+  c.spinUntil([] { return false; }, 0.3);
+}
+
+TEST(TrajectoryGenerator, AHaltAbortsTheContourRefusesNewOnesAndRecoverRunsTheNext) {
+  Cell& c = *cell;
+  const RunContour r = c.run("circle");
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  ASSERT_TRUE(c.spinUntil([&] { return c.last_cycle_ > r.response.start_cycle + 500; }));
+  c.trigger("/cell/halt");
+  const TrajectoryEvent* aborted = c.waitFor(TrajectoryEvent::ABORTED, r.response.contour_id);
+  ASSERT_NE(aborted, nullptr) << "no abort";
+  EXPECT_NE(aborted->message.find("halted"), std::string::npos) << aborted->message;
+  const RunContour refused = c.run("line");
+  EXPECT_FALSE(refused.response.success);
+  EXPECT_NE(refused.response.message.find("the bridge is halted"), std::string::npos)
+      << refused.response.message;
+  // While halted the references follow the axes: r(k + 8) = a(k).
+  const std::uint64_t k0 = c.last_cycle_ + 50;
+  ASSERT_TRUE(c.reach(k0 + 100));
+  for (std::uint64_t k = k0; k < k0 + 100; ++k)
+    for (std::size_t i = 0; i < 2; ++i)
+      ASSERT_EQ(c.references_[i].at(k + kPreview), c.feedback_[i].at(k)) << "cycle " << k;
+  c.trigger("/cell/recover");
+  ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "running"; }, 10.0)) << c.status_.reason;
+  const RunContour next = c.run("line");
+  ASSERT_TRUE(next.response.success) << next.response.message;
+  ASSERT_NE(c.waitFor(TrajectoryEvent::DONE, next.response.contour_id), nullptr);
+  EXPECT_EQ(c.status_.state, "running") << c.status_.reason;
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_trajectory_generator");
+  pmfbc_motion::Cell c;
+  pmfbc_motion::cell = &c;
+  return RUN_ALL_TESTS();
+}
