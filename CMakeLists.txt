@@ -20,6 +20,7 @@ find_package(catkin REQUIRED COMPONENTS
   std_msgs
   std_srvs
   tf2_ros
+  visualization_msgs
 )
 
 add_message_files(FILES
@@ -29,6 +30,8 @@ add_message_files(FILES
   AxisReference.msg
   BridgeStatus.msg
   CellDesignCoefficients.msg
+  ContourError.msg
+  ContourReport.msg
   DdobState.msg
   DesignAck.msg
   PathSegment.msg
@@ -46,6 +49,7 @@ catkin_package(
   LIBRARIES pmfbc_config pmfbc_core
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime
                  nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_ros
+                 visualization_msgs
 )
 
 # The ROS-free core (std + Eigen) and the config library, shared with the plain CMake build.
@@ -64,6 +68,7 @@ include(cmake/pmfbc_core.cmake)
 add_library(${PROJECT_NAME}_ros
   src/ros/axis_block_ros.cpp
   src/ros/cell_designer_ros.cpp
+  src/ros/contour_monitor_ros.cpp
   src/ros/ddob_ros.cpp
   src/ros/design_conversion.cpp
   src/ros/drive_bridge_ros.cpp
@@ -78,7 +83,7 @@ target_compile_options(${PROJECT_NAME}_ros PRIVATE ${PMFBC_WARNINGS})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_library(${PROJECT_NAME}_nodelets src/nodelets/axis_block_nodelets.cpp
-  src/nodelets/drive_bridge_nodelet.cpp src/nodelets/trajectory_generator_nodelet.cpp)
+  src/nodelets/contour_monitor_nodelet.cpp src/nodelets/drive_bridge_nodelet.cpp src/nodelets/trajectory_generator_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets PRIVATE ${PROJECT_NAME}_ros)
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${PMFBC_WARNINGS})
@@ -87,6 +92,12 @@ add_executable(cell_designer src/nodes/cell_designer_node.cpp)
 target_include_directories(cell_designer SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(cell_designer PRIVATE ${PROJECT_NAME}_ros)
 target_compile_options(cell_designer PRIVATE ${PMFBC_WARNINGS})
+
+add_executable(cell_run src/nodes/cell_run_node.cpp)
+target_include_directories(cell_run SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(cell_run PRIVATE ${catkin_LIBRARIES})
+target_compile_options(cell_run PRIVATE ${PMFBC_WARNINGS})
+add_dependencies(cell_run ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(drive_bridge src/nodes/drive_bridge_node.cpp)
 target_include_directories(drive_bridge SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -108,6 +119,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_trajectory_generator ${PROJECT_NAME}_ros GTest::gtest)
   target_compile_options(test_trajectory_generator PRIVATE ${PMFBC_WARNINGS})
 
+  add_rostest_gtest(test_cell test/rostest/cell.test test/rostest/test_cell.cpp)
+  target_include_directories(test_cell SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_cell ${catkin_LIBRARIES} GTest::gtest)
+  target_compile_options(test_cell PRIVATE ${PMFBC_WARNINGS})
+  add_dependencies(test_cell ${PROJECT_NAME}_generate_messages_cpp)
+
   add_executable(test_bridge_faults EXCLUDE_FROM_ALL test/rostest/test_bridge_faults.cpp)
   target_include_directories(test_bridge_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_bridge_faults ${catkin_LIBRARIES} GTest::gtest)
@@ -120,7 +137,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
 endif()
 
-install(TARGETS cell_designer drive_bridge pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS cell_designer cell_run drive_bridge pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS pmfbc_config pmfbc_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

@@ -1,7 +1,7 @@
 # The two commands of the README's Quick start, plus helpers. Everything builds under build/.
 .PHONY: run test bench format tidy clean
 
-run:    ## design the paper's controllers (later: run the simulated cell headless)
+run:    ## the simulated cell, headless, lockstep: case (vi) on the 5 m/min circle; prints the report
 	@bash scripts/run
 
 test:   ## install what is missing, build, run every gtest and rostest; ends with "N passed, N failed"

@@ -14,4 +14,7 @@
   <class name="pmfbc_motion/TrajectoryGeneratorNodelet" type="pmfbc_motion::TrajectoryGeneratorNodelet" base_class_type="nodelet::Nodelet">
     <description>The trajectory generator: contours and G-code, every axis's reference max_preview cycles ahead.</description>
   </class>
+  <class name="pmfbc_motion/ContourMonitorNodelet" type="pmfbc_motion::ContourMonitorNodelet" base_class_type="nodelet::Nodelet">
+    <description>The contour-error monitor: contour and tracking errors per cycle, rviz markers, a report per contour.</description>
+  </class>
 </library>

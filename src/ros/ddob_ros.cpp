@@ -37,7 +37,7 @@ DdobBlock DdobRos::make(const AxisRuntimeDesign& design, std::size_t /*max_previ
 void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& value) {
   inputArrived(cycle);
   if (!offerInput(slot, cycle, value)) return;
-  if (!beginCycle(cycle)) return;
+  if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
   const double u = join_.value(0).velocity;
   const DdobInput& fb = join_.value(1);
   if (cycle > 0) block_->applied(fb.applied_command * sample_time_);  // e(k - 1) as applied

@@ -38,7 +38,7 @@ FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_
 void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
   inputArrived(cycle);
   if (!offerInput(slot, cycle, value)) return;
-  if (!beginCycle(cycle)) return;
+  if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
   const double rf = join_.value(0);
   const double a = join_.value(1);
   auto out = boost::make_shared<AxisCommand>();

@@ -37,7 +37,7 @@ void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
   if (msg->cycle < max_preview)
     return rejectInput("reference", msg->cycle, "cycle is below max_preview");
   const std::uint64_t k = msg->cycle - max_preview;
-  if (!beginCycle(k)) return;
+  if (!beginCycle(k)) return join_.restart();  // no design yet: a repeat of k may still come
   if (!primed_) {
     block_->current().prime(msg->position);
     primed_ = true;

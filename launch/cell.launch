@@ -1,0 +1,57 @@
+<!-- The whole simulated cell: the cell designer and every axis's ZPETC, PMFBC and DDOB nodelets,
+     the drive bridge with the simulated DYNA 1007 axes, the trajectory generator and the contour
+     monitor, all in one nodelet manager (zero-copy). With run:=true, cell_run runs the contours
+     of `contours` for every case of `cases`, prints each report, and ends the launch.
+
+       roslaunch pmfbc_motion cell.launch                          # cell up, idle: use rostopic,
+                                                                   # rosservice call /cell/trajectory/run
+       roslaunch pmfbc_motion cell.launch run:=true case:=vi contour:=circle feed:=5000
+       roslaunch pmfbc_motion cell.launch rviz:=true               # with rviz (rviz/cell.rviz) -->
+<launch>
+  <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>
+  <arg name="case" default="vi"/>               <!-- i .. vi -->
+  <arg name="mode" default="lockstep"/>         <!-- lockstep (simulation) or realtime -->
+  <arg name="z" default="false"/>               <!-- a Z axis: with config:=.../dyna1007_3axis.yaml -->
+  <arg name="rviz" default="false"/>
+  <arg name="run" default="false"/>             <!-- run contours with cell_run, then end -->
+  <arg name="contour" default="circle"/>        <!-- circle (30 mm) or line (100 mm at 45 deg) -->
+  <arg name="feed" default="5000"/>             <!-- [mm/min] -->
+  <arg name="cases" default="[$(arg case)]"/>   <!-- cell_run: every case of this list ... -->
+  <arg name="contours" default="[$(arg contour):$(arg feed)]"/>  <!-- ... on every contour -->
+  <arg name="csv" default=""/>                  <!-- cell_run appends a row per report here -->
+  <arg name="record_dir" default=""/>           <!-- the monitor writes a CSV per contour here -->
+  <arg name="magnification" default="100"/>     <!-- of the error in rviz -->
+  <arg name="max_preview" default="8"/>
+
+  <param name="/use_sim_time" value="$(eval mode == 'lockstep')"/>
+
+  <include file="$(find pmfbc_motion)/launch/controllers.launch">
+    <arg name="config" value="$(arg config)"/>
+    <arg name="case" value="$(arg case)"/>
+    <arg name="z" value="$(arg z)"/>
+    <arg name="max_preview" value="$(arg max_preview)"/>
+  </include>
+  <include file="$(find pmfbc_motion)/launch/bridge.launch">
+    <arg name="config" value="$(arg config)"/>
+    <arg name="mode" value="$(arg mode)"/>
+  </include>
+  <include file="$(find pmfbc_motion)/launch/trajectory.launch">
+    <arg name="config" value="$(arg config)"/>
+    <arg name="max_preview" value="$(arg max_preview)"/>
+  </include>
+
+  <group ns="/cell">
+    <node pkg="nodelet" type="nodelet" name="monitor" args="load pmfbc_motion/ContourMonitorNodelet /cell/manager" output="screen">
+      <param name="config" value="$(arg config)"/>
+      <param name="magnification" value="$(arg magnification)"/>
+      <param name="record_dir" value="$(arg record_dir)"/>
+    </node>
+    <node if="$(arg run)" pkg="pmfbc_motion" type="cell_run" name="run" output="screen" required="true">
+      <rosparam param="cases" subst_value="true">$(arg cases)</rosparam>
+      <rosparam param="contours" subst_value="true">$(arg contours)</rosparam>
+      <param name="csv" value="$(arg csv)"/>
+    </node>
+  </group>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pmfbc_motion)/rviz/cell.rviz"/>
+</launch>

@@ -1,0 +1,203 @@
+// cell_run: runs contours on the cell and prints their reports, the way an operator would from the
+// command line: for every case of ~cases it selects the case (/cell/designer/select_case), waits
+// until every block has switched to it, and runs every contour of ~contours through
+// /cell/trajectory/run, waiting for each one's /cell/report. A line is followed by the same line
+// back (not reported), so a series of runs stays where it began. Exits 0 when every report is
+// complete, 1 otherwise; with required="true" in a launch file it ends the launch.
+//
+// Parameters: ~cases (list of strings, [vi]); ~contours (list of "circle:<feed mm/min>" or
+// "line:<feed mm/min>", [circle:5000]): the paper's 30 mm circle (counter-clockwise from the 0 deg
+// point) and 100 mm line at 45 deg; ~csv (string, "": append one row per report: case, contour,
+// feed_mm_min, contour_rms_mm, contour_max_mm, tracking_rms_mm, roundness_mm,
+// circular_deviation_mm, tracking_max_mm, samples, contour_id; a header first when the file is
+// new); ~timeout (double, 600 s wall per contour).
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/CellDesignCoefficients.h>
+#include <pmfbc_motion/ContourReport.h>
+#include <pmfbc_motion/RunContour.h>
+#include <pmfbc_motion/SelectCase.h>
+#include <ros/ros.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pmfbc_motion {
+namespace {
+
+struct Contour {
+  std::string name;
+  double feed;  // [m/s]
+};
+
+Contour parseContour(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  Contour c{text.substr(0, colon), 0.0};
+  if (colon == std::string::npos || (c.name != "circle" && c.name != "line"))
+    throw std::invalid_argument("~contours: expected circle:<mm/min> or line:<mm/min>, got '" +
+                                text + "'");
+  try {
+    c.feed = std::stod(text.substr(colon + 1)) / 6e4;
+  } catch (const std::exception&) {
+    c.feed = 0.0;
+  }
+  if (!(c.feed > 0.0) || !std::isfinite(c.feed))
+    throw std::invalid_argument("~contours: the feed of '" + text + "' must be > 0 mm/min");
+  return c;
+}
+
+class CellRun {
+ public:
+  CellRun() : pnh_("~") {
+    pnh_.param("cases", cases_, std::vector<std::string>{"vi"});
+    std::vector<std::string> contours{"circle:5000"};
+    pnh_.param("contours", contours, contours);
+    for (const std::string& c : contours) contours_.push_back(parseContour(c));
+    pnh_.param<std::string>("csv", csv_, "");
+    pnh_.param("timeout", timeout_, 600.0);
+    subs_.push_back(nh_.subscribe<ContourReport>(
+        "/cell/report", 10,
+        [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
+    subs_.push_back(nh_.subscribe<BridgeStatus>(
+        "/cell/bridge_status", 10, [this](const BridgeStatus::ConstPtr& m) { status_ = *m; }));
+    subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
+        "/cell/design", 10, [this](const CellDesignCoefficients::ConstPtr& m) {
+          designs_[m->design_id] = *m;
+          in_force_ = m->design_id;
+        }));
+    subs_.push_back(nh_.subscribe<AxisFeedback>(
+        "/cell/x/feedback", 100, [this](const AxisFeedback::ConstPtr& m) { cycle_ = m->cycle; }));
+  }
+
+  bool run() {
+    if (!spinUntil([&] { return status_.state == "running" && cycle_ > 0 && in_force_ != 0; },
+                   60.0)) {
+      ROS_ERROR("cell_run: the cell is not running (bridge: '%s' %s)", status_.state.c_str(),
+                status_.reason.c_str());
+      return false;
+    }
+    for (const std::string& c : cases_) {
+      if (!select(c)) return false;
+      for (const Contour& contour : contours_) {
+        if (!runOne(c, contour, true)) return false;
+        if (contour.name == "line" && !runOne(c, Contour{"line back", 5.0 / 60.0}, false))
+          return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  template <typename Done>
+  bool spinUntil(Done done, double timeout) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (!done()) {
+      if (ros::WallTime::now() > end || !ros::ok()) return false;
+      ros::spinOnce();
+      ros::WallDuration(0.002).sleep();
+    }
+    return true;
+  }
+
+  bool select(const std::string& name) {
+    if (designs_.count(in_force_) && designs_[in_force_].case_name == name) return true;
+    SelectCase s;
+    s.request.case_name = name;
+    if (!ros::service::call("/cell/designer/select_case", s) || !s.response.success) {
+      ROS_ERROR("cell_run: case %s: %s", name.c_str(), s.response.message.c_str());
+      return false;
+    }
+    const std::uint32_t id = s.response.design_id;
+    // Every block has switched once the cycle is past the switch and the blend.
+    const bool ok = spinUntil(
+        [&] {
+          return designs_.count(id) &&
+                 cycle_ > designs_[id].switch_cycle + designs_[id].blend_cycles + 50;
+        },
+        60.0);
+    if (!ok) ROS_ERROR("cell_run: case %s (design %u) never came into force", name.c_str(), id);
+    return ok;
+  }
+
+  bool runOne(const std::string& case_name, const Contour& c, bool report) {
+    RunContour r;
+    r.request.contour = c.name == "circle" ? "circle" : "line";
+    r.request.feed = c.feed;
+    r.request.radius = 0.03;
+    r.request.length = 0.1;
+    r.request.angle = c.name == "line back" ? 5.0 * M_PI / 4.0 : M_PI / 4.0;
+    if (!ros::service::call("/cell/trajectory/run", r) || !r.response.success) {
+      ROS_ERROR("cell_run: %s refused: %s", c.name.c_str(), r.response.message.c_str());
+      return false;
+    }
+    const std::uint32_t id = r.response.contour_id;
+    if (!spinUntil([&] { return reports_.count(id) > 0; }, timeout_)) {
+      ROS_ERROR("cell_run: no report for contour %u within %.0f s", id, timeout_);
+      return false;
+    }
+    const ContourReport& rep = reports_[id];
+    if (rep.status != "complete") {
+      ROS_ERROR("cell_run: contour %u %s: %s (bridge: %s)", id, c.name.c_str(), rep.status.c_str(),
+                status_.reason.c_str());
+      return false;
+    }
+    if (!report) return true;
+    std::printf(
+        "case %-3s %-6s %5.0f mm/min: contour RMS %.4f mm, max %.4f mm; tracking RMS %.4f mm; "
+        "roundness %.4f mm; circular deviation %.4f mm (%lu samples)\n",
+        case_name.c_str(), c.name.c_str(), c.feed * 6e4, rep.contour_rms * 1e3,
+        rep.contour_max * 1e3, rep.tracking_rms * 1e3, rep.roundness * 1e3,
+        rep.circular_deviation * 1e3, static_cast<unsigned long>(rep.samples));
+    std::fflush(stdout);
+    if (!csv_.empty()) {
+      const bool fresh = !std::ifstream(csv_).good();
+      std::ofstream out(csv_, std::ios::app);
+      if (fresh)
+        out << "case,contour,feed_mm_min,contour_rms_mm,contour_max_mm,tracking_rms_mm,"
+               "roundness_mm,circular_deviation_mm,tracking_max_mm,samples,contour_id\n";
+      char row[400];
+      std::snprintf(row, sizeof(row), "%s,%s,%.0f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%lu,%u\n",
+                    case_name.c_str(), c.name.c_str(), c.feed * 6e4, rep.contour_rms * 1e3,
+                    rep.contour_max * 1e3, rep.tracking_rms * 1e3,
+                    rep.circle ? rep.roundness * 1e3 : 0.0,
+                    rep.circle ? rep.circular_deviation * 1e3 : 0.0, rep.tracking_max * 1e3,
+                    static_cast<unsigned long>(rep.samples), id);
+      out << row;
+      if (!out) ROS_ERROR("cell_run: ~csv: cannot write %s", csv_.c_str());
+    }
+    return true;
+  }
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  std::vector<std::string> cases_;
+  std::vector<Contour> contours_;
+  std::string csv_;
+  double timeout_ = 600.0;
+  std::vector<ros::Subscriber> subs_;
+  std::map<std::uint32_t, ContourReport> reports_;
+  std::map<std::uint32_t, CellDesignCoefficients> designs_;
+  std::uint32_t in_force_ = 0;
+  std::uint64_t cycle_ = 0;
+  BridgeStatus status_;
+};
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "cell_run");
+  try {
+    pmfbc_motion::CellRun run;
+    const bool ok = run.run();
+    ros::shutdown();
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    ROS_FATAL("cell_run: %s", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,309 @@
+#include "contour_monitor_ros.hpp"
+
+#include <pmfbc_motion/ContourError.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "path_conversion.hpp"
+#include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/design/design_error.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+geometry_msgs::Point point(const Eigen::Vector3d& p) {
+  geometry_msgs::Point m;
+  m.x = p.x();
+  m.y = p.y();
+  m.z = p.z();
+  return m;
+}
+
+std_msgs::ColorRGBA colour(double r, double g, double b) {
+  std_msgs::ColorRGBA c;
+  c.r = static_cast<float>(r);
+  c.g = static_cast<float>(g);
+  c.b = static_cast<float>(b);
+  c.a = 1.0f;
+  return c;
+}
+
+}  // namespace
+
+ContourMonitorRos::ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  std::string config;
+  if (!pnh_.getParam("config", config))
+    throw std::invalid_argument(pnh_.resolveName("config") + ": required (the machine config)");
+  axes_ = loadMachineConfig(config).machine.axis_names;
+  if (axes_.size() > 3)
+    throw std::invalid_argument("contour monitor: at most 3 axes (X, Y, Z), the config has " +
+                                std::to_string(axes_.size()));
+  int settle = 300;
+  pnh_.param("settle_cycles", settle, 300);
+  if (settle < 0)
+    throw std::invalid_argument(pnh_.resolveName("settle_cycles") + ": must be >= 0, got " +
+                                std::to_string(settle));
+  settle_cycles_ = static_cast<std::uint64_t>(settle);
+  double marker_rate = 20.0;
+  pnh_.param("marker_rate", marker_rate, 20.0);
+  if (!(marker_rate >= 0.0) || !std::isfinite(marker_rate))
+    throw std::invalid_argument(pnh_.resolveName("marker_rate") + ": must be >= 0 [Hz]");
+  int max_points = 4000;
+  pnh_.param("max_marker_points", max_points, 4000);
+  if (max_points < 2)
+    throw std::invalid_argument(pnh_.resolveName("max_marker_points") + ": must be >= 2");
+  max_marker_points_ = static_cast<std::size_t>(max_points);
+  pnh_.param("color_scale", color_scale_, 0.0);
+  if (!(color_scale_ >= 0.0) || !std::isfinite(color_scale_))
+    throw std::invalid_argument(pnh_.resolveName("color_scale") + ": must be >= 0 [m]");
+  pnh_.param<std::string>("frame_id", frame_id_, "machine");
+  pnh_.param<std::string>("record_dir", record_dir_, "");
+  double magnification = 100.0;
+  pnh_.param("magnification", magnification, 100.0);
+  pnh_.setParam("magnification", magnification);
+
+  const std::size_t n = axes_.size();
+  reference_cycle_.assign(n, {});
+  for (auto& c : reference_cycle_) c.fill(UINT64_MAX);
+  reference_value_.assign(n, {});
+  feedback_cycle_.assign(n, 0);
+  feedback_position_.assign(n, 0.0);
+  feedback_seen_.assign(n, false);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  for (std::size_t i = 0; i < n; ++i) {
+    subs_.push_back(nh_.subscribe<AxisReference>(
+        axes_[i] + "/reference", 1000,
+        [this, i](const AxisReference::ConstPtr& m) { onReference(i, m); }, ros::VoidConstPtr(),
+        hints));
+    subs_.push_back(nh_.subscribe<AxisFeedback>(
+        axes_[i] + "/feedback", 1000,
+        [this, i](const AxisFeedback::ConstPtr& m) { onFeedback(i, m); }, ros::VoidConstPtr(),
+        hints));
+  }
+  subs_.push_back(nh_.subscribe("path", 2, &ContourMonitorRos::onPath, this));
+  subs_.push_back(nh_.subscribe("trajectory/events", 20, &ContourMonitorRos::onEvent, this));
+  subs_.push_back(nh_.subscribe("design", 5, &ContourMonitorRos::onDesign, this));
+  // A long outgoing queue: a subscriber over TCP must not lose cycles in lockstep bursts.
+  error_pub_ = nh_.advertise<ContourError>("contour_error", 10000);
+  report_pub_ = nh_.advertise<ContourReport>("report", 10, true);
+  marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("contour_markers", 2);
+  if (marker_rate > 0.0)
+    marker_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / marker_rate),
+                                        [this](const ros::WallTimerEvent&) { publishMarkers(); });
+}
+
+void ContourMonitorRos::onDesign(const CellDesignCoefficients::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  designs_.emplace_back(m->switch_cycle, m->case_name);
+}
+
+void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (run_ && run_->active) finish("aborted");  // a new contour before the last one was measured
+  std::vector<Segment> segments;
+  try {
+    for (const PathSegment& s : m->segments) segments.push_back(fromMsg(s));
+    Run r;
+    r.metrics = std::make_unique<ContourMetrics>(segments);
+    r.path = *m;
+    run_ = std::move(r);
+  } catch (const DesignError& e) {
+    ROS_ERROR("contour monitor: %s: contour %u rejected: %s",
+              subs_[2 * axes_.size()].getTopic().c_str(), m->contour_id, e.what());
+    return;
+  }
+  run_->case_name = "?";
+  for (const auto& [cycle, name] : designs_)
+    if (cycle <= m->start_cycle) run_->case_name = name;
+  if (!record_dir_.empty()) {
+    const std::string file = record_dir_ + "/contour_" + std::to_string(m->contour_id) + ".csv";
+    run_->record.open(file);
+    if (!run_->record) ROS_ERROR("contour monitor: ~record_dir: cannot write %s", file.c_str());
+    run_->record << "# contour " << m->contour_id << " " << m->name << ", case " << run_->case_name
+                 << ", feed " << m->feed << " m/s\ncycle";
+    for (const std::string& a : axes_) run_->record << ",r_" << a;
+    for (const std::string& a : axes_) run_->record << ",a_" << a;
+    run_->record << ",contour_error,tracking_error\n";
+  }
+  // Cycles of the contour that ran before its path arrived.
+  for (std::uint64_t k = m->start_cycle;; ++k) {
+    const Sample& old = samples_[k % kReferenceSlots];
+    if (old.cycle != k) break;
+    measure(k, old.reference, old.actual);
+  }
+}
+
+void ContourMonitorRos::onEvent(const TrajectoryEvent::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!run_ || !run_->active || m->contour_id != run_->path.contour_id) return;
+  if (m->event == TrajectoryEvent::DONE) {
+    run_->end_cycle = m->cycle + settle_cycles_;
+    if (run_->last_cycle >= *run_->end_cycle) {
+      ROS_WARN(
+          "contour monitor: the done event of contour %u came %lu cycles late: the report "
+          "has that many samples more",
+          m->contour_id, static_cast<unsigned long>(run_->last_cycle - *run_->end_cycle));
+      finish("complete");
+    }
+  }
+  if (m->event == TrajectoryEvent::ABORTED) finish("aborted");
+}
+
+void ContourMonitorRos::onReference(std::size_t axis, const AxisReference::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::size_t slot = m->cycle % kReferenceSlots;
+  reference_cycle_[axis][slot] = m->cycle;
+  reference_value_[axis][slot] = m->position;
+}
+
+void ContourMonitorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  feedback_cycle_[axis] = m->cycle;
+  feedback_position_[axis] = m->position;
+  feedback_seen_[axis] = true;
+  const std::uint64_t k = m->cycle;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  const std::size_t slot = k % kReferenceSlots;
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    if (!feedback_seen_[i] || feedback_cycle_[i] != k) return;
+    const Eigen::Index j = static_cast<Eigen::Index>(i);
+    a[j] = feedback_position_[i];
+    if (reference_cycle_[i][slot] != k) return;  // not measurable without its reference
+    r[j] = reference_value_[i][slot];
+  }
+  tool_ = a;
+  if (!a.allFinite() || !r.allFinite()) return;
+  samples_[slot] = Sample{k, r, a};
+  if (run_ && run_->active && k >= run_->path.start_cycle &&
+      (run_->last_cycle == 0 || k > run_->last_cycle))
+    measure(k, r, a);
+}
+
+void ContourMonitorRos::measure(std::uint64_t k, const Eigen::Vector3d& r,
+                                const Eigen::Vector3d& a) {
+  Run& run = *run_;
+  run.last_cycle = k;
+  const double e = run.metrics->add(r, a);
+  auto msg = boost::make_shared<ContourError>();
+  msg->cycle = k;
+  msg->contour_id = run.path.contour_id;
+  msg->contour_error = e;
+  msg->tracking_error = (r - a).norm();
+  for (std::size_t i = 0; i < axes_.size(); ++i)
+    msg->tracking_error_axis.push_back(r[static_cast<Eigen::Index>(i)] -
+                                       a[static_cast<Eigen::Index>(i)]);
+  error_pub_.publish(msg);
+  if (run.record.is_open()) {
+    run.record << k;
+    for (std::size_t i = 0; i < axes_.size(); ++i)
+      run.record << "," << r[static_cast<Eigen::Index>(i)];
+    for (std::size_t i = 0; i < axes_.size(); ++i)
+      run.record << "," << a[static_cast<Eigen::Index>(i)];
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), ",%.9g,%.9g\n", e, msg->tracking_error);
+    run.record << buf;
+  }
+  const std::uint64_t planned = run.path.end_cycle - run.path.start_cycle + settle_cycles_ + 1;
+  const std::uint64_t stride = std::max<std::uint64_t>(1, planned / max_marker_points_ + 1);
+  if ((k - run.path.start_cycle) % stride == 0) {
+    run.actual.push_back(a);
+    run.actual_error.push_back(e);
+    run.magnified_base.push_back(run.metrics->closest(a));
+  }
+  if (run.end_cycle && k >= *run.end_cycle) finish("complete");
+}
+
+void ContourMonitorRos::finish(const std::string& status) {
+  Run& run = *run_;
+  const ContourFigures f = run.metrics->figures();
+  ContourReport rep;
+  rep.contour_id = run.path.contour_id;
+  rep.name = run.path.name;
+  rep.case_name = run.case_name;
+  rep.status = status;
+  rep.feed = run.path.feed;
+  rep.start_cycle = run.path.start_cycle;
+  rep.end_cycle = run.last_cycle;
+  rep.samples = f.samples;
+  rep.contour_rms = f.contour_rms;
+  rep.contour_max = f.contour_max;
+  rep.tracking_rms = f.tracking_rms;
+  rep.tracking_max = f.tracking_max;
+  for (std::size_t i = 0; i < axes_.size(); ++i)
+    rep.tracking_rms_axis.push_back(f.tracking_rms_axis[static_cast<Eigen::Index>(i)]);
+  rep.circle = f.circle;
+  rep.roundness = f.roundness;
+  rep.circular_deviation = f.circular_deviation;
+  report_pub_.publish(rep);
+  ROS_INFO(
+      "contour report | id %u | case %s | %s | %.0f mm/min | %s | contour RMS %.4f max %.4f mm | "
+      "tracking RMS %.4f max %.4f mm | roundness %.4f mm | circular deviation %.4f mm | %lu "
+      "samples",
+      rep.contour_id, rep.case_name.c_str(), rep.name.c_str(), rep.feed * 6e4, status.c_str(),
+      rep.contour_rms * 1e3, rep.contour_max * 1e3, rep.tracking_rms * 1e3, rep.tracking_max * 1e3,
+      rep.roundness * 1e3, rep.circular_deviation * 1e3, static_cast<unsigned long>(rep.samples));
+  // Stop measuring; the run's markers stay on screen until the next contour.
+  run.active = false;
+  run.record.close();
+}
+
+void ContourMonitorRos::publishMarkers() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (marker_pub_.getNumSubscribers() == 0) return;
+  double magnification = 100.0;
+  pnh_.getParamCached("magnification", magnification);
+  if (!std::isfinite(magnification)) magnification = 100.0;
+  visualization_msgs::MarkerArray array;
+  const auto marker = [&](const std::string& ns, int type, double width) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = frame_id_;  // stamp 0: the latest transform
+    m.ns = ns;
+    m.id = 0;
+    m.type = type;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = width;
+    m.scale.y = width;
+    m.scale.z = width;
+    m.color = colour(0.8, 0.8, 0.8);
+    return m;
+  };
+  visualization_msgs::Marker tool = marker("tool", visualization_msgs::Marker::SPHERE, 2e-3);
+  tool.pose.position = point(tool_);
+  tool.color = colour(0.2, 0.4, 1.0);
+  array.markers.push_back(tool);
+  if (run_) {
+    const Run& run = *run_;
+    visualization_msgs::Marker programmed =
+        marker("programmed", visualization_msgs::Marker::LINE_STRIP, 3e-4);
+    for (const geometry_msgs::PoseStamped& p : displayPath(run.metrics->path(), frame_id_).poses)
+      programmed.points.push_back(p.pose.position);
+    array.markers.push_back(programmed);
+    if (run.actual.size() >= 2) {
+      double scale = color_scale_;
+      if (scale <= 0.0)
+        scale = std::max(1e-9, *std::max_element(run.actual_error.begin(), run.actual_error.end()));
+      visualization_msgs::Marker actual =
+          marker("actual", visualization_msgs::Marker::LINE_STRIP, 4e-4);
+      visualization_msgs::Marker magnified =
+          marker("error_magnified", visualization_msgs::Marker::LINE_STRIP, 4e-4);
+      magnified.color = colour(1.0, 0.5, 0.0);
+      for (std::size_t i = 0; i < run.actual.size(); ++i) {
+        actual.points.push_back(point(run.actual[i]));
+        const double t = std::min(1.0, run.actual_error[i] / scale);
+        actual.colors.push_back(colour(t, 1.0 - t, 0.0));
+        magnified.points.push_back(
+            point(run.magnified_base[i] + magnification * (run.actual[i] - run.magnified_base[i])));
+      }
+      array.markers.push_back(actual);
+      array.markers.push_back(magnified);
+    }
+  }
+  marker_pub_.publish(array);
+}
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,160 @@
+// rostest: the whole cell on the paper's 5 m/min circle through ROS, in lockstep. Selects cases
+// (i), (v) and (vi) on the running cell (/cell/designer/select_case), runs the circle for each
+// (/cell/trajectory/run) and checks the monitor's reports against the paper's orderings: case (vi)
+// tracks below 1/100 of case (i)'s RMS error, case (v) contours below 1/3 of case (i)'s; every
+// report is complete and finite with one sample per cycle; the per-cycle errors and the rviz
+// markers are published with finite values in the machine frame.
+#include <gtest/gtest.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/CellDesignCoefficients.h>
+#include <pmfbc_motion/ContourError.h>
+#include <pmfbc_motion/ContourReport.h>
+#include <pmfbc_motion/RunContour.h>
+#include <pmfbc_motion/SelectCase.h>
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <map>
+
+#include "spin_until.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+class Cell {
+ public:
+  Cell() {
+    subs_.push_back(nh_.subscribe<ContourReport>(
+        "/cell/report", 10,
+        [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
+    subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
+        "/cell/design", 10,
+        [this](const CellDesignCoefficients::ConstPtr& m) { designs_[m->design_id] = *m; }));
+    subs_.push_back(nh_.subscribe<AxisFeedback>(
+        "/cell/x/feedback", 1000, [this](const AxisFeedback::ConstPtr& m) { cycle_ = m->cycle; }));
+    subs_.push_back(nh_.subscribe<ContourError>(
+        "/cell/contour_error", 100000, [this](const ContourError::ConstPtr& m) {
+          ++errors_[m->contour_id];
+          if (!std::isfinite(m->contour_error) || !std::isfinite(m->tracking_error) ||
+              m->tracking_error_axis.size() != 2)
+            ++bad_errors_;
+        }));
+    subs_.push_back(nh_.subscribe<visualization_msgs::MarkerArray>(
+        "/cell/contour_markers", 10,
+        [this](const visualization_msgs::MarkerArray::ConstPtr& m) { markers_ = *m; }));
+  }
+
+  template <typename Done>
+  bool spinUntil(Done done, double timeout = 60.0) {
+    return test::spinUntil(done, timeout);
+  }
+
+  // Selects the case and waits until every block runs it (past its switch cycle and blend).
+  void select(const std::string& name) {
+    SelectCase s;
+    s.request.case_name = name;
+    ASSERT_TRUE(ros::service::call("/cell/designer/select_case", s));
+    ASSERT_TRUE(s.response.success) << s.response.message;
+    const std::uint32_t id = s.response.design_id;
+    ASSERT_TRUE(spinUntil([&] {
+      return designs_.count(id) &&
+             cycle_ > designs_[id].switch_cycle + designs_[id].blend_cycles + 50;
+    })) << "case "
+        << name << " never came into force";
+  }
+
+  ContourReport circle(std::uint64_t* planned_samples) {
+    RunContour r;
+    r.request.contour = "circle";
+    r.request.feed = 5.0 / 60.0;
+    r.request.radius = 0.03;
+    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
+    EXPECT_TRUE(r.response.success) << r.response.message;
+    const std::uint32_t id = r.response.contour_id;
+    EXPECT_TRUE(spinUntil([&] { return reports_.count(id) > 0; }, 120.0)) << "no report";
+    *planned_samples = r.response.end_cycle - r.response.start_cycle + 1 + 300;
+    return reports_[id];
+  }
+
+  ros::NodeHandle nh_;
+  std::vector<ros::Subscriber> subs_;
+  std::map<std::uint32_t, ContourReport> reports_;
+  std::map<std::uint32_t, CellDesignCoefficients> designs_;
+  std::uint64_t cycle_ = 0;
+  std::map<std::uint32_t, std::uint64_t> errors_;  // per contour
+  std::uint64_t bad_errors_ = 0;
+  visualization_msgs::MarkerArray markers_;
+};
+
+void expectComplete(const ContourReport& r, const std::string& case_name, std::uint64_t samples) {
+  EXPECT_EQ(r.status, "complete");
+  EXPECT_EQ(r.case_name, case_name);
+  EXPECT_EQ(r.name, "circle");
+  EXPECT_TRUE(r.circle);
+  EXPECT_EQ(r.samples, samples) << "one sample per cycle, first reference to settle";
+  EXPECT_NEAR(r.feed, 5.0 / 60.0, 1e-12);
+  for (double v : {r.contour_rms, r.contour_max, r.tracking_rms, r.tracking_max, r.roundness,
+                   r.circular_deviation}) {
+    EXPECT_TRUE(std::isfinite(v));
+    EXPECT_GT(v, 0.0);
+  }
+  EXPECT_LE(r.contour_rms, r.contour_max);
+  ASSERT_EQ(r.tracking_rms_axis.size(), 2u);
+}
+
+TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
+  Cell c;
+  ASSERT_TRUE(c.spinUntil([&] { return c.cycle_ > 100 && !c.designs_.empty(); }))
+      << "the cell did not start";
+  std::uint64_t n = 0;
+  const ContourReport i = c.circle(&n);
+  expectComplete(i, "i", n);
+  // DESIGN.md's independent simulation of case (i): 0.14 mm RMS contour, 0.43 mm roundness,
+  // 1.1 mm RMS tracking (paper: 0.13, 0.41, 1.02).
+  EXPECT_NEAR(i.contour_rms, 0.14e-3, 0.015e-3);
+  EXPECT_NEAR(i.roundness, 0.43e-3, 0.04e-3);
+  EXPECT_NEAR(i.tracking_rms, 1.1e-3, 0.1e-3);
+
+  // Markers of case (i)'s circle, in the machine frame with finite points.
+  ASSERT_TRUE(c.spinUntil([&] { return c.markers_.markers.size() >= 4; }, 10.0)) << "no markers";
+  std::map<std::string, const visualization_msgs::Marker*> by_ns;
+  for (const auto& m : c.markers_.markers) by_ns[m.ns] = &m;
+  for (const char* ns : {"programmed", "actual", "error_magnified", "tool"}) {
+    ASSERT_TRUE(by_ns.count(ns)) << "marker " << ns;
+    EXPECT_EQ(by_ns[ns]->header.frame_id, "machine") << ns;
+    for (const auto& p : by_ns[ns]->points)
+      ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << ns;
+  }
+  EXPECT_GT(by_ns["actual"]->points.size(), 1000u);
+  EXPECT_EQ(by_ns["actual"]->colors.size(), by_ns["actual"]->points.size());
+  EXPECT_EQ(by_ns["error_magnified"]->points.size(), by_ns["actual"]->points.size());
+  EXPECT_GT(by_ns["programmed"]->points.size(), 180u);
+
+  c.select("v");
+  const ContourReport v = c.circle(&n);
+  expectComplete(v, "v", n);
+  c.select("vi");
+  const ContourReport vi = c.circle(&n);
+  expectComplete(vi, "vi", n);
+  EXPECT_LT(v.contour_rms, i.contour_rms / 3.0) << "DDOB: contour error below a third of (i)'s";
+  EXPECT_LT(vi.tracking_rms, i.tracking_rms / 100.0) << "ZPETC: tracking below 1/100 of (i)'s";
+  EXPECT_LT(vi.contour_rms, v.contour_rms);
+  std::printf("cell: case i %.4f/%.4f mm, v %.4f/%.4f mm, vi %.4f/%.4f mm (contour/tracking RMS)\n",
+              i.contour_rms * 1e3, i.tracking_rms * 1e3, v.contour_rms * 1e3, v.tracking_rms * 1e3,
+              vi.contour_rms * 1e3, vi.tracking_rms * 1e3);
+  // Every measured cycle on contour_error (the first contour's first messages may go out before
+  // this node's subscription has connected).
+  for (const ContourReport* r : {&v, &vi})
+    EXPECT_EQ(c.errors_[r->contour_id], r->samples) << "contour_error of contour " << r->contour_id;
+  EXPECT_EQ(c.bad_errors_, 0u);
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_cell");
+  return RUN_ALL_TESTS();
+}
