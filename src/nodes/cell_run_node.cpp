@@ -50,13 +50,33 @@ Contour parseContour(const std::string& text) {
   return c;
 }
 
+// A list parameter, also given as one string "a, b" or "[a, b]" (as rosrun _name:=... passes it).
+std::vector<std::string> listParam(const ros::NodeHandle& pnh, const std::string& name,
+                                   const std::vector<std::string>& fallback) {
+  std::vector<std::string> list;
+  if (pnh.getParam(name, list)) return list;
+  std::string text;
+  if (!pnh.getParam(name, text)) return fallback;
+  std::string item;
+  for (char ch : text + ",") {
+    if (ch == ',') {
+      if (!item.empty()) list.push_back(item);
+      item.clear();
+    } else if (ch != '[' && ch != ']' && ch != ' ' && ch != '\'' && ch != '"') {
+      item += ch;
+    }
+  }
+  if (list.empty())
+    throw std::invalid_argument(pnh.resolveName(name) + ": expected a list, got '" + text + "'");
+  return list;
+}
+
 class CellRun {
  public:
   CellRun() : pnh_("~") {
-    pnh_.param("cases", cases_, std::vector<std::string>{"vi"});
-    std::vector<std::string> contours{"circle:5000"};
-    pnh_.param("contours", contours, contours);
-    for (const std::string& c : contours) contours_.push_back(parseContour(c));
+    cases_ = listParam(pnh_, "cases", {"vi"});
+    for (const std::string& c : listParam(pnh_, "contours", {"circle:5000"}))
+      contours_.push_back(parseContour(c));
     pnh_.param<std::string>("csv", csv_, "");
     pnh_.param("timeout", timeout_, 600.0);
     subs_.push_back(nh_.subscribe<ContourReport>(

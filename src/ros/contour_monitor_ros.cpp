@@ -75,11 +75,11 @@ ContourMonitorRos::ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : 
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   for (std::size_t i = 0; i < n; ++i) {
     subs_.push_back(nh_.subscribe<AxisReference>(
-        axes_[i] + "/reference", 1000,
+        axes_[i] + "/reference", kQueue,
         [this, i](const AxisReference::ConstPtr& m) { onReference(i, m); }, ros::VoidConstPtr(),
         hints));
     subs_.push_back(nh_.subscribe<AxisFeedback>(
-        axes_[i] + "/feedback", 1000,
+        axes_[i] + "/feedback", kQueue,
         [this, i](const AxisFeedback::ConstPtr& m) { onFeedback(i, m); }, ros::VoidConstPtr(),
         hints));
   }

@@ -48,6 +48,9 @@ class ContourMonitorRos {
 
  private:
   static constexpr std::size_t kReferenceSlots = 1024;
+  // The monitor is not in the loop: in lockstep on a busy machine it may lag the cycle by many
+  // cycles; a long subscriber queue makes it catch up later instead of losing samples.
+  static constexpr std::uint32_t kQueue = 200000;
   struct Run {
     ProgrammedPath path;
     std::unique_ptr<ContourMetrics> metrics;

@@ -179,9 +179,13 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     return;
   }
   ASSERT_TRUE(o.reachCycle(kFaultAt - 10)) << "the cell did not run";
-  // The status topic connects on its own: its latched message may come after the first cycles.
+  // The status topic connects on its own: its latched message may come after the first cycles,
+  // even after the fault provoked at cycle 500; it must not be an earlier fault.
   ASSERT_TRUE(o.spinUntil([&] { return !o.status_.state.empty(); }, 10.0)) << "no bridge status";
-  EXPECT_EQ(o.status_.state, "running") << o.status_.reason;
+  if (o.status_.state != "running") {
+    EXPECT_GE(o.status_.fault_cycle, kFaultAt - 1)
+        << "faulted before the fault was provoked: " << o.status_.reason;
+  }
   bool ok = false;
 
   if (scenario == "none") {
