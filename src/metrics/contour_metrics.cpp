@@ -70,14 +70,14 @@ ContourFigures ContourMetrics::figures() const {
   if (!circle_ || plane_points_.size() < 3) return f;
   f.roundness = rmax_ - rmin_;
   // Kasa fit: x^2 + y^2 + D x + E y + F = 0 in the least-squares sense; centre (-D/2, -E/2).
-  Eigen::MatrixXd A(plane_points_.size(), 3);
-  Eigen::VectorXd b(plane_points_.size());
+  Eigen::MatrixXd lhs(plane_points_.size(), 3);
+  Eigen::VectorXd rhs(plane_points_.size());
   for (std::size_t i = 0; i < plane_points_.size(); ++i) {
     const Eigen::Vector2d& p = plane_points_[i];
-    A.row(static_cast<Eigen::Index>(i)) << p.x(), p.y(), 1.0;
-    b[static_cast<Eigen::Index>(i)] = -p.squaredNorm();
+    lhs.row(static_cast<Eigen::Index>(i)) << p.x(), p.y(), 1.0;
+    rhs[static_cast<Eigen::Index>(i)] = -p.squaredNorm();
   }
-  const Eigen::Vector3d x = A.colPivHouseholderQr().solve(b);
+  const Eigen::Vector3d x = lhs.colPivHouseholderQr().solve(rhs);
   const Eigen::Vector2d centre(-x[0] / 2.0, -x[1] / 2.0);
   double lo = std::numeric_limits<double>::infinity();
   double hi = 0.0;

@@ -77,8 +77,8 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
   cycles_ = static_cast<std::size_t>(std::ceil(duration() / ts_ - 1e-9)) + 1;
 }
 
-Trajectory::Trajectory(std::vector<Segment> segments, const MotionLimits& limits,
-                       double sample_time, std::vector<double> feeds)
+Trajectory::Trajectory(const std::vector<Segment>& segments, const MotionLimits& limits,
+                       double sample_time, const std::vector<double>& feeds)
     : Trajectory(segments,
                  feeds.empty() ? std::vector<double>(segments.size(), limits.velocity) : feeds,
                  fromMotion(limits), sample_time) {}

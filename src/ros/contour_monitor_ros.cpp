@@ -115,15 +115,12 @@ void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
               subs_[2 * axes_.size()].getTopic().c_str(), m->contour_id, e.what());
     return;
   }
-  run_->case_name = "?";
-  for (const auto& [cycle, name] : designs_)
-    if (cycle <= m->start_cycle) run_->case_name = name;
   if (!record_dir_.empty()) {
     const std::string file = record_dir_ + "/contour_" + std::to_string(m->contour_id) + ".csv";
     run_->record.open(file);
     if (!run_->record) ROS_ERROR("contour monitor: ~record_dir: cannot write %s", file.c_str());
-    run_->record << "# contour " << m->contour_id << " " << m->name << ", case " << run_->case_name
-                 << ", feed " << m->feed << " m/s\ncycle";
+    run_->record << "# contour " << m->contour_id << " " << m->name << ", feed " << m->feed
+                 << " m/s\ncycle";
     for (const std::string& a : axes_) run_->record << ",r_" << a;
     for (const std::string& a : axes_) run_->record << ",a_" << a;
     run_->record << ",contour_error,tracking_error\n";
@@ -220,6 +217,10 @@ void ContourMonitorRos::measure(std::uint64_t k, const Eigen::Vector3d& r,
 void ContourMonitorRos::finish(const std::string& status) {
   Run& run = *run_;
   const ContourFigures f = run.metrics->figures();
+  // The design in force at the start (looked up now: the latched design may connect late).
+  run.case_name = "?";
+  for (const auto& [cycle, name] : designs_)
+    if (cycle <= run.path.start_cycle) run.case_name = name;
   ContourReport rep;
   rep.contour_id = run.path.contour_id;
   rep.name = run.path.name;

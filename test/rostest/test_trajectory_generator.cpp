@@ -255,7 +255,9 @@ TEST(TrajectoryGenerator, TheFeedOverrideStretchesTheContourAndBadValuesAreIgnor
 
 TEST(TrajectoryGenerator, AHaltAbortsTheContourRefusesNewOnesAndRecoverRunsTheNext) {
   Cell& c = *cell;
-  const RunContour r = c.run("circle");
+  // The slow circle (19,000 cycles), so that it still runs when the halt lands however far this
+  // node lags behind the cell.
+  const RunContour r = c.run("circle", 0.6 / 60.0);
   ASSERT_TRUE(r.response.success) << r.response.message;
   ASSERT_TRUE(c.spinUntil([&] { return c.last_cycle_ > r.response.start_cycle + 500; }));
   c.trigger("/cell/halt");

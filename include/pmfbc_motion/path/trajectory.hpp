@@ -44,8 +44,8 @@ class Trajectory {
   Trajectory(std::vector<Segment> segments, std::vector<double> feeds, const PathLimits& limits,
              double sample_time);
   // Every segment at limits.velocity, no axis limits.
-  Trajectory(std::vector<Segment> segments, const MotionLimits& limits, double sample_time,
-             std::vector<double> feeds = {});
+  Trajectory(const std::vector<Segment>& segments, const MotionLimits& limits, double sample_time,
+             const std::vector<double>& feeds = {});
 
   // Cycles from the first sample (k = 0, at rest on the start) to the first at rest on the end.
   std::size_t cycles() const { return cycles_; }
