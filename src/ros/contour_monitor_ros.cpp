@@ -14,14 +14,6 @@
 namespace pmfbc_motion {
 namespace {
 
-geometry_msgs::Point point(const Eigen::Vector3d& p) {
-  geometry_msgs::Point m;
-  m.x = p.x();
-  m.y = p.y();
-  m.z = p.z();
-  return m;
-}
-
 std_msgs::ColorRGBA colour(double r, double g, double b) {
   std_msgs::ColorRGBA c;
   c.r = static_cast<float>(r);
@@ -274,7 +266,7 @@ void ContourMonitorRos::publishMarkers() {
     return m;
   };
   visualization_msgs::Marker tool = marker("tool", visualization_msgs::Marker::SPHERE, 2e-3);
-  tool.pose.position = point(tool_);
+  tool.pose.position = toPoint(tool_);
   tool.color = colour(0.2, 0.4, 1.0);
   array.markers.push_back(tool);
   if (run_) {
@@ -294,11 +286,11 @@ void ContourMonitorRos::publishMarkers() {
           marker("error_magnified", visualization_msgs::Marker::LINE_STRIP, 4e-4);
       magnified.color = colour(1.0, 0.5, 0.0);
       for (std::size_t i = 0; i < run.actual.size(); ++i) {
-        actual.points.push_back(point(run.actual[i]));
+        actual.points.push_back(toPoint(run.actual[i]));
         const double t = std::min(1.0, run.actual_error[i] / scale);
         actual.colors.push_back(colour(t, 1.0 - t, 0.0));
-        magnified.points.push_back(
-            point(run.magnified_base[i] + magnification * (run.actual[i] - run.magnified_base[i])));
+        magnified.points.push_back(toPoint(
+            run.magnified_base[i] + magnification * (run.actual[i] - run.magnified_base[i])));
       }
       array.markers.push_back(actual);
       array.markers.push_back(magnified);

@@ -8,7 +8,13 @@
 namespace pmfbc_motion {
 namespace {
 
-geometry_msgs::Point point(const Eigen::Vector3d& p) {
+Eigen::Vector3d vector(const geometry_msgs::Point& m) {
+  return Eigen::Vector3d(m.x, m.y, m.z);
+}
+
+}  // namespace
+
+geometry_msgs::Point toPoint(const Eigen::Vector3d& p) {
   geometry_msgs::Point m;
   m.x = p.x();
   m.y = p.y();
@@ -16,20 +22,14 @@ geometry_msgs::Point point(const Eigen::Vector3d& p) {
   return m;
 }
 
-Eigen::Vector3d vector(const geometry_msgs::Point& m) {
-  return Eigen::Vector3d(m.x, m.y, m.z);
-}
-
-}  // namespace
-
 PathSegment toMsg(const Segment& s, double feed) {
   PathSegment m;
   m.type = s.isArc() ? PathSegment::ARC : PathSegment::LINE;
-  m.start = point(s.start());
-  m.end = point(s.end());
+  m.start = toPoint(s.start());
+  m.end = toPoint(s.end());
   m.feed = feed;
   if (s.isArc()) {
-    m.center = point(s.center());
+    m.center = toPoint(s.center());
     m.plane = s.plane() == Plane::kXY   ? PathSegment::PLANE_XY
               : s.plane() == Plane::kZX ? PathSegment::PLANE_ZX
                                         : PathSegment::PLANE_YZ;
@@ -58,7 +58,7 @@ nav_msgs::Path displayPath(const std::vector<Segment>& segments, const std::stri
   const auto add = [&](const Eigen::Vector3d& p) {
     geometry_msgs::PoseStamped pose;
     pose.header.frame_id = frame_id;
-    pose.pose.position = point(p);
+    pose.pose.position = toPoint(p);
     pose.pose.orientation.w = 1.0;
     path.poses.push_back(pose);
   };

@@ -12,6 +12,7 @@
 
 namespace pmfbc_motion {
 
+geometry_msgs::Point toPoint(const Eigen::Vector3d& p);
 PathSegment toMsg(const Segment& segment, double feed);
 // Throws DesignError for a segment that is not valid geometry (names what is wrong).
 Segment fromMsg(const PathSegment& msg);

@@ -19,16 +19,17 @@ std::string shippedConfig() {
   return s.str();
 }
 
-// Replaces the first match of `pattern` in the shipped config and expects the load to fail with a
-// message containing every one of `expected`.
+// Replaces the first match of `pattern` in the shipped config and expects `parse` (the machine
+// config's by default) to fail with a message containing every one of `expected`.
+template <typename Parse = MachineConfig (*)(const std::string&, const std::string&)>
 void expectRejected(const std::string& pattern, const std::string& replacement,
-                    const std::vector<std::string>& expected) {
+                    const std::vector<std::string>& expected, Parse parse = &parseMachineConfig) {
   const std::string text = shippedConfig();
   const std::string broken = std::regex_replace(text, std::regex(pattern), replacement,
                                                 std::regex_constants::format_first_only);
   ASSERT_NE(broken, text) << "pattern " << pattern << " not found in the shipped config";
   try {
-    parseMachineConfig(broken, "broken.yaml");
+    parse(broken, "broken.yaml");
     FAIL() << "accepted a config with " << replacement;
   } catch (const ConfigError& e) {
     for (const std::string& part : expected)
@@ -157,17 +158,7 @@ TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {
   EXPECT_EQ(z.limits.axis_acceleration[0], 2.0);
   const auto rejected = [](const std::string& from, const std::string& to,
                            const std::vector<std::string>& parts) {
-    const std::string text = shippedConfig();
-    const std::string broken =
-        std::regex_replace(text, std::regex(from), to, std::regex_constants::format_first_only);
-    ASSERT_NE(broken, text) << from;
-    try {
-      parseTrajectoryConfig(broken, "broken.yaml");
-      FAIL() << "accepted " << to;
-    } catch (const ConfigError& e) {
-      for (const std::string& part : parts)
-        EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
+    expectRejected(from, to, parts, &parseTrajectoryConfig);
   };
   rejected("jerk: 20.0", "jerk: 0", {"broken.yaml:", "trajectory.jerk", "> 0"});
   rejected("rapid_feed: 0.1", "rapid_feed: .inf", {"trajectory.rapid_feed", "finite"});
