@@ -5,17 +5,22 @@
   <arg name="manager" default="/cell/manager"/>
   <arg name="state_rate" default="50"/>  <!-- [Hz] block states for rostopic; 0 = every cycle -->
   <arg name="command_topic" default="command"/>  <!-- where the DDOB publishes the drive command -->
+  <!-- true: each block a process of its own (nodelet standalone), talking TCPROS: what a plain ROS
+       stack gets, for the pipeline-latency comparison -->
+  <arg name="standalone" default="false"/>
+  <arg name="how" value="$(eval 'standalone' if standalone else 'load')"/>
+  <arg name="where" value="$(eval '' if standalone else manager)"/>
 
   <group ns="/cell/$(arg axis)">
-    <node pkg="nodelet" type="nodelet" name="zpetc" args="load pmfbc_motion/ZpetcNodelet $(arg manager)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="zpetc" args="$(arg how) pmfbc_motion/ZpetcNodelet $(arg where)" output="screen">
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="pmfbc" args="load pmfbc_motion/PmfbcNodelet $(arg manager)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="pmfbc" args="$(arg how) pmfbc_motion/PmfbcNodelet $(arg where)" output="screen">
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="ddob" args="load pmfbc_motion/DdobNodelet $(arg manager)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="ddob" args="$(arg how) pmfbc_motion/DdobNodelet $(arg where)" output="screen">
       <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>

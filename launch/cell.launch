@@ -22,6 +22,8 @@
   <arg name="record_dir" default=""/>           <!-- the monitor writes a CSV per contour here -->
   <arg name="magnification" default="100"/>     <!-- of the error in rviz -->
   <arg name="max_preview" default="8"/>
+  <arg name="cycles" default="0"/>              <!-- the bridge stops after this many; 0 = runs -->
+  <arg name="standalone" default="false"/>      <!-- the blocks as processes of their own (TCPROS) -->
 
   <param name="/use_sim_time" value="$(eval mode == 'lockstep')"/>
 
@@ -30,10 +32,12 @@
     <arg name="case" value="$(arg case)"/>
     <arg name="z" value="$(arg z)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/bridge.launch">
     <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="$(arg mode)"/>
+    <arg name="cycles" value="$(arg cycles)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/trajectory.launch">
     <arg name="config" value="$(arg config)"/>

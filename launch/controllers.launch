@@ -10,7 +10,8 @@
   <arg name="blend_cycles" default="100"/> <!-- [cycles] the blocks blend into a new design -->
   <arg name="start_manager" default="true"/>
   <arg name="manager" default="/cell/manager"/>
-  <arg name="x_command_topic" default="command"/>  <!-- tests put a relay between x's DDOB and the bridge -->
+  <arg name="x_command_topic" default="command"/>
+  <arg name="standalone" default="false"/>  <!-- each block its own process (TCPROS) -->  <!-- tests put a relay between x's DDOB and the bridge -->
 
   <group ns="/cell">
     <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen">
@@ -29,16 +30,19 @@
     <arg name="axis" value="x"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
     <arg name="command_topic" value="$(arg x_command_topic)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="y"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
   </include>
   <include if="$(arg z)" file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="z"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
   </include>
 </launch>

@@ -13,3 +13,9 @@ float64 period_mean               # [s] realtime: measured cycle period
 float64 jitter_p99                # [s] realtime: wake-up lateness
 float64 jitter_p999
 float64 jitter_max
+float64 latency_p50               # [s] pipeline latency: feedback(k) published -> every command(k)
+float64 latency_p99               #     held (1 us bins; after the first startup_grace cycles)
+float64 latency_p999
+float64 latency_max
+uint64 latency_cycles             # cycles counted in the latency figures
+float64 cycle_rate                # cycles per wall-clock second since cycle 0 (lockstep: throughput)

@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "own_callback_queue.hpp"
 #include "pmfbc_motion/metrics/contour_metrics.hpp"
 
 namespace pmfbc_motion {
@@ -75,6 +76,7 @@ class ContourMonitorRos {
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
+  OwnCallbackQueue queue_{nh_};  // before every subscription, timer and service
   std::vector<std::string> axes_;
   std::uint64_t settle_cycles_ = 300;
   std::string frame_id_;

@@ -230,16 +230,12 @@ bool DriveBridgeRos::waitForDesignAcks(std::uint64_t k) {
 }
 
 void DriveBridgeRos::sampleAndPublish(std::uint64_t k) {
+  if (k == 0) start_wall_ = monotonicNow();
   drive_->read(readings_);
   publishFeedback(k, true);
 }
 
 void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
-  if (lockstep_) {
-    auto clock = boost::make_shared<rosgraph_msgs::Clock>();
-    clock->clock = ros::Time(static_cast<double>(k) * ts_);
-    clock_pub_.publish(clock);
-  }
   for (std::size_t i = 0; i < axes_.size(); ++i) {
     auto f = boost::make_shared<AxisFeedback>();
     f->cycle = k;
@@ -252,6 +248,12 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
       std::fwrite(&f->position, sizeof(double), 1, record_);
       std::fwrite(&f->velocity, sizeof(double), 1, record_);
     }
+  }
+  // /clock after the feedback: it goes over TCP to every sim-time process.
+  if (lockstep_) {
+    auto clock = boost::make_shared<rosgraph_msgs::Clock>();
+    clock->clock = ros::Time(static_cast<double>(k) * ts_);
+    clock_pub_.publish(clock);
   }
 }
 
@@ -343,6 +345,7 @@ void DriveBridgeRos::lockstepLoop() {
       awaited_ = k;
       std::fill(have_.begin(), have_.end(), false);
     }
+    const double published_at = monotonicNow();
     sampleAndPublish(k);
     // Halted or faulted with commands already missing (a controller gone), do not crawl at one
     // cycle per timeout: wait a period, and the full timeout again once commands come back.
@@ -371,6 +374,8 @@ void DriveBridgeRos::lockstepLoop() {
         timeout = 0.0;
       }
       complete = arrived_.wait_for(lock, std::chrono::duration<double>(timeout), all_in);
+      if (complete && !stop_ && k > startup_grace_)
+        latency_stats_.add(*std::max_element(arrival_.begin(), arrival_.end()) - published_at);
       last_missing_.clear();
       for (std::size_t i = 0; i < axes_.size(); ++i) {
         commands_[i] = have_[i] ? pending_[i] : 0.0;
@@ -429,8 +434,10 @@ void DriveBridgeRos::realtimeLoop() {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         // Complete only if every command came within the deadline after feedback(k - 1).
-        complete = std::all_of(have_.begin(), have_.end(), [](bool b) { return b; }) &&
-                   *std::max_element(arrival_.begin(), arrival_.end()) <= published_at + deadline_;
+        const bool all = std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
+        const double last = *std::max_element(arrival_.begin(), arrival_.end());
+        complete = all && last <= published_at + deadline_;
+        if (all && k > startup_grace_) latency_stats_.add(last - published_at);
         if (complete) held = pending_;
       }
       if (complete) {
@@ -479,6 +486,13 @@ void DriveBridgeRos::publishStatus(std::uint64_t k) {
   s->jitter_p99 = jitter_stats_.quantile(0.99);
   s->jitter_p999 = jitter_stats_.quantile(0.999);
   s->jitter_max = jitter_stats_.max();
+  s->latency_p50 = latency_stats_.quantile(0.5);
+  s->latency_p99 = latency_stats_.quantile(0.99);
+  s->latency_p999 = latency_stats_.quantile(0.999);
+  s->latency_max = latency_stats_.max();
+  s->latency_cycles = latency_stats_.count();
+  const double wall = monotonicNow() - start_wall_.load();
+  s->cycle_rate = start_wall_.load() > 0.0 && wall > 0.0 ? static_cast<double>(k) / wall : 0.0;
   status_pub_.publish(s);
 }
 
@@ -532,6 +546,9 @@ void DriveBridgeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
     stat.add("jitter p99.9 [us]", jitter_stats_.quantile(0.999) * 1e6);
     stat.add("jitter max [us]", jitter_stats_.max() * 1e6);
   }
+  stat.add("latency p50 [us]", latency_stats_.quantile(0.5) * 1e6);
+  stat.add("latency p99.9 [us]", latency_stats_.quantile(0.999) * 1e6);
+  stat.add("latency max [us]", latency_stats_.max() * 1e6);
 }
 
 }  // namespace pmfbc_motion

@@ -153,6 +153,10 @@ class DriveBridgeRos {
   BridgeState last_state_ = BridgeState::kRunning;
   CycleStatistics period_stats_;
   CycleStatistics jitter_stats_;
+  // Pipeline latency: from publishing feedback(k) to holding every axis's command(k) (cycles whose
+  // commands all came; after the first ~startup_grace cycles).
+  CycleStatistics latency_stats_;
+  std::atomic<double> start_wall_{0.0};  // CLOCK_MONOTONIC [s] of cycle 0
   bool realtime_scheduling_ = false;
   bool memory_locked_ = false;
 

@@ -31,7 +31,14 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
                                 std::to_string(preview));
   max_preview_ = static_cast<std::size_t>(preview);
   pnh_.param<std::string>("frame_id", frame_id_, "machine");
+  int lead = 1;
+  pnh_.param("lead", lead, 1);
+  if (lead < 0 || lead > 7)
+    throw std::invalid_argument(pnh_.resolveName("lead") + ": must be in [0, 7], got " +
+                                std::to_string(lead));
+  lead_ = static_cast<std::uint64_t>(lead);
 
+  for (auto& entry : recent_) entry.first = UINT64_MAX;
   const std::size_t n = config_.axis_names.size();
   feedback_cycle_.assign(n, 0);
   feedback_position_.assign(n, 0.0);
@@ -74,23 +81,29 @@ void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::Co
 }
 
 void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
-  const std::uint64_t ref_cycle = k + max_preview_;
   if (last_cycle_ && k <= *last_cycle_) {
     // Cycle 0 published again (lockstep start-up) or a duplicate: answer with the same references.
-    if (k != *last_cycle_) return;
-  } else {
-    if (last_cycle_ && k != *last_cycle_ + 1) {
-      skipped_cycles_ += k - *last_cycle_ - 1;
-      ROS_WARN_THROTTLE(1.0, "trajectory generator: feedback jumped from cycle %lu to %lu",
-                        static_cast<unsigned long>(*last_cycle_), static_cast<unsigned long>(k));
-    }
-    Eigen::Vector3d actual = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < feedback_position_.size(); ++i)
-      actual[static_cast<Eigen::Index>(i)] = feedback_position_[i];
-    if (!hold_valid_ || (!bridge_state_.empty() && bridge_state_ != "running")) {
-      hold_ = actual;  // halted: follow the axes, so recovering steps nothing
-      hold_valid_ = true;
-    }
+    if (k == *last_cycle_)
+      for (const auto& [cycle, r] : recent_)
+        if (cycle != UINT64_MAX) publish(cycle, r);
+    return;
+  }
+  if (last_cycle_ && k != *last_cycle_ + 1) {
+    skipped_cycles_ += k - *last_cycle_ - 1;
+    ROS_WARN_THROTTLE(1.0, "trajectory generator: feedback jumped from cycle %lu to %lu",
+                      static_cast<unsigned long>(*last_cycle_), static_cast<unsigned long>(k));
+  }
+  last_cycle_ = k;
+  Eigen::Vector3d actual = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < feedback_position_.size(); ++i)
+    actual[static_cast<Eigen::Index>(i)] = feedback_position_[i];
+  if (!hold_valid_ || (!bridge_state_.empty() && bridge_state_ != "running")) {
+    hold_ = actual;  // halted: follow the axes, so recovering steps nothing
+    hold_valid_ = true;
+  }
+  if (!next_reference_cycle_) next_reference_cycle_ = k + max_preview_;
+  for (; *next_reference_cycle_ <= k + max_preview_ + lead_; ++*next_reference_cycle_) {
+    const std::uint64_t cycle = *next_reference_cycle_;
     Eigen::Vector3d r = hold_;
     if (contour_) {
       r = contour_->runner->next();
@@ -98,19 +111,22 @@ void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
         hold_ = r;
         ++contours_done_;
         std::ostringstream msg;
-        msg << contour_->name << " done in " << ref_cycle - contour_->start_cycle << " cycles";
-        publishEvent(TrajectoryEvent::DONE, ref_cycle, msg.str());
+        msg << contour_->name << " done in " << cycle - contour_->start_cycle << " cycles";
+        publishEvent(TrajectoryEvent::DONE, cycle, msg.str());
         ROS_INFO("trajectory generator: contour %u %s", contour_->id, msg.str().c_str());
         contour_.reset();
       }
     }
-    last_reference_ = r;
-    last_cycle_ = k;
+    recent_[cycle % recent_.size()] = {cycle, r};
+    publish(cycle, r);
   }
+}
+
+void TrajectoryGeneratorRos::publish(std::uint64_t cycle, const Eigen::Vector3d& r) {
   for (std::size_t i = 0; i < reference_pub_.size(); ++i) {
     AxisReference::Ptr msg(new AxisReference);
-    msg->cycle = ref_cycle;
-    msg->position = last_reference_[static_cast<Eigen::Index>(i)];
+    msg->cycle = cycle;
+    msg->position = r[static_cast<Eigen::Index>(i)];
     reference_pub_[i].publish(msg);
   }
 }
@@ -124,7 +140,8 @@ void TrajectoryGeneratorRos::onStatus(const BridgeStatus::ConstPtr& m) {
     ROS_WARN("trajectory generator: contour %u %s aborted: %s", contour_->id,
              contour_->name.c_str(), why.c_str());
     ++contours_aborted_;
-    publishEvent(TrajectoryEvent::ABORTED, last_cycle_ ? *last_cycle_ + max_preview_ : 0, why);
+    publishEvent(TrajectoryEvent::ABORTED, next_reference_cycle_ ? *next_reference_cycle_ - 1 : 0,
+                 why);
     contour_.reset();
   }
 }
@@ -239,7 +256,7 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
     return refuse("the bridge is " + bridge_state_ +
                   (bridge_reason_.empty() ? "" : " (" + bridge_reason_ + ")") +
                   ": call recover first");
-  if (!hold_valid_ || !last_cycle_) return refuse("no feedback from every axis yet");
+  if (!hold_valid_ || !next_reference_cycle_) return refuse("no feedback from every axis yet");
   Contour c;
   try {
     c.trajectory = build(req, hold_, c.name);
@@ -249,7 +266,7 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   c.runner = std::make_unique<TrajectoryRunner>(*c.trajectory, config_.max_override);
   c.runner->setOverride(override_);
   c.id = next_id_++;
-  c.start_cycle = *last_cycle_ + max_preview_ + 1;
+  c.start_cycle = *next_reference_cycle_;
   const std::uint64_t end_cycle = c.start_cycle + c.trajectory->cycles() - 1;
 
   ProgrammedPath path;

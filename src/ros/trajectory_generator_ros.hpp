@@ -1,8 +1,10 @@
 // The trajectory generator: runs a named contour (circle, line) or a G-code program from where the
 // axes are, and feeds every axis's reference ahead of the cycle by the preview ZPETC needs. When
-// every axis's feedback of cycle k is in (a join by cycle index), it publishes the reference of
-// cycle k + max_preview; with no contour running that is the hold position, and while the bridge
-// is halted or faulted it is the axes' actual position (so that recovering steps nothing).
+// every axis's feedback of cycle k is in (a join by cycle index), it publishes the references up to
+// cycle k + max_preview + lead: ZPETC needs r(k + max_preview) for cycle k, and with lead >= 1 it
+// has it a cycle early, so neither the generator nor ZPETC is on the cycle's critical path
+// (feedback -> PMFBC -> DDOB -> bridge). With no contour running a reference is the hold position;
+// while the bridge is halted or faulted, the axes' actual position (recovering steps nothing).
 //
 //   subscribes  <axis>/feedback (AxisFeedback), bridge_status (BridgeStatus), feed_override
 //               (std_msgs/Float64: a scale, 1 = 100 %, in [0, trajectory.max_override]; 0 = feed
@@ -14,7 +16,8 @@
 //               the bridge is not running, before feedback has arrived, or for bad arguments; a
 //               contour that is running when the bridge halts or faults is aborted
 //   parameters  ~config (string, required: the machine config, its `trajectory` section),
-//               ~max_preview (int, 8: as the designer's), ~frame_id (string, machine)
+//               ~max_preview (int, 8: as the designer's), ~lead (int, 1, 0-7: cycles further
+//               ahead), ~frame_id (string, machine)
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -24,12 +27,14 @@
 #include <ros/ros.h>
 #include <std_msgs/Float64.h>
 
+#include <array>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "own_callback_queue.hpp"
 #include "pmfbc_motion/config/trajectory_config.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
 
@@ -58,11 +63,13 @@ class TrajectoryGeneratorRos {
   std::unique_ptr<Trajectory> build(const RunContour::Request& req, const Eigen::Vector3d& here,
                                     std::string& name) const;
   void publishReferences(std::uint64_t cycle);
+  void publish(std::uint64_t cycle, const Eigen::Vector3d& reference);
   void publishEvent(const std::string& event, std::uint64_t cycle, const std::string& message);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
+  OwnCallbackQueue queue_{nh_};  // before every subscription, timer and service
   TrajectoryConfig config_;
   std::size_t max_preview_ = 8;
   std::string frame_id_;
@@ -72,9 +79,11 @@ class TrajectoryGeneratorRos {
   std::vector<double> feedback_position_;
   std::vector<bool> feedback_seen_;
   std::optional<std::uint64_t> last_cycle_;  // the last feedback cycle answered
+  std::uint64_t lead_ = 1;
+  std::optional<std::uint64_t> next_reference_cycle_;  // the first not yet published
+  std::array<std::pair<std::uint64_t, Eigen::Vector3d>, 8> recent_{};  // the last published
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();
   bool hold_valid_ = false;
-  Eigen::Vector3d last_reference_ = Eigen::Vector3d::Zero();
   std::string bridge_state_;  // "" until the first status
   std::string bridge_reason_;
   double override_ = 1.0;

@@ -27,6 +27,7 @@ namespace pmfbc_motion {
 namespace {
 
 constexpr std::uint64_t kPreview = 8;
+constexpr std::uint64_t kLead = 1;  // the generator's ~lead: references up to k + 8 + 1
 constexpr double kFeed = 5.0 / 60.0;
 
 class Cell {
@@ -92,7 +93,7 @@ class Cell {
     return spinUntil(
         [&] {
           for (std::size_t i = 0; i < 2; ++i)
-            if (!feedback_[i].count(k) || !references_[i].count(k + kPreview)) return false;
+            if (!feedback_[i].count(k) || !references_[i].count(k + kPreview + kLead)) return false;
           return true;
         },
         timeout);
@@ -171,7 +172,10 @@ TEST(TrajectoryGenerator, TheCircleIsTheCoreTrajectoryOneReferencePerCycleAhead)
     }
   }
   // One reference per cycle, max_preview ahead: cycle k + 8 came for every feedback cycle k.
+  // (From the first reference this node got: its subscription may connect after the first ones.)
+  const std::uint64_t first = c.references_[0].begin()->first;
   for (const auto& [k, p] : c.feedback_[0]) {
+    if (k + kPreview < first) continue;
     if (k > e + 300) break;
     ASSERT_TRUE(c.references_[0].count(k + kPreview)) << k;
   }
@@ -268,12 +272,12 @@ TEST(TrajectoryGenerator, AHaltAbortsTheContourRefusesNewOnesAndRecoverRunsTheNe
   EXPECT_FALSE(refused.response.success);
   EXPECT_NE(refused.response.message.find("the bridge is halted"), std::string::npos)
       << refused.response.message;
-  // While halted the references follow the axes: r(k + 8) = a(k).
+  // While halted the references follow the axes: r(k + 8 + lead) = a(k).
   const std::uint64_t k0 = c.last_cycle_ + 50;
   ASSERT_TRUE(c.reach(k0 + 100));
   for (std::uint64_t k = k0; k < k0 + 100; ++k)
     for (std::size_t i = 0; i < 2; ++i)
-      ASSERT_EQ(c.references_[i].at(k + kPreview), c.feedback_[i].at(k)) << "cycle " << k;
+      ASSERT_EQ(c.references_[i].at(k + kPreview + kLead), c.feedback_[i].at(k)) << "cycle " << k;
   c.trigger("/cell/recover");
   ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "running"; }, 10.0)) << c.status_.reason;
   const RunContour next = c.run("line");
