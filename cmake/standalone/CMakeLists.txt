@@ -10,6 +10,16 @@ endif()
 
 enable_testing()
 option(PMFBC_BUILD_TESTS "Build the unit tests" ON)
+# libFuzzer targets (clang only): everything is built with ASan, UBSan and fuzzer coverage.
+option(${PROJECT_NAME}_FUZZ "Build the libFuzzer targets of fuzz/" OFF)
+if(${PROJECT_NAME}_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "${PROJECT_NAME}_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 function(pmfbc_add_unit_test name)
@@ -24,6 +34,14 @@ include(${PMFBC_ROOT}/cmake/pmfbc_core.cmake)
 # header, Eigen or the core itself; checked as a test so a ROS include anywhere in the core fails.
 add_test(NAME core_includes_std_and_eigen_only
   COMMAND ${CMAKE_COMMAND} -DROOT=${PMFBC_ROOT} -P ${PMFBC_ROOT}/cmake/check_core_includes.cmake)
+
+if(${PROJECT_NAME}_FUZZ)
+  foreach(f fuzz_gcode fuzz_config)
+    add_executable(${f} ${PMFBC_ROOT}/fuzz/${f}.cpp)
+    target_link_libraries(${f} PRIVATE pmfbc_config)
+    target_link_options(${f} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 
 # Benchmark (not a test): design times of the paper's six cases and of a 3-axis 8th-order cell.
 find_package(benchmark QUIET)

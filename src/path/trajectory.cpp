@@ -74,6 +74,10 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
     moves_.emplace_back(segments_[i].length(), limits_.back().motion);
     starts_.push_back(starts_.back() + moves_.back().duration());
   }
+  // A bound before the conversion to a count: 1e10 cycles are 116 days at 1 kHz.
+  if (!(duration() / ts_ < 1e10))
+    throw DesignError("trajectory: " + std::to_string(duration()) +
+                      " s is longer than 1e10 cycles (a coordinate or length out of range?)");
   cycles_ = static_cast<std::size_t>(std::ceil(duration() / ts_ - 1e-9)) + 1;
 }
 

@@ -100,6 +100,11 @@ TEST(Path, SCurveReachesTheFeedAndKeepsEveryLimit) {
   EXPECT_NEAR(short_move.position(short_move.duration()), 1e-5, 0.0);
   EXPECT_NEAR(short_move.position(short_move.duration() * (1.0 - 1e-9)), 1e-5, 1e-12);
   EXPECT_THROW(SCurve(-1.0, kLimits), DesignError);
+  // Found by fuzz_gcode ("G1 Z11E20"): a path longer than 1e10 cycles is refused, not converted
+  // into a cycle count out of range.
+  EXPECT_THROW(Trajectory({Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1.1e18))},
+                          kLimits, kTs),
+               DesignError);
   EXPECT_THROW(SCurve(1.0, MotionLimits{0.0, 1.0, 1.0}), DesignError);
 }
 

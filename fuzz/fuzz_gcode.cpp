@@ -1,0 +1,44 @@
+// libFuzzer target: the G-code parser and the trajectory built from what it accepts. Any input
+// either yields a GcodeError naming a line and column, or moves with finite geometry and feeds from
+// which a trajectory is built (or refused with a DesignError) whose samples are finite. Anything
+// else (another exception, a crash, a hang, a sanitizer report) is a bug.
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/path/gcode.hpp"
+#include "pmfbc_motion/path/trajectory.hpp"
+
+using namespace pmfbc_motion;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string program(reinterpret_cast<const char*>(data), size);
+  std::vector<GcodeMove> moves;
+  try {
+    moves = parseGcode(program);
+  } catch (const GcodeError& e) {
+    if (e.line() < 1 || e.column() < 1) std::abort();
+    return 0;
+  }
+  if (moves.empty()) return 0;
+  std::vector<Segment> segments;
+  std::vector<double> feeds;
+  for (const GcodeMove& m : moves) {
+    if (!m.segment.start().allFinite() || !m.segment.end().allFinite() || !(m.feed > 0.0) ||
+        !std::isfinite(m.feed))
+      std::abort();
+    segments.push_back(m.segment);
+    feeds.push_back(m.feed);
+  }
+  try {
+    const Trajectory tr(segments, feeds, PathLimits{}, 1e-3);
+    const auto n = static_cast<std::int64_t>(tr.cycles());
+    for (std::int64_t k : {std::int64_t{0}, std::int64_t{1}, n / 2, n - 1, n})
+      if (!tr.at(k).allFinite()) std::abort();
+  } catch (const DesignError&) {
+  }
+  return 0;
+}
