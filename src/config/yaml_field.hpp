@@ -30,6 +30,12 @@ class Field {
 
   bool has(const std::string& key) const { return node_.IsMap() && node_[key]; }
 
+  // A map key as a name; a key that is a list or a map (`[a]: 1`, found by fuzz_config) fails.
+  std::string keyName(const YAML::Node& key) const {
+    if (!key.IsScalar()) fail("a key must be a name, not a list or a map");
+    return key.Scalar();
+  }
+
   Field operator[](const std::string& key) const {
     if (!node_.IsMap()) fail("expected a map with key '" + key + "'");
     const YAML::Node child = node_[key];
@@ -44,7 +50,7 @@ class Field {
   void requireMap(const std::set<std::string>& allowed) const {
     if (!node_.IsMap()) fail("expected a map");
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = keyName(kv.first);
       if (allowed.count(key) == 0) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -56,7 +62,7 @@ class Field {
   std::vector<std::string> keys() const {
     if (!node_.IsMap() || node_.size() == 0) fail("expected a non-empty map");
     std::vector<std::string> k;
-    for (const auto& kv : node_) k.push_back(kv.first.as<std::string>());
+    for (const auto& kv : node_) k.push_back(keyName(kv.first));
     return k;
   }
 

@@ -51,6 +51,12 @@ std::vector<Word> words(const std::string& text, int line) {
     }
     if (used == 0 || !std::isfinite(value))
       throw GcodeError(line, column, std::string("expected a number after '") + letter + "'");
+    // Found by fuzz_gcode: "G3 I3e213" made an arc whose end was not finite. No machine has 1e9 of
+    // any unit (mm, inch, mm/min) on a word.
+    if (std::abs(value) > 1e9)
+      throw GcodeError(
+          line, column,
+          std::string("the number after '") + letter + "' is out of range (|x| <= 1e9)");
     i += used;
     out.push_back(Word{letter, value, column});
   }

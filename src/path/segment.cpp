@@ -59,6 +59,8 @@ Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center
   s.v_ = (ccw ? 1.0 : -1.0) * n.cross(s.u_);
   s.length_ = radius * sweep;
   s.end_ = center + radius * (std::cos(sweep) * s.u_ + std::sin(sweep) * s.v_);
+  if (!s.end_.allFinite() || !std::isfinite(s.length_))
+    throw DesignError("arc: the end point or the length is not finite");
   if (sweep >= 2.0 * M_PI) s.end_ = start;  // a full circle closes exactly
   if (end) {
     if ((*end - s.end_).norm() > 1e-9)

@@ -164,8 +164,8 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
         << "realtime mode did not run";
     EXPECT_EQ(o.status_.mode, "realtime");
     EXPECT_GT(o.status_.period_mean, 0.95e-3);
-    // A cycle that falls behind restarts the schedule rather than bursting, so on a busy machine the
-    // mean period exceeds 1 ms by the lateness; sanity only (figures: make bench).
+    // A cycle that falls behind restarts the schedule rather than bursting, so on a busy machine
+    // the mean period exceeds 1 ms by the lateness; sanity only (figures: make bench).
     EXPECT_LT(o.status_.period_mean, 1.15e-3);
     EXPECT_GE(o.status_.jitter_p999, o.status_.jitter_p99);
     EXPECT_GE(o.status_.jitter_max + 1e-6, o.status_.jitter_p999);

@@ -140,13 +140,14 @@ Cell* cell = nullptr;
 
 TEST(TrajectoryGenerator, TheCircleIsTheCoreTrajectoryOneReferencePerCycleAhead) {
   Cell& c = *cell;
-  ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "running" && c.last_cycle_ > 50; }))
-      << "the cell did not start";
+  // Running, and this node's reference subscription connected (it compares from the cycle before
+  // the contour's first).
+  ASSERT_TRUE(c.spinUntil([&] {
+    return c.status_.state == "running" && c.last_cycle_ > 50 && !c.references_[0].empty() &&
+           !c.references_[1].empty();
+  })) << "the cell did not start";
   const RunContour r = c.run("circle");
   ASSERT_TRUE(r.response.success) << r.response.message;
-  const RunContour again = c.run("line");
-  EXPECT_FALSE(again.response.success);
-  EXPECT_NE(again.response.message.find("is running"), std::string::npos) << again.response.message;
 
   const TrajectoryEvent* done = c.waitFor(TrajectoryEvent::DONE, r.response.contour_id);
   ASSERT_NE(done, nullptr) << "no done event";
@@ -263,6 +264,9 @@ TEST(TrajectoryGenerator, AHaltAbortsTheContourRefusesNewOnesAndRecoverRunsTheNe
   // node lags behind the cell.
   const RunContour r = c.run("circle", 0.6 / 60.0);
   ASSERT_TRUE(r.response.success) << r.response.message;
+  const RunContour again = c.run("line");
+  EXPECT_FALSE(again.response.success);
+  EXPECT_NE(again.response.message.find("is running"), std::string::npos) << again.response.message;
   ASSERT_TRUE(c.spinUntil([&] { return c.last_cycle_ > r.response.start_cycle + 500; }));
   c.trigger("/cell/halt");
   const TrajectoryEvent* aborted = c.waitFor(TrajectoryEvent::ABORTED, r.response.contour_id);

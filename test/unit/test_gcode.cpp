@@ -86,6 +86,7 @@ TEST(Gcode, MalformedProgramsNameLineAndColumn) {
   expectError("X10\n", 1, 1, "without a motion mode");
   expectError("F100\nG2 X100 Y0 R10\n", 2, 1, "smaller than half");
   expectError("F100\nG1 X1 R5\n", 2, 1, "straight move");
+  expectError("F3G3I3e213", 1, 5, "out of range");  // found by fuzz_gcode
 }
 
 }  // namespace

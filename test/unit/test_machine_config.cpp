@@ -145,6 +145,8 @@ TEST(MachineConfig, RejectsBadValuesNamingTheKey) {
   expectRejected("\\{method: given\\}", "{method: balanced_truncation, order: 3, match_dc_gain: 1}",
                  {"nominal_model.match_dc_gain", "true or false"});
   expectRejected("cases:", "cases: [", {"broken.yaml:", "YAML syntax error"});
+  // Found by fuzz_config: a key that is a list used to escape as a yaml-cpp exception.
+  expectRejected("cases:\n", "cases:\n  [q]: 1\n", {"cases", "a key must be a name"});
 }
 
 TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {
