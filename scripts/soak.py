@@ -6,7 +6,7 @@ usage: soak.py CYCLES
 
 Runs circles until the bridge has passed CYCLES cycles, then checks and prints: every contour's
 report complete with exactly one sample per cycle; the reports do not drift between repetitions
-(largest deviation from the median); no cycle lost or reordered in any block (/diagnostics:
+(the mean of the last 20 within 5 % or 0.1 um of the first 20's; the spread of single ones is shown); no cycle lost or reordered in any block (/diagnostics:
 missed, out of order, invalid; cycles done against the bridge); the nodelet manager's resident
 memory growth after the first 10 repetitions. Exits 1 when a check fails.
 """
@@ -78,9 +78,13 @@ def main():
         print("soak: %d cycles in %.0f s wall (%.0f cycles/s), %d circles" % (
             s.cycle, wall, s.cycle / wall, len(runs)))
         print("soak: incomplete or miscounted reports: %s" % (bad or "none"))
-        print("soak: contour RMS %.4f mm (median), largest deviation %.2f %%; tracking RMS %.4f mm, "
-              "largest deviation %.2f %%" % (statistics.median(rms) * 1e3, dev(rms) * 100,
-                                             statistics.median(trk) * 1e3, dev(trk) * 100))
+        # Drift: the mean of the last 20 repetitions against the first 20 (case vi's contour error
+        # is ~1 um, the size of the encoder step: single repetitions scatter by ~15 %).
+        drift = lambda v: abs(statistics.mean(v[-20:]) - statistics.mean(v[:20]))
+        print("soak: contour RMS %.4f mm (median), spread %.1f %%, drift %.5f mm; tracking RMS %.4f "
+              "mm, spread %.1f %%, drift %.5f mm" % (
+                  statistics.median(rms) * 1e3, dev(rms) * 100, drift(rms) * 1e3,
+                  statistics.median(trk) * 1e3, dev(trk) * 100, drift(trk) * 1e3))
         print("soak: bridge %s, missing commands %d" % (s.state, s.missing_commands))
         lost = 0
         for name, d in sorted(diagnostics.items()):
@@ -95,7 +99,8 @@ def main():
         print("soak: nodelet manager RSS %d kB after 10 circles, %d kB at the end: growth %d kB" % (
             rss_start or 0, rss_end, growth))
         ok = ok and not bad and lost == 0 and s.state == "running" and s.missing_commands == 0 \
-            and growth < 1024 and dev(rms) < 0.05
+            and growth < 1024 and drift(rms) < max(0.05 * statistics.median(rms), 1e-7) \
+            and drift(trk) < max(0.05 * statistics.median(trk), 1e-7)
     finally:
         for p in (launch, master):
             os.killpg(p.pid, signal.SIGINT)
