@@ -125,6 +125,13 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_cell PRIVATE ${PMFBC_WARNINGS})
   add_dependencies(test_cell ${PROJECT_NAME}_generate_messages_cpp)
 
+  add_rostest_gtest(test_cell_faults test/rostest/cell_faults.test
+    test/rostest/test_cell_faults.cpp)
+  target_include_directories(test_cell_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_cell_faults ${catkin_LIBRARIES} GTest::gtest)
+  target_compile_options(test_cell_faults PRIVATE ${PMFBC_WARNINGS})
+  add_dependencies(test_cell_faults ${PROJECT_NAME}_generate_messages_cpp)
+
   add_executable(test_bridge_faults EXCLUDE_FROM_ALL test/rostest/test_bridge_faults.cpp)
   target_include_directories(test_bridge_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_bridge_faults ${catkin_LIBRARIES} GTest::gtest)

@@ -1,0 +1,115 @@
+// rostest: a controller nodelet (y's DDOB) unloaded mid-contour. The bridge must fault with the
+// missing axis named and zero every command, the trajectory generator abort the contour, and
+// /cell/recover be refused while the command is missing. With the nodelet loaded again (it takes
+// the latched design), recover works and the next contour runs to a complete report.
+#include <gtest/gtest.h>
+#include <nodelet/NodeletLoad.h>
+#include <nodelet/NodeletUnload.h>
+#include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/ContourReport.h>
+#include <pmfbc_motion/RunContour.h>
+#include <pmfbc_motion/TrajectoryEvent.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+
+#include <map>
+
+#include "spin_until.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+TEST(CellFaults, AControllerUnloadedMidContourHaltsSafelyAndTheCellRecoversWhenItIsBack) {
+  ros::NodeHandle nh;
+  BridgeStatus status;
+  BridgeStatus first_fault;
+  std::map<std::uint32_t, ContourReport> reports;
+  std::vector<TrajectoryEvent> events;
+  std::map<std::uint64_t, double> applied_y;
+  std::vector<ros::Subscriber> subs;
+  subs.push_back(
+      nh.subscribe<BridgeStatus>("/cell/bridge_status", 100, [&](const BridgeStatus::ConstPtr& m) {
+        status = *m;
+        if (m->state == "faulted" && first_fault.state.empty()) first_fault = *m;
+      }));
+  subs.push_back(nh.subscribe<ContourReport>(
+      "/cell/report", 10, [&](const ContourReport::ConstPtr& m) { reports[m->contour_id] = *m; }));
+  subs.push_back(nh.subscribe<TrajectoryEvent>(
+      "/cell/trajectory/events", 10,
+      [&](const TrajectoryEvent::ConstPtr& m) { events.push_back(*m); }));
+  subs.push_back(nh.subscribe<AxisCommand>(
+      "/cell/y/applied_command", 100000,
+      [&](const AxisCommand::ConstPtr& m) { applied_y[m->cycle] = m->velocity; }));
+  ASSERT_TRUE(test::spinUntil([&] { return status.state == "running" && status.cycle > 100; }, 60))
+      << "the cell did not start";
+
+  RunContour slow;
+  slow.request.contour = "circle";
+  slow.request.feed = 0.6 / 60.0;
+  slow.request.radius = 0.03;
+  ASSERT_TRUE(ros::service::call("/cell/trajectory/run", slow));
+  ASSERT_TRUE(slow.response.success) << slow.response.message;
+  ASSERT_TRUE(test::spinUntil([&] { return status.cycle > slow.response.start_cycle + 1000; }, 60));
+
+  nodelet::NodeletUnload unload;
+  unload.request.name = "/cell/y/ddob";
+  ASSERT_TRUE(ros::service::call("/cell/manager/unload_nodelet", unload));
+  ASSERT_TRUE(unload.response.success);
+  ASSERT_TRUE(test::spinUntil([&] { return !first_fault.state.empty(); }, 30)) << "no fault";
+  EXPECT_NE(first_fault.reason.find("no command from axis y"), std::string::npos)
+      << first_fault.reason;
+  const auto aborted = [&] {
+    for (const TrajectoryEvent& e : events)
+      if (e.event == TrajectoryEvent::ABORTED && e.contour_id == slow.response.contour_id)
+        return true;
+    return false;
+  };
+  ASSERT_TRUE(test::spinUntil(aborted, 10)) << "the contour was not aborted";
+  // Zero commands to y after the fault while the nodelet is gone.
+  const std::uint64_t f = first_fault.fault_cycle;
+  ASSERT_TRUE(test::spinUntil([&] { return applied_y.count(f + 50) > 0; }, 30));
+  for (std::uint64_t k = f + 1; k <= f + 50; ++k)
+    if (applied_y.count(k)) {
+      ASSERT_EQ(applied_y[k], 0.0) << "cycle " << k;
+    }
+  std_srvs::Trigger recover;
+  ASSERT_TRUE(ros::service::call("/cell/recover", recover));
+  EXPECT_FALSE(recover.response.success) << "recover while the command is missing";
+
+  nodelet::NodeletLoad load;
+  load.request.name = "/cell/y/ddob";
+  load.request.type = "pmfbc_motion/DdobNodelet";
+  ASSERT_TRUE(ros::service::call("/cell/manager/load_nodelet", load));
+  ASSERT_TRUE(load.response.success);
+  ASSERT_TRUE(test::spinUntil(
+      [&] {
+        std_srvs::Trigger t;
+        return ros::service::call("/cell/recover", t) && t.response.success;
+      },
+      30))
+      << "recover refused after the nodelet is back: " << status.reason;
+  ASSERT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
+
+  RunContour line;
+  line.request.contour = "line";
+  line.request.feed = 5.0 / 60.0;
+  line.request.length = 0.02;
+  line.request.angle = 0.0;
+  ASSERT_TRUE(ros::service::call("/cell/trajectory/run", line));
+  ASSERT_TRUE(line.response.success) << line.response.message;
+  ASSERT_TRUE(test::spinUntil([&] { return reports.count(line.response.contour_id) > 0; }, 60));
+  const ContourReport& r = reports[line.response.contour_id];
+  EXPECT_EQ(r.status, "complete");
+  EXPECT_LT(r.contour_max, 0.05e-3) << "the next contour runs normally";
+  EXPECT_EQ(status.state, "running") << status.reason;
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_cell_faults");
+  return RUN_ALL_TESTS();
+}
