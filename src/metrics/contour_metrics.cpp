@@ -16,22 +16,11 @@ ContourMetrics::ContourMetrics(std::vector<Segment> path) : path_(std::move(path
 }
 
 double ContourMetrics::distance(const Eigen::Vector3d& p) const {
-  double d = std::numeric_limits<double>::infinity();
-  for (const Segment& s : path_) d = std::min(d, s.distance(p));
-  return d;
+  return distanceToPath(path_, p);
 }
 
 Eigen::Vector3d ContourMetrics::closest(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d best = path_.front().closest(p);
-  double d = (p - best).norm();
-  for (std::size_t i = 1; i < path_.size(); ++i) {
-    const Eigen::Vector3d c = path_[i].closest(p);
-    if ((p - c).norm() < d) {
-      d = (p - c).norm();
-      best = c;
-    }
-  }
-  return best;
+  return closestOnPath(path_, p);
 }
 
 double ContourMetrics::add(const Eigen::Vector3d& r, const Eigen::Vector3d& a) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "pmfbc_motion/design/design_error.hpp"
 
@@ -113,6 +114,21 @@ Eigen::Vector3d Segment::closest(const Eigen::Vector3d& p) const {
   if (phi <= sweep_) return center_ + radius_ * (a * u_ + b * v_) / r;
   const Eigen::Vector3d s = point(0.0);
   return (p - s).norm() <= (p - end_).norm() ? s : end_;
+}
+
+double distanceToPath(const std::vector<Segment>& path, const Eigen::Vector3d& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const Segment& s : path) d = std::min(d, s.distance(p));
+  return d;
+}
+
+Eigen::Vector3d closestOnPath(const std::vector<Segment>& path, const Eigen::Vector3d& p) {
+  Eigen::Vector3d best = path.front().closest(p);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector3d c = path[i].closest(p);
+    if ((p - c).norm() < (p - best).norm()) best = c;
+  }
+  return best;
 }
 
 }  // namespace pmfbc_motion

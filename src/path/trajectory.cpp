@@ -104,9 +104,7 @@ double Trajectory::length() const {
 }
 
 double Trajectory::distance(const Eigen::Vector3d& p) const {
-  double d = std::numeric_limits<double>::infinity();
-  for (const Segment& s : segments_) d = std::min(d, s.distance(p));
-  return d;
+  return distanceToPath(segments_, p);
 }
 
 TrajectoryRunner::TrajectoryRunner(const Trajectory& trajectory, double max_override)

@@ -100,6 +100,8 @@ void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
     for (const PathSegment& s : m->segments) segments.push_back(fromMsg(s));
     Run r;
     r.metrics = std::make_unique<ContourMetrics>(segments);
+    for (const geometry_msgs::PoseStamped& p : displayPath(segments, frame_id_).poses)
+      r.programmed.push_back(p.pose.position);
     r.path = *m;
     run_ = std::move(r);
   } catch (const DesignError& e) {
@@ -273,8 +275,7 @@ void ContourMonitorRos::publishMarkers() {
     const Run& run = *run_;
     visualization_msgs::Marker programmed =
         marker("programmed", visualization_msgs::Marker::LINE_STRIP, 3e-4);
-    for (const geometry_msgs::PoseStamped& p : displayPath(run.metrics->path(), frame_id_).poses)
-      programmed.points.push_back(p.pose.position);
+    programmed.points = run.programmed;
     array.markers.push_back(programmed);
     if (run.actual.size() >= 2) {
       double scale = color_scale_;

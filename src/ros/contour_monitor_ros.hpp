@@ -55,6 +55,7 @@ class ContourMonitorRos {
   struct Run {
     ProgrammedPath path;
     std::unique_ptr<ContourMetrics> metrics;
+    std::vector<geometry_msgs::Point> programmed;  // the path's polyline, for the markers
     std::string case_name;
     std::optional<std::uint64_t> end_cycle;  // the last cycle measured, once the contour is done
     std::vector<Eigen::Vector3d> actual;     // decimated, for the markers

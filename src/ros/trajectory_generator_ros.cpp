@@ -12,7 +12,6 @@
 
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
-#include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/path/contours.hpp"
 #include "pmfbc_motion/path/gcode.hpp"
 
@@ -167,59 +166,55 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
   std::vector<Segment> segments;
   std::vector<double> feeds;
   name = req.contour;
-  try {
-    if (req.contour == "circle" || req.contour == "line") {
-      if (!(req.feed > 0.0) || !std::isfinite(req.feed))
-        throw std::runtime_error("feed must be finite and > 0 [m/s], got " +
-                                 std::to_string(req.feed));
-      if (req.contour == "circle") {
-        segments.push_back(circleFrom(here, req.radius, req.start_angle, !req.clockwise));
-        if (!req.center.empty()) {
-          if (req.center.size() != 2) throw std::runtime_error("center: expected x and y");
-          const Eigen::Vector3d c(req.center[0], req.center[1], here.z());
-          if ((segments.back().center() - c).norm() > 1e-6) {
-            std::ostringstream msg;
-            msg << "center (" << c.x() << ", " << c.y() << ") m is not radius " << req.radius
-                << " m from the axes at (" << here.x() << ", " << here.y() << ") m at start_angle "
-                << req.start_angle << " rad";
-            throw std::runtime_error(msg.str());
-          }
+  if (req.contour == "circle" || req.contour == "line") {
+    if (!(req.feed > 0.0) || !std::isfinite(req.feed))
+      throw std::runtime_error("feed must be finite and > 0 [m/s], got " +
+                               std::to_string(req.feed));
+    if (req.contour == "circle") {
+      segments.push_back(circleFrom(here, req.radius, req.start_angle, !req.clockwise));
+      if (!req.center.empty()) {
+        if (req.center.size() != 2) throw std::runtime_error("center: expected x and y");
+        const Eigen::Vector3d c(req.center[0], req.center[1], here.z());
+        if ((segments.back().center() - c).norm() > 1e-6) {
+          std::ostringstream msg;
+          msg << "center (" << c.x() << ", " << c.y() << ") m is not radius " << req.radius
+              << " m from the axes at (" << here.x() << ", " << here.y() << ") m at start_angle "
+              << req.start_angle << " rad";
+          throw std::runtime_error(msg.str());
         }
-      } else {
-        segments.push_back(lineFrom(here, req.length, req.angle));
-      }
-      feeds.push_back(req.feed);
-    } else if (req.contour == "gcode") {
-      std::string program = req.program;
-      if (program.empty()) {
-        if (req.file.empty()) throw std::runtime_error("gcode: give program or file");
-        std::ifstream in(req.file);
-        if (!in) throw std::runtime_error("gcode: cannot read file '" + req.file + "'");
-        std::ostringstream s;
-        s << in.rdbuf();
-        program = s.str();
-        name = "gcode " + req.file;
-      }
-      GcodeOptions options;
-      options.start = here;
-      options.rapid_feed = config_.rapid_feed;
-      std::vector<GcodeMove> moves;
-      try {
-        moves = parseGcode(program, options);
-      } catch (const GcodeError& e) {
-        throw std::runtime_error("gcode " + (req.file.empty() ? "" : req.file + " ") + e.what());
-      }
-      if (moves.empty()) throw std::runtime_error("gcode: the program has no moves");
-      for (const GcodeMove& m : moves) {
-        segments.push_back(m.segment);
-        feeds.push_back(m.feed);
       }
     } else {
-      throw std::runtime_error("contour: unknown '" + req.contour +
-                               "' (expected circle, line or gcode)");
+      segments.push_back(lineFrom(here, req.length, req.angle));
     }
-  } catch (const DesignError& e) {
-    throw std::runtime_error(e.what());
+    feeds.push_back(req.feed);
+  } else if (req.contour == "gcode") {
+    std::string program = req.program;
+    if (program.empty()) {
+      if (req.file.empty()) throw std::runtime_error("gcode: give program or file");
+      std::ifstream in(req.file);
+      if (!in) throw std::runtime_error("gcode: cannot read file '" + req.file + "'");
+      std::ostringstream s;
+      s << in.rdbuf();
+      program = s.str();
+      name = "gcode " + req.file;
+    }
+    GcodeOptions options;
+    options.start = here;
+    options.rapid_feed = config_.rapid_feed;
+    std::vector<GcodeMove> moves;
+    try {
+      moves = parseGcode(program, options);
+    } catch (const GcodeError& e) {
+      throw std::runtime_error("gcode " + (req.file.empty() ? "" : req.file + " ") + e.what());
+    }
+    if (moves.empty()) throw std::runtime_error("gcode: the program has no moves");
+    for (const GcodeMove& m : moves) {
+      segments.push_back(m.segment);
+      feeds.push_back(m.feed);
+    }
+  } else {
+    throw std::runtime_error("contour: unknown '" + req.contour +
+                             "' (expected circle, line or gcode)");
   }
   // Every point the path can reach must lie in the machine's axes.
   const std::size_t n = config_.axis_names.size();
@@ -232,11 +227,7 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
                                  " but the machine has " + std::to_string(n) + " axes");
     }
   }
-  try {
-    return std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time);
-  } catch (const DesignError& e) {
-    throw std::runtime_error(e.what());
-  }
+  return std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time);
 }
 
 bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Response& res) {

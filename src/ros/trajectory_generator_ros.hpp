@@ -59,7 +59,8 @@ class TrajectoryGeneratorRos {
   void onStatus(const BridgeStatus::ConstPtr& msg);
   void onOverride(const std_msgs::Float64::ConstPtr& msg);
   bool onRun(RunContour::Request& req, RunContour::Response& res);
-  // Builds the contour of a request from `here`; throws std::runtime_error naming what is wrong.
+  // Builds the contour of a request from `here`; throws std::runtime_error (or a
+  // DesignError, one) naming what is wrong.
   std::unique_ptr<Trajectory> build(const RunContour::Request& req, const Eigen::Vector3d& here,
                                     std::string& name) const;
   void publishReferences(std::uint64_t cycle);

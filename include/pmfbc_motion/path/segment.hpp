@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <optional>
+#include <vector>
 
 namespace pmfbc_motion {
 
@@ -53,5 +54,9 @@ class Segment {
   double length_ = 0.0;
   Eigen::Vector3d end_ = Eigen::Vector3d::Zero();  // exact: the programmed end point
 };
+
+// Over a path of segments: the shortest distance from p, and the nearest point (exact).
+double distanceToPath(const std::vector<Segment>& path, const Eigen::Vector3d& p);
+Eigen::Vector3d closestOnPath(const std::vector<Segment>& path, const Eigen::Vector3d& p);
 
 }  // namespace pmfbc_motion
