@@ -4,6 +4,7 @@ PMFBC_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PMFBC_BUILD="${PMFBC_BUILD:-$PMFBC_ROOT/build}"
 PMFBC_WS="$PMFBC_BUILD/ws"
 PMFBC_CORE_BUILD="$PMFBC_BUILD/core"
+mkdir -p "$PMFBC_BUILD"  # every script logs into it, on a fresh clone too
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
 export PYTHONNOUSERSITE=1
 unset PYTHONPATH PYENV_VERSION
