@@ -119,6 +119,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_trajectory_generator ${PROJECT_NAME}_ros GTest::gtest)
   target_compile_options(test_trajectory_generator PRIVATE ${PMFBC_WARNINGS})
 
+  add_rostest_gtest(test_monitor test/rostest/monitor.test test/rostest/test_monitor.cpp)
+  target_include_directories(test_monitor SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_monitor ${PROJECT_NAME}_ros GTest::gtest)
+  target_compile_options(test_monitor PRIVATE ${PMFBC_WARNINGS})
+
   add_rostest_gtest(test_cell test/rostest/cell.test test/rostest/test_cell.cpp)
   target_include_directories(test_cell SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_cell ${catkin_LIBRARIES} GTest::gtest)

@@ -108,9 +108,9 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, std::string*
     const std::string description = cfg_.caseSpec(c.case_name).feedback == FeedbackKind::kPmfbc
                                         ? "alpha " + std::to_string(c.alpha)
                                         : std::string("proportional");
-    CellDesignCoefficients msg =
-        toMessage(d, ++design_id_, switch_cycle, max_preview_, description);
-    msg.blend_cycles = static_cast<std::uint32_t>(blend_cycles_);
+    auto msg = boost::make_shared<CellDesignCoefficients>(
+        toMessage(d, ++design_id_, switch_cycle, max_preview_, description));
+    msg->blend_cycles = static_cast<std::uint32_t>(blend_cycles_);
     design_pub_.publish(msg);
     ROS_INFO("cell designer: design %u, case %s (%s%s%s), all axes switch at cycle %lu", design_id_,
              c.case_name.c_str(), description.c_str(), c.ddob ? ", DDOB" : "",

@@ -82,6 +82,10 @@ ContourMonitorRos::ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : 
   error_pub_ = nh_.advertise<ContourError>("contour_error", 10000);
   report_pub_ = nh_.advertise<ContourReport>("report", 10, true);
   marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("contour_markers", 2);
+  updater_.setHardwareID("pmfbc_motion");
+  updater_.add("contour monitor", this, &ContourMonitorRos::diagnose);
+  diag_timer_ = nh_.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
   if (marker_rate > 0.0)
     marker_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / marker_rate),
                                         [this](const ros::WallTimerEvent&) { publishMarkers(); });
@@ -107,6 +111,7 @@ void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
   } catch (const DesignError& e) {
     ROS_ERROR("contour monitor: %s: contour %u rejected: %s",
               subs_[2 * axes_.size()].getTopic().c_str(), m->contour_id, e.what());
+    ++paths_rejected_;
     return;
   }
   if (!record_dir_.empty()) {
@@ -119,12 +124,8 @@ void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
     for (const std::string& a : axes_) run_->record << ",a_" << a;
     run_->record << ",contour_error,tracking_error\n";
   }
-  // Cycles of the contour that ran before its path arrived.
-  for (std::uint64_t k = m->start_cycle;; ++k) {
-    const Sample& old = samples_[k % kReferenceSlots];
-    if (old.cycle != k) break;
-    measure(k, old.reference, old.actual);
-  }
+  run_->next_cycle = m->start_cycle;
+  catchUp();  // the cycles of the contour that ran before its path arrived
 }
 
 void ContourMonitorRos::onEvent(const TrajectoryEvent::ConstPtr& m) {
@@ -132,15 +133,22 @@ void ContourMonitorRos::onEvent(const TrajectoryEvent::ConstPtr& m) {
   if (!run_ || !run_->active || m->contour_id != run_->path.contour_id) return;
   if (m->event == TrajectoryEvent::DONE) {
     run_->end_cycle = m->cycle + settle_cycles_;
-    if (run_->last_cycle >= *run_->end_cycle) {
+    if (run_->next_cycle > *run_->end_cycle + 1) {
       ROS_WARN(
-          "contour monitor: the done event of contour %u came %lu cycles late: the report "
-          "has that many samples more",
-          m->contour_id, static_cast<unsigned long>(run_->last_cycle - *run_->end_cycle));
+          "contour monitor: the done event of contour %u came more than %lu cycles late: the "
+          "report has %lu samples more",
+          m->contour_id, static_cast<unsigned long>(kEventLag),
+          static_cast<unsigned long>(run_->next_cycle - *run_->end_cycle - 1));
+      ++late_events_;
       finish("complete");
+      return;
     }
+    catchUp();
   }
-  if (m->event == TrajectoryEvent::ABORTED) finish("aborted");
+  if (m->event == TrajectoryEvent::ABORTED) {
+    catchUp(true);
+    if (run_->active) finish("aborted");
+  }
 }
 
 void ContourMonitorRos::onReference(std::size_t axis, const AxisReference::ConstPtr& m) {
@@ -167,11 +175,45 @@ void ContourMonitorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPt
     r[j] = reference_value_[i][slot];
   }
   tool_ = a;
-  if (!a.allFinite() || !r.allFinite()) return;
+  if (!a.allFinite() || !r.allFinite()) {
+    ++non_finite_samples_;
+    ROS_WARN_THROTTLE(1.0,
+                      "contour monitor: cycle %lu has a non-finite reference or feedback: "
+                      "not measured",
+                      static_cast<unsigned long>(k));
+    return;
+  }
   samples_[slot] = Sample{k, r, a};
-  if (run_ && run_->active && k >= run_->path.start_cycle &&
-      (run_->last_cycle == 0 || k > run_->last_cycle))
-    measure(k, r, a);
+  newest_cycle_ = k;
+  catchUp();
+}
+
+void ContourMonitorRos::catchUp(bool to_newest) {
+  if (!run_ || !run_->active || !newest_cycle_) return;
+  Run& run = *run_;
+  const std::uint64_t newest = *newest_cycle_;
+  // The oldest cycle still in the ring; older ones of this contour are lost (counted).
+  if (newest >= kReferenceSlots && run.next_cycle + kReferenceSlots <= newest) {
+    const std::uint64_t oldest = newest - kReferenceSlots + 1;
+    lost_samples_ += oldest - run.next_cycle;
+    run.next_cycle = oldest;
+  }
+  for (; run.active && run.next_cycle <= newest; ++run.next_cycle) {
+    const std::uint64_t k = run.next_cycle;
+    if (run.end_cycle && k > *run.end_cycle) {
+      finish("complete");
+      return;
+    }
+    // Past the planned end (settling included) the done event decides where the report ends:
+    // wait for it up to kEventLag cycles, so that a late event (a subscription that connected
+    // late, a busy machine) still gives the report of exactly its cycles.
+    if (!run.end_cycle && !to_newest && k > run.path.end_cycle + settle_cycles_ &&
+        newest - k < kEventLag)
+      return;
+    const Sample& s = samples_[k % kReferenceSlots];
+    if (s.cycle == k) measure(k, s.reference, s.actual);
+  }
+  if (run.active && run.end_cycle && run.next_cycle > *run.end_cycle) finish("complete");
 }
 
 void ContourMonitorRos::measure(std::uint64_t k, const Eigen::Vector3d& r,
@@ -205,7 +247,6 @@ void ContourMonitorRos::measure(std::uint64_t k, const Eigen::Vector3d& r,
     run.actual_error.push_back(e);
     run.magnified_base.push_back(run.metrics->closest(a));
   }
-  if (run.end_cycle && k >= *run.end_cycle) finish("complete");
 }
 
 void ContourMonitorRos::finish(const std::string& status) {
@@ -234,6 +275,7 @@ void ContourMonitorRos::finish(const std::string& status) {
   rep.roundness = f.roundness;
   rep.circular_deviation = f.circular_deviation;
   report_pub_.publish(rep);
+  ++reports_;
   ROS_INFO(
       "contour report | id %u | case %s | %s | %.0f mm/min | %s | contour RMS %.4f max %.4f mm | "
       "tracking RMS %.4f max %.4f mm | roundness %.4f mm | circular deviation %.4f mm | %lu "
@@ -298,6 +340,23 @@ void ContourMonitorRos::publishMarkers() {
     }
   }
   marker_pub_.publish(array);
+}
+
+void ContourMonitorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (lost_samples_ + late_events_ + non_finite_samples_ > 0)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "samples lost or not measured");
+  else if (run_ && run_->active)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "measuring " + run_->path.name);
+  else
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "idle");
+  stat.add("newest cycle", newest_cycle_ ? std::to_string(*newest_cycle_) : "none");
+  stat.add("contour id", run_ ? run_->path.contour_id : 0u);
+  stat.add("reports", reports_);
+  stat.add("non-finite samples", non_finite_samples_);
+  stat.add("samples lost", lost_samples_);
+  stat.add("late done events", late_events_);
+  stat.add("paths rejected", paths_rejected_);
 }
 
 }  // namespace pmfbc_motion

@@ -6,7 +6,8 @@
 //
 //   subscribes  path (ProgrammedPath), trajectory/events (TrajectoryEvent), design
 //               (CellDesignCoefficients: the case in force), <axis>/reference, <axis>/feedback
-//   publishes   contour_error (ContourError, every cycle of a contour), report (ContourReport,
+//   publishes   /diagnostics (the counters below), contour_error (ContourError, every cycle of a
+//   contour), report (ContourReport,
 //               latched), contour_markers (visualization_msgs/MarkerArray): namespaces
 //               "programmed" (the path), "actual" (the feedback, coloured green to red by the
 //               contour error, red at ~color_scale), "error_magnified" (the programmed point plus
@@ -19,6 +20,7 @@
 //               cycle, reference, actual and errors, for the plots)
 #pragma once
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
@@ -52,12 +54,15 @@ class ContourMonitorRos {
   // The monitor is not in the loop: in lockstep on a busy machine it may lag the cycle by many
   // cycles; a long subscriber queue makes it catch up later instead of losing samples.
   static constexpr std::uint32_t kQueue = 200000;
+  // How many cycles past a contour's planned end the monitor waits for its done event.
+  static constexpr std::uint64_t kEventLag = kReferenceSlots - 24;
   struct Run {
     ProgrammedPath path;
     std::unique_ptr<ContourMetrics> metrics;
     std::vector<geometry_msgs::Point> programmed;  // the path's polyline, for the markers
     std::string case_name;
     std::optional<std::uint64_t> end_cycle;  // the last cycle measured, once the contour is done
+    std::uint64_t next_cycle = 0;            // the next cycle to measure
     std::vector<Eigen::Vector3d> actual;     // decimated, for the markers
     std::vector<double> actual_error;
     std::vector<Eigen::Vector3d> magnified_base;  // the nearest programmed point of each
@@ -72,8 +77,12 @@ class ContourMonitorRos {
   void onReference(std::size_t axis, const AxisReference::ConstPtr& msg);
   void onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& msg);
   void measure(std::uint64_t k, const Eigen::Vector3d& reference, const Eigen::Vector3d& actual);
+  // Measures the ring's samples of the run from next_cycle on, in order; to_newest: all of them,
+  // without waiting for the done event.
+  void catchUp(bool to_newest = false);
   void finish(const std::string& status);
   void publishMarkers();
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
@@ -99,7 +108,13 @@ class ContourMonitorRos {
     Eigen::Vector3d reference, actual;
   };
   std::array<Sample, kReferenceSlots> samples_;
+  std::optional<std::uint64_t> newest_cycle_;  // of samples_
   std::optional<Run> run_;
+  // Counted in diagnostics: cycles not measured for a non-finite reference or feedback, cycles of
+  // a contour lost before they were measured (the ring overwritten), done events that came more
+  // than kEventLag cycles late, programmed paths refused, reports published.
+  std::uint64_t non_finite_samples_ = 0, lost_samples_ = 0, late_events_ = 0;
+  std::uint64_t paths_rejected_ = 0, reports_ = 0;
   Eigen::Vector3d tool_ = Eigen::Vector3d::Zero();
 
   std::vector<ros::Subscriber> subs_;
@@ -107,6 +122,8 @@ class ContourMonitorRos {
   ros::Publisher report_pub_;
   ros::Publisher marker_pub_;
   ros::WallTimer marker_timer_;
+  diagnostic_updater::Updater updater_;
+  ros::WallTimer diag_timer_;
 };
 
 }  // namespace pmfbc_motion

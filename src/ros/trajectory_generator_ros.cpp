@@ -260,17 +260,17 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   c.start_cycle = *next_reference_cycle_;
   const std::uint64_t end_cycle = c.start_cycle + c.trajectory->cycles() - 1;
 
-  ProgrammedPath path;
-  path.contour_id = c.id;
-  path.name = c.name;
-  path.frame_id = frame_id_;
-  path.start_cycle = c.start_cycle;
-  path.end_cycle = end_cycle;
-  path.length = c.trajectory->length();
+  auto path = boost::make_shared<ProgrammedPath>();
+  path->contour_id = c.id;
+  path->name = c.name;
+  path->frame_id = frame_id_;
+  path->start_cycle = c.start_cycle;
+  path->end_cycle = end_cycle;
+  path->length = c.trajectory->length();
   for (std::size_t i = 0; i < c.trajectory->segments().size(); ++i) {
     const double feed = c.trajectory->limits()[i].feed;
-    path.segments.push_back(toMsg(c.trajectory->segments()[i], feed));
-    path.feed = std::max(path.feed, feed);
+    path->segments.push_back(toMsg(c.trajectory->segments()[i], feed));
+    path->feed = std::max(path->feed, feed);
   }
   path_pub_.publish(path);
   nav_msgs::Path display = displayPath(c.trajectory->segments(), frame_id_);
@@ -295,15 +295,17 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
 
 void TrajectoryGeneratorRos::publishEvent(const std::string& event, std::uint64_t cycle,
                                           const std::string& message) {
-  TrajectoryEvent e;
-  e.event = event;
-  e.contour_id = contour_ ? contour_->id : 0;
-  e.name = contour_ ? contour_->name : "";
-  e.start_cycle = contour_ ? contour_->start_cycle : 0;
-  e.cycle = cycle;
-  e.message = message;
+  // Published as a pointer, like every message of the cycle: delivered in-process at once, in
+  // order with the references (a message published by value waits for the poll thread).
+  auto e = boost::make_shared<TrajectoryEvent>();
+  e->event = event;
+  e->contour_id = contour_ ? contour_->id : 0;
+  e->name = contour_ ? contour_->name : "";
+  e->start_cycle = contour_ ? contour_->start_cycle : 0;
+  e->cycle = cycle;
+  e->message = message;
   event_pub_.publish(e);
-  last_event_ = event + " " + e.name;
+  last_event_ = event + " " + e->name;
 }
 
 void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
