@@ -9,7 +9,10 @@
        stack gets, for the pipeline-latency comparison -->
   <arg name="standalone" default="false"/>
   <arg name="how" value="$(eval 'standalone' if standalone else 'load')"/>
-  <arg name="where" value="$(eval '' if standalone else manager)"/>
+  <!-- No bond between a loader process and the manager: on a busy machine the bond's heartbeat
+       can miss its timeout and the manager then silently unloads a controller (seen in the
+       lockstep tests). The manager is required instead (controllers.launch). -->
+  <arg name="where" value="$(eval '' if standalone else manager + ' --no-bond')"/>
 
   <group ns="/cell/$(arg axis)">
     <node pkg="nodelet" type="nodelet" name="zpetc" args="$(arg how) pmfbc_motion/ZpetcNodelet $(arg where)" output="screen">

@@ -6,11 +6,11 @@
   <arg name="manager" default="/cell/manager"/>
   <arg name="cycles" default="0"/>            <!-- stop after this many cycles; 0 = run -->
   <arg name="record" default=""/>             <!-- file for the feedback stream -->
-  <arg name="command_timeout" default="1.0"/> <!-- [s] lockstep -->
+  <arg name="command_timeout" default="2.0"/> <!-- [s] lockstep: wall time, long enough for a busy machine -->
   <arg name="min_feedback_subscribers" default="1"/>
 
   <group ns="/cell">
-    <node pkg="nodelet" type="nodelet" name="bridge" args="load pmfbc_motion/DriveBridgeNodelet $(arg manager)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="bridge" args="load pmfbc_motion/DriveBridgeNodelet $(arg manager) --no-bond" output="screen">
       <param name="config" value="$(arg config)"/>
       <param name="mode" value="$(arg mode)"/>
       <param name="cycles" value="$(arg cycles)"/>

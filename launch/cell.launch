@@ -45,7 +45,7 @@
   </include>
 
   <group ns="/cell">
-    <node pkg="nodelet" type="nodelet" name="monitor" args="load pmfbc_motion/ContourMonitorNodelet /cell/manager" output="screen">
+    <node pkg="nodelet" type="nodelet" name="monitor" args="load pmfbc_motion/ContourMonitorNodelet /cell/manager --no-bond" output="screen">
       <param name="config" value="$(arg config)"/>
       <param name="magnification" value="$(arg magnification)"/>
       <param name="record_dir" value="$(arg record_dir)"/>

@@ -14,7 +14,9 @@
   <arg name="standalone" default="false"/>  <!-- each block its own process (TCPROS) -->  <!-- tests put a relay between x's DDOB and the bridge -->
 
   <group ns="/cell">
-    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen">
+    <!-- Required: the nodelets are loaded without bonds (axis.launch), so the launch ends when the
+         manager dies. -->
+    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true">
       <param name="num_worker_threads" value="2"/>
     </node>
     <node pkg="pmfbc_motion" type="cell_designer" name="designer" output="screen" required="true">

@@ -6,7 +6,7 @@
   <arg name="max_preview" default="8"/>  <!-- [samples] as the designer's -->
 
   <group ns="/cell">
-    <node pkg="nodelet" type="nodelet" name="trajectory_generator" args="load pmfbc_motion/TrajectoryGeneratorNodelet $(arg manager)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="trajectory_generator" args="load pmfbc_motion/TrajectoryGeneratorNodelet $(arg manager) --no-bond" output="screen">
       <param name="config" value="$(arg config)"/>
       <param name="max_preview" value="$(arg max_preview)"/>
     </node>

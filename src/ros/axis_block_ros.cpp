@@ -101,6 +101,16 @@ void AxisBlockRos::cycleDone(std::uint64_t cycle) {
     ++late_;
 }
 
+void AxisBlockRos::restartNumbering(std::uint64_t last_cycle) {
+  ++restarts_;
+  restart_pending_ = true;
+  if (pending_) switch_cycle_ = 0;  // its switch cycle was of the old numbering
+  ROS_WARN(
+      "%s %s: the cycle master restarted (cycle 0 after %lu): new cycle numbering, state "
+      "reset to rest",
+      block_.c_str(), axis_.c_str(), static_cast<unsigned long>(last_cycle));
+}
+
 void AxisBlockRos::rejectInput(const std::string& topic, std::uint64_t cycle, const char* why) {
   ++invalid_;
   ROS_ERROR_THROTTLE(1.0, "%s %s: rejected %s for cycle %lu: %s", block_.c_str(), axis_.c_str(),
@@ -128,6 +138,7 @@ void AxisBlockRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("late", late_);
   stat.add("late design switches", late_switches_);
   stat.add("rejected designs", rejected_designs_);
+  stat.add("cycle master restarts", restarts_);
 }
 
 }  // namespace pmfbc_motion

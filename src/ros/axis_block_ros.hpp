@@ -25,6 +25,10 @@ namespace pmfbc_motion {
 
 class AxisBlockRos {
  public:
+  // The outgoing queue of a per-cycle output topic: in lockstep a subscriber over TCP (rostopic,
+  // rosbag, a test) must not lose cycles in bursts; intra-process delivery does not queue.
+  static constexpr std::uint32_t kObserverQueue = 10000;
+
   AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& block);
   virtual ~AxisBlockRos() = default;
   AxisBlockRos(const AxisBlockRos&) = delete;
@@ -46,6 +50,14 @@ class AxisBlockRos {
   // Bookkeeping of an input's arrival and of a computed cycle (late detection, counters).
   void inputArrived(std::uint64_t cycle);
   void cycleDone(std::uint64_t cycle);
+  // The cycle master restarted after `last_cycle`: counted and logged; a pending design switches
+  // at the new numbering's first cycle; restartPending() is true until takeRestart().
+  void restartNumbering(std::uint64_t last_cycle);
+  bool takeRestart() {
+    const bool r = restart_pending_;
+    restart_pending_ = false;
+    return r;
+  }
   // Counts a message rejected for a non-finite value, with a throttled log line naming the topic.
   void rejectInput(const std::string& topic, std::uint64_t cycle, const char* why);
   bool stateDue(std::uint64_t cycle) const { return decimation_ <= 1 || cycle % decimation_ == 0; }
@@ -80,6 +92,8 @@ class AxisBlockRos {
   std::uint64_t no_design_ = 0;
   std::uint64_t rejected_designs_ = 0;
   std::uint64_t late_switches_ = 0;
+  std::uint64_t restarts_ = 0;
+  bool restart_pending_ = false;
   std::uint64_t first_input_cycle_ = UINT64_MAX;
   ros::WallTime first_input_time_;
 };
@@ -108,8 +122,20 @@ class JoinedBlockRos : public AxisBlockRos {
   // A repeat of the cycle computed last is answered with the same output again: the bridge
   // publishes feedback(0) again at start-up until it is answered, and an output lost before its
   // subscriber had connected would otherwise stall the start.
-  bool offerInput(std::size_t slot, std::uint64_t cycle, const Value& value) {
-    const JoinResult r = join_.offer(slot, cycle, value);
+  // An input for `first_cycle` (the cycle master's first) after more than kRestartAfter later
+  // cycles were computed means the master restarted (a bridge nodelet loaded again): the join
+  // forgets the old numbering and takeRestart() tells the derived class to reset the block's state
+  // bumplessly. (Closer to the start, a first cycle again is a start-up repeat: answered below.)
+  static constexpr std::uint64_t kRestartAfter = 64;
+  bool offerInput(std::size_t slot, std::uint64_t cycle, const Value& value,
+                  std::uint64_t first_cycle = 0) {
+    JoinResult r = join_.offer(slot, cycle, value);
+    if (r == JoinResult::kStale && cycle == first_cycle &&
+        join_.cycle() > first_cycle + kRestartAfter) {
+      restartNumbering(join_.cycle());
+      join_.restart();
+      r = join_.offer(slot, cycle, value);
+    }
     if (r == JoinResult::kStale && cycle == join_.cycle() && last_output_)
       output_pub_.publish(last_output_);
     return r == JoinResult::kComplete;

@@ -183,6 +183,16 @@ void ContourMonitorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPt
                       static_cast<unsigned long>(k));
     return;
   }
+  if (newest_cycle_ && k < *newest_cycle_) {
+    // Only a restarted cycle master goes back (each axis's feedback comes in order): the old
+    // numbering's samples are gone, and so is a contour of it.
+    ROS_WARN("contour monitor: the cycle master restarted (cycle %lu after %lu)",
+             static_cast<unsigned long>(k), static_cast<unsigned long>(*newest_cycle_));
+    ++restarts_;
+    catchUp(true);
+    if (run_ && run_->active) finish("aborted");
+    for (Sample& old : samples_) old.cycle = UINT64_MAX;
+  }
   samples_[slot] = Sample{k, r, a};
   newest_cycle_ = k;
   catchUp();
@@ -357,6 +367,7 @@ void ContourMonitorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   stat.add("samples lost", lost_samples_);
   stat.add("late done events", late_events_);
   stat.add("paths rejected", paths_rejected_);
+  stat.add("cycle master restarts", restarts_);
 }
 
 }  // namespace pmfbc_motion

@@ -114,7 +114,7 @@ class ContourMonitorRos {
   // a contour lost before they were measured (the ring overwritten), done events that came more
   // than kEventLag cycles late, programmed paths refused, reports published.
   std::uint64_t non_finite_samples_ = 0, lost_samples_ = 0, late_events_ = 0;
-  std::uint64_t paths_rejected_ = 0, reports_ = 0;
+  std::uint64_t paths_rejected_ = 0, reports_ = 0, restarts_ = 0;
   Eigen::Vector3d tool_ = Eigen::Vector3d::Zero();
 
   std::vector<ros::Subscriber> subs_;

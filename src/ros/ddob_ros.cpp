@@ -7,7 +7,7 @@
 namespace pmfbc_motion {
 
 DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "ddob") {
-  output_pub_ = nh_.advertise<AxisCommand>("command", 100);
+  output_pub_ = nh_.advertise<AxisCommand>("command", kObserverQueue);
   state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   control_sub_ = nh_.subscribe<AxisCommand>(
@@ -38,6 +38,7 @@ void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& valu
   inputArrived(cycle);
   if (!offerInput(slot, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
+  if (takeRestart()) block_->reset();              // no disturbance estimate, no signal history
   const double u = join_.value(0).velocity;
   const DdobInput& fb = join_.value(1);
   if (cycle > 0) block_->applied(fb.applied_command * sample_time_);  // e(k - 1) as applied

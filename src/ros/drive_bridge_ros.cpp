@@ -72,7 +72,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw std::invalid_argument(pnh_.resolveName("mode") + ": '" + mode +
                                 "' is neither lockstep nor realtime");
   lockstep_ = mode == "lockstep";
-  pnh_.param("command_timeout", command_timeout_, 1.0);
+  pnh_.param("command_timeout", command_timeout_, 2.0);
   pnh_.param("startup_timeout", startup_timeout_, 10.0);
   if (!(startup_timeout_ > 0.0))
     throw std::invalid_argument(pnh_.resolveName("startup_timeout") + ": must be > 0 [s]");
@@ -172,7 +172,13 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
         if (estop_) safety_->fault("e-stop pressed");
         arrived_.notify_all();
       }));
-  if (lockstep_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  if (lockstep_) {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    // Loaded again into a manager that ran a bridge before, this one's cycles start at 0 again,
+    // but sim time must not go back (bonds, timers and tf break on a jump back): it goes on from
+    // the last /clock this process saw.
+    if (ros::Time::isSimTime()) clock_offset_ = ros::Time::now().toSec();
+  }
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   status_pub_ = nh_.advertise<BridgeStatus>("bridge_status", 10, true);
   halt_srv_ = nh_.advertiseService("halt", &DriveBridgeRos::onHalt, this);
@@ -252,7 +258,7 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   // /clock after the feedback: it goes over TCP to every sim-time process.
   if (lockstep_) {
     auto clock = boost::make_shared<rosgraph_msgs::Clock>();
-    clock->clock = ros::Time(static_cast<double>(k) * ts_);
+    clock->clock = ros::Time(clock_offset_ + static_cast<double>(k) * ts_);
     clock_pub_.publish(clock);
   }
 }

@@ -3,8 +3,9 @@
 // (SafetySupervisor) and applies them together.
 //
 // Modes (~mode):
-//   lockstep  publishes /clock = k·T and steps as soon as every command of k is in; a command
-//             missing for ~command_timeout (wall clock) is a fault. Before a design's switch cycle
+//   lockstep  publishes /clock = t0 + k·T (t0: the sim time when loaded, 0 at the first start)
+//             and steps as soon as every command of k is in; a command missing for
+//             ~command_timeout (wall clock) is a fault. Before a design's switch cycle
 //             it waits until every block has accepted the design, so no axis switches late.
 //   realtime  absolute clock_nanosleep on CLOCK_MONOTONIC at ~period, SCHED_FIFO ~priority and
 //             mlockall where permitted (a warning where not). Commands of k are applied at the
@@ -18,7 +19,7 @@
 //   subscribes  /cell/<axis>/command (AxisCommand), /cell/<axis>/reference (AxisReference, for the
 //               following error), /cell/estop (std_msgs/Bool), /cell/design and the blocks' acks
 //   services    /cell/halt, /cell/recover (std_srvs/Trigger)
-//   parameters  ~config (string, required), ~mode (lockstep), ~command_timeout (1.0 s),
+//   parameters  ~config (string, required), ~mode (lockstep), ~command_timeout (2.0 s),
 //               ~startup_timeout (10 s: cycle 0 is published again every 100 ms until it is
 //               answered), ~startup_grace (500 cycles in realtime mode without overrun faults),
 //               ~period (s, the config's sample time), ~deadline (s, = period), ~overrun_hold (3),
@@ -98,7 +99,7 @@ class DriveBridgeRos {
   std::vector<std::string> axes_;
   double ts_ = 0.001;
   bool lockstep_ = true;
-  double command_timeout_ = 1.0;
+  double command_timeout_ = 2.0;
   double startup_timeout_ = 10.0;
   double period_ = 0.001;
   double deadline_ = 0.001;
@@ -116,6 +117,7 @@ class DriveBridgeRos {
   std::vector<ros::Publisher> feedback_pub_;
   std::vector<ros::Publisher> applied_pub_;
   ros::Publisher clock_pub_;
+  double clock_offset_ = 0.0;  // [s] sim time at cycle 0 (the last clock of a bridge before)
   ros::Publisher joint_pub_;
   ros::Publisher status_pub_;
   std::vector<ros::Subscriber> subs_;

@@ -8,7 +8,7 @@
 namespace pmfbc_motion {
 
 PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "pmfbc") {
-  output_pub_ = nh_.advertise<AxisCommand>("control", 100);
+  output_pub_ = nh_.advertise<AxisCommand>("control", kObserverQueue);
   state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   reference_sub_ = nh_.subscribe<AxisReference>(
@@ -39,6 +39,7 @@ void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
   inputArrived(cycle);
   if (!offerInput(slot, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
+  if (takeRestart()) block_->reset();              // at rest: no error history, no command
   const double rf = join_.value(0);
   const double a = join_.value(1);
   auto out = boost::make_shared<AxisCommand>();

@@ -80,6 +80,24 @@ void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::Co
 }
 
 void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
+  if (last_cycle_ && k == 0 && *last_cycle_ > 0) {
+    // The cycle master restarted (a bridge loaded again): a new numbering from the axes' present
+    // position; a contour of the old numbering cannot go on.
+    ROS_WARN(
+        "trajectory generator: the cycle master restarted (cycle 0 after %lu): references "
+        "from the present position",
+        static_cast<unsigned long>(*last_cycle_));
+    ++restarts_;
+    if (contour_) {
+      ++contours_aborted_;
+      publishEvent(TrajectoryEvent::ABORTED, *last_cycle_, "the cycle master restarted");
+      contour_.reset();
+    }
+    last_cycle_.reset();
+    next_reference_cycle_.reset();
+    for (auto& entry : recent_) entry.first = UINT64_MAX;
+    hold_valid_ = false;
+  }
   if (last_cycle_ && k <= *last_cycle_) {
     // Cycle 0 published again (lockstep start-up) or a duplicate: answer with the same references.
     if (k == *last_cycle_)
@@ -324,6 +342,7 @@ void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrappe
   stat.add("requests refused", requests_refused_);
   stat.add("overrides rejected", overrides_rejected_);
   stat.add("cycles skipped", skipped_cycles_);
+  stat.add("cycle master restarts", restarts_);
   stat.add("last event", last_event_);
   stat.add("bridge", bridge_state_);
 }

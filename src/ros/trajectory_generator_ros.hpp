@@ -94,6 +94,7 @@ class TrajectoryGeneratorRos {
   std::uint64_t contours_aborted_ = 0;
   std::uint64_t requests_refused_ = 0;
   std::uint64_t overrides_rejected_ = 0;
+  std::uint64_t restarts_ = 0;        // feedback cycle 0 after later cycles
   std::uint64_t skipped_cycles_ = 0;  // feedback cycles that never completed (a gap)
   std::string last_event_;
 

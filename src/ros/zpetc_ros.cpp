@@ -9,7 +9,7 @@
 namespace pmfbc_motion {
 
 ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "zpetc") {
-  output_pub_ = nh_.advertise<AxisReference>("reference_filtered", 100);
+  output_pub_ = nh_.advertise<AxisReference>("reference_filtered", kObserverQueue);
   state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
   reference_sub_ = nh_.subscribe("reference", 100, &ZpetcRos::onReference, this,
                                  ros::TransportHints().tcpNoDelay());
@@ -30,14 +30,16 @@ ZpetcBlock ZpetcRos::make(const AxisRuntimeDesign& design, std::size_t max_previ
 void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
   if (!std::isfinite(msg->position))
     return rejectInput("reference", msg->cycle, "position is not finite");
-  if (!offerInput(0, msg->cycle, msg->position)) return;
-  inputArrived(msg->cycle);
   const std::size_t max_preview =
       block_ ? block_->current().maxPreview() : (next_ ? next_->maxPreview() : 0);
+  // Reference cycles start at max_preview (r(P) comes with feedback(0)).
+  if (!offerInput(0, msg->cycle, msg->position, max_preview)) return;
+  inputArrived(msg->cycle);
   if (msg->cycle < max_preview)
     return rejectInput("reference", msg->cycle, "cycle is below max_preview");
   const std::uint64_t k = msg->cycle - max_preview;
   if (!beginCycle(k)) return join_.restart();  // no design yet: a repeat of k may still come
+  if (takeRestart()) primed_ = false;          // at rest at the new first reference
   if (!primed_) {
     block_->current().prime(msg->position);
     primed_ = true;

@@ -116,7 +116,9 @@ TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
   EXPECT_NEAR(i.roundness, 0.43e-3, 0.04e-3);
   EXPECT_NEAR(i.tracking_rms, 1.1e-3, 0.1e-3);
 
-  // Markers of case (i)'s circle, in the machine frame with finite points.
+  // Markers of case (i)'s whole circle (one published after its report), in the machine frame
+  // with finite points.
+  c.markers_ = visualization_msgs::MarkerArray();
   ASSERT_TRUE(c.spinUntil([&] { return c.markers_.markers.size() >= 4; }, 10.0)) << "no markers";
   std::map<std::string, const visualization_msgs::Marker*> by_ns;
   for (const auto& m : c.markers_.markers) by_ns[m.ns] = &m;

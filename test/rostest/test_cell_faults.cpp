@@ -2,6 +2,9 @@
 // missing axis named and zero every command, the trajectory generator abort the contour, and
 // /cell/recover be refused while the command is missing. With the nodelet loaded again (it takes
 // the latched design), recover works and the next contour runs to a complete report.
+// Then the bridge nodelet is unloaded and loaded again: its cycle numbering starts at 0 again and
+// every controller, the generator and the monitor follow it; the axes stay at rest (every command
+// of the new numbering's first cycles is exactly zero) and the same contour runs as before.
 #include <gtest/gtest.h>
 #include <nodelet/NodeletLoad.h>
 #include <nodelet/NodeletUnload.h>
@@ -13,6 +16,8 @@
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "spin_until.hpp"
@@ -103,6 +108,78 @@ TEST(CellFaults, AControllerUnloadedMidContourHaltsSafelyAndTheCellRecoversWhenI
   EXPECT_EQ(r.status, "complete");
   EXPECT_LT(r.contour_max, 0.05e-3) << "the next contour runs normally";
   EXPECT_EQ(status.state, "running") << status.reason;
+}
+
+ContourReport runLine(const std::map<std::uint32_t, ContourReport>& reports) {
+  RunContour line;
+  line.request.contour = "line";
+  line.request.feed = 5.0 / 60.0;
+  line.request.length = 0.02;
+  line.request.angle = 0.5;
+  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", line));
+  EXPECT_TRUE(line.response.success) << line.response.message;
+  const std::uint32_t id = line.response.contour_id;
+  EXPECT_TRUE(test::spinUntil([&] { return reports.count(id) > 0; }, 60)) << "no report";
+  return reports.count(id) ? reports.at(id) : ContourReport();
+}
+
+TEST(CellFaults, ARestartedBridgeStartsANewCycleNumberingThatTheCellFollowsBumplessly) {
+  ros::NodeHandle nh;
+  BridgeStatus status;
+  std::map<std::uint32_t, ContourReport> reports;
+  bool restarted = false;
+  std::map<std::uint64_t, double> command;  // the largest |command| of both axes, per cycle
+  std::vector<ros::Subscriber> subs;
+  std::uint64_t old_cycle = 0;
+  bool renumbered = false;  // a status of the new numbering came
+  subs.push_back(
+      nh.subscribe<BridgeStatus>("/cell/bridge_status", 100, [&](const BridgeStatus::ConstPtr& m) {
+        status = *m;
+        if (restarted && m->cycle < old_cycle) renumbered = true;
+      }));
+  subs.push_back(nh.subscribe<ContourReport>(
+      "/cell/report", 10, [&](const ContourReport::ConstPtr& m) { reports[m->contour_id] = *m; }));
+  for (const char* axis : {"x", "y"})
+    subs.push_back(nh.subscribe<AxisCommand>(
+        // The controllers' output (their publishers stay while the bridge is away).
+        std::string("/cell/") + axis + "/command", 100000, [&](const AxisCommand::ConstPtr& m) {
+          if (!restarted || m->cycle >= old_cycle) return;  // not of the old numbering
+          auto [it, fresh] = command.emplace(m->cycle, 0.0);
+          (void)fresh;
+          it->second = std::max(it->second, std::abs(m->velocity));
+        }));
+  ASSERT_TRUE(test::spinUntil([&] { return status.state == "running" && status.cycle > 0; }, 60))
+      << "the cell is not running: " << status.reason;
+  const ContourReport before = runLine(reports);
+  ASSERT_EQ(before.status, "complete");
+  old_cycle = status.cycle;
+
+  nodelet::NodeletUnload unload;
+  unload.request.name = "/cell/bridge";
+  ASSERT_TRUE(ros::service::call("/cell/manager/unload_nodelet", unload));
+  ASSERT_TRUE(unload.response.success);
+  restarted = true;
+  nodelet::NodeletLoad load;
+  load.request.name = "/cell/bridge";
+  load.request.type = "pmfbc_motion/DriveBridgeNodelet";
+  ASSERT_TRUE(ros::service::call("/cell/manager/load_nodelet", load));
+  ASSERT_TRUE(load.response.success);
+  ASSERT_TRUE(test::spinUntil([&] { return renumbered && command.count(1000); }, 60))
+      << "the cell did not run on after the bridge restarted: cycle " << status.cycle << ", "
+      << status.state << " " << status.reason;
+  EXPECT_EQ(status.state, "running") << status.reason;
+  for (std::uint64_t k = 0; k <= 1000; ++k) {
+    ASSERT_TRUE(command.count(k)) << "no command for cycle " << k << " of the new numbering";
+    ASSERT_EQ(command[k], 0.0) << "the axes at rest must get zero commands, cycle " << k;
+  }
+  const ContourReport after = runLine(reports);
+  EXPECT_EQ(after.status, "complete");
+  EXPECT_EQ(after.samples, before.samples);
+  // The same line as before the restart, from another start point: its micrometre figures differ
+  // with where the 1 um encoder quantisation falls, so they are checked for size, not equality.
+  EXPECT_LT(after.contour_max, 0.05e-3) << "the contour after the restart runs normally";
+  EXPECT_LT(after.tracking_rms, 5e-6);
+  EXPECT_LT(before.tracking_rms, 5e-6);
 }
 
 }  // namespace

@@ -46,6 +46,13 @@ class Crossfade {
     previous_.applied(output);
   }
 
+  // Both blocks back to rest (Block::reset), any blend ended: after a restart of the cycle.
+  void reset() noexcept {
+    current_.reset();
+    previous_.reset();
+    fade_done_ = fade_length_;
+  }
+
   bool blending() const noexcept { return fade_done_ < fade_length_; }
   Block& current() noexcept { return current_; }
   const Block& current() const noexcept { return current_; }
