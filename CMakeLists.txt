@@ -143,7 +143,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_bridge_faults PRIVATE ${PMFBC_WARNINGS})
   add_dependencies(test_bridge_faults ${PROJECT_NAME}_generate_messages_cpp)
   add_dependencies(tests test_bridge_faults)
-  foreach(scenario none estop halt nan missing frozen_encoder drive_fault realtime)
+  foreach(scenario none estop halt nan missing frozen_encoder drive_fault realtime bad_inputs)
     add_rostest(test/rostest/bridge_faults.test ARGS scenario:=${scenario}
       DEPENDENCIES test_bridge_faults)
   endforeach()

@@ -1,11 +1,22 @@
 #include "axis_block_ros.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "design_conversion.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 
 namespace pmfbc_motion {
+namespace {
+
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
 
 AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& block)
     : nh_(nh), pnh_(pnh), block_(block), updater_(nh, pnh) {
@@ -35,6 +46,13 @@ void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {
   const AxisCoefficients* mine = findAxis(*msg, axis_);
   try {
     if (mine == nullptr) throw DesignError("it has no axis '" + axis_ + "'");
+    // Every block of the cell runs a design of the same axes, or they would not be matched.
+    std::vector<std::string> names;
+    for (const AxisCoefficients& a : msg->axes) names.push_back(a.axis);
+    std::sort(names.begin(), names.end());
+    if (!design_axes_.empty() && names != design_axes_)
+      throw DesignError("its axes (" + join(names) + ") are not those of the design in force (" +
+                        join(design_axes_) + ")");
     if (msg->design_id <= design_id_ && design_id_ != 0)
       throw DesignError("its id is not newer than the design in force (" +
                         std::to_string(design_id_) + ")");
@@ -46,6 +64,9 @@ void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {
     acknowledge(msg->design_id, false, e.what());
     return;
   }
+  design_axes_.clear();
+  for (const AxisCoefficients& a : msg->axes) design_axes_.push_back(a.axis);
+  std::sort(design_axes_.begin(), design_axes_.end());
   pending_ = true;
   pending_id_ = msg->design_id;
   switch_cycle_ = msg->switch_cycle;

@@ -13,9 +13,11 @@
 #include <pmfbc_motion/DesignAck.h>
 #include <ros/ros.h>
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "pmfbc_motion/control/axis_controller.hpp"
 #include "pmfbc_motion/control/crossfade.hpp"
@@ -58,6 +60,12 @@ class AxisBlockRos {
     restart_pending_ = false;
     return r;
   }
+  // Values beyond these are absurd for a machine tool's axis (a sensor or a sender gone wrong):
+  // rejected like non-finite ones.
+  static constexpr double kMaxPosition = 1e3;  // [m]
+  static constexpr double kMaxVelocity = 1e3;  // [m/s]
+  static bool plausiblePosition(double x) { return std::abs(x) <= kMaxPosition; }
+  static bool plausibleVelocity(double v) { return std::abs(v) <= kMaxVelocity; }
   // Counts a message rejected for a non-finite value, with a throttled log line naming the topic.
   void rejectInput(const std::string& topic, std::uint64_t cycle, const char* why);
   bool stateDue(std::uint64_t cycle) const { return decimation_ <= 1 || cycle % decimation_ == 0; }
@@ -94,6 +102,7 @@ class AxisBlockRos {
   std::uint64_t late_switches_ = 0;
   std::uint64_t restarts_ = 0;
   bool restart_pending_ = false;
+  std::vector<std::string> design_axes_;  // of the last design accepted, sorted
   std::uint64_t first_input_cycle_ = UINT64_MAX;
   ros::WallTime first_input_time_;
 };

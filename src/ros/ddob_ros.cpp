@@ -13,16 +13,17 @@ DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, p
   control_sub_ = nh_.subscribe<AxisCommand>(
       "control", 100,
       [this](const AxisCommand::ConstPtr& m) {
-        if (!std::isfinite(m->velocity))
-          return rejectInput("control", m->cycle, "velocity is not finite");
+        if (!plausibleVelocity(m->velocity))
+          return rejectInput("control", m->cycle, "velocity is not finite or beyond 1000 m/s");
         offer(0, m->cycle, DdobInput{m->velocity, 0.0});
       },
       ros::VoidConstPtr(), hints);
   feedback_sub_ = nh_.subscribe<AxisFeedback>(
       "feedback", 100,
       [this](const AxisFeedback::ConstPtr& m) {
-        if (!std::isfinite(m->velocity) || !std::isfinite(m->applied_command))
-          return rejectInput("feedback", m->cycle, "velocity or applied_command is not finite");
+        if (!plausibleVelocity(m->velocity) || !plausibleVelocity(m->applied_command))
+          return rejectInput("feedback", m->cycle,
+                             "velocity or applied_command is not finite or beyond 1000 m/s");
         offer(1, m->cycle, DdobInput{m->velocity, m->applied_command});
       },
       ros::VoidConstPtr(), hints);

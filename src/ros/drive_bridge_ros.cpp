@@ -153,7 +153,10 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
       subs_.push_back(nh_.subscribe<DesignAck>(
           axes_[i] + "/" + b + "/design_ack", 10, [this](const DesignAck::ConstPtr& m) {
             std::lock_guard<std::mutex> lock(mutex_);
-            if (m->accepted) acks_[m->design_id].insert(m->axis + "/" + m->block);
+            if (m->accepted)
+              acks_[m->design_id].insert(m->axis + "/" + m->block);
+            else
+              refusals_[m->design_id][m->axis + "/" + m->block] = m->reason;
             arrived_.notify_all();
           }));
     }
@@ -220,14 +223,30 @@ bool DriveBridgeRos::waitForDesignAcks(std::uint64_t k) {
   for (const auto& [id, at] : design_switch_) {
     if (at > k || designs_cleared_.count(id) != 0) continue;
     const std::size_t expected = axes_.size() * blocks_.size();
+    const auto answered = [&] { return acks_[id].size() + refusals_[id].size(); };
     const bool ok = arrived_.wait_for(lock, std::chrono::seconds(5),
-                                      [&] { return stop_ || acks_[id].size() >= expected; });
+                                      [&] { return stop_ || answered() >= expected; });
     designs_cleared_.insert(id);
-    if (!ok) {
-      char buf[160];
-      std::snprintf(buf, sizeof(buf),
-                    "design %u was accepted by %zu of %zu blocks before its switch cycle", id,
-                    acks_[id].size(), expected);
+    const std::size_t accepted = acks_[id].size();
+    if (ok && accepted == 0) {
+      // Refused by every block: the design in force stays in force everywhere, still matched.
+      ROS_WARN(
+          "drive bridge: design %u was refused by every block (%s: %s); the design in force "
+          "stays",
+          id, refusals_[id].begin()->first.c_str(), refusals_[id].begin()->second.c_str());
+      continue;
+    }
+    if (!ok || accepted < expected) {
+      // Some axes would switch and others not: no longer matched.
+      char buf[240];
+      if (!refusals_[id].empty())
+        std::snprintf(buf, sizeof(buf), "design %u was accepted by %zu of %zu blocks (%s: %s)", id,
+                      accepted, expected, refusals_[id].begin()->first.c_str(),
+                      refusals_[id].begin()->second.c_str());
+      else
+        std::snprintf(buf, sizeof(buf),
+                      "design %u was accepted by %zu of %zu blocks before its switch cycle", id,
+                      accepted, expected);
       safety_->fault(buf);
       return false;
     }

@@ -141,6 +141,7 @@ class DriveBridgeRos {
   std::vector<std::array<ReferenceSlot, kReferenceSlots>> references_;
   std::map<std::uint32_t, std::uint64_t> design_switch_;  // design id -> switch cycle
   std::map<std::uint32_t, std::set<std::string>> acks_;   // design id -> "axis/block"
+  std::map<std::uint32_t, std::map<std::string, std::string>> refusals_;  // -> block, reason
   std::set<std::uint32_t> designs_cleared_;
   bool estop_ = false;
   std::string last_missing_;

@@ -4,12 +4,19 @@
 // is provoked at cycle 500; the bridge must be halted with zero commands and the reason published
 // within the configured cycles, and recover only when the cause is gone. In scenario nan the x
 // DDOB's command is remapped to command_raw and relayed here, with a NaN for cycle 500.
+// Scenario bad_inputs sends bad messages beside the good ones (a NaN, a repeated and an old
+// reference; an old, a NaN and an absurd feedback; a design for x alone): each is rejected and
+// counted in the blocks' diagnostics, the bridge never faults, and (scripts/test) the feedback
+// stream is byte-identical to scenario none's.
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <nodelet/NodeletUnload.h>
 #include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/CellDesignCoefficients.h>
+#include <pmfbc_motion/DesignAck.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
@@ -63,9 +70,61 @@ class Observer {
           if (m->state != "running" && first_fault_.state.empty()) first_fault_ = *m;
         }));
     estop_pub_ = nh_.advertise<std_msgs::Bool>("/cell/estop", 1, true);
+    if (scenario_ == "bad_inputs") {
+      inject_feedback_pub_ = nh_.advertise<AxisFeedback>("/cell/x/feedback", 10);
+      design_pub_ = nh_.advertise<CellDesignCoefficients>("/cell/design", 1);
+      subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
+          "/cell/design", 2, [this](const CellDesignCoefficients::ConstPtr& m) {
+            if (m->axes.size() == 2) design_ = *m;
+          }));
+      for (const char* axis : {"x", "y"})
+        for (const char* block : {"zpetc", "pmfbc", "ddob"})
+          subs_.push_back(nh_.subscribe<DesignAck>(
+              std::string("/cell/") + axis + "/" + block + "/design_ack", 10,
+              [this](const DesignAck::ConstPtr& m) { acks_[m->axis + " " + m->block] = *m; }));
+      subs_.push_back(nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+          "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+            for (const auto& st : m->status)
+              for (const auto& kv : st.values) diagnostics_[st.name][kv.key] = kv.value;
+          }));
+    }
+  }
+
+  // Scenario bad_inputs: what is sent beside the good messages, at the feedback of y's cycle k.
+  void injectBad(std::uint64_t k) {
+    const auto send_reference = [&](std::uint64_t cycle, double position) {
+      auto r = boost::make_shared<AxisReference>();
+      r->cycle = cycle;
+      r->position = position;
+      reference_pub_[0].publish(r);
+    };
+    const auto feedback = [&](std::uint64_t cycle, double position, double velocity) {
+      injected_to_ = std::min(injected_to_, inject_feedback_pub_.getNumSubscribers());
+      auto f = boost::make_shared<AxisFeedback>();
+      f->cycle = cycle;
+      f->position = position;
+      f->velocity = velocity;
+      inject_feedback_pub_.publish(f);
+    };
+    if (k == 1000) send_reference(k + kPreview, std::nan(""));                          // NaN
+    if (k == 1200) send_reference(k + kPreview, reference(0, path_cycle_ + kPreview));  // again
+    if (k == 1400) send_reference(k + kPreview - 300, 0.0);                             // old
+    if (k == 1600) feedback(k - 300, positions_[0].at(k - 300), 0.0);                   // old
+    if (k == 1800) feedback(k, std::nan(""), std::nan(""));                             // NaN
+    if (k == 2000) feedback(k, 1e9, 1e9);                                               // absurd
+    if (k == 2200) {  // a design for x alone, to switch at 2400
+      CellDesignCoefficients d = design_;
+      d.design_id += 100;
+      d.switch_cycle = 2400;
+      d.axes.resize(1);
+      design_sent_ = !design_.axes.empty() && d.axes[0].axis == "x";
+      design_pub_.publish(d);
+    }
   }
 
   void onFeedback(std::size_t i, const AxisFeedback& f) {
+    // This node's own bad feedback comes back on the topic too: not the bridge's.
+    if (!(std::abs(f.position) < 1.0) || f.cycle < last_cycle_) return;
     // The path pauses while the bridge is halted or faulted (a status in hand saying so).
     const bool stopped = status_.state == "halted" || status_.state == "faulted";
     if (i == 0 && f.cycle > last_cycle_ && !stopped) ++path_cycle_;
@@ -79,6 +138,7 @@ class Observer {
     // The fault is provoked here, at cycle 500 itself: lockstep waits for this node's references,
     // so the cell cannot run on while the request is under way.
     if (i == 1 && f.cycle == kFaultAt) provoke();
+    if (i == 1 && scenario_ == "bad_inputs") injectBad(f.cycle);
   }
 
   void provoke() {
@@ -131,7 +191,23 @@ class Observer {
   bool unload_ok_ = false;
   BridgeStatus status_;
   BridgeStatus first_fault_;
+  // Scenario bad_inputs.
+  ros::Publisher inject_feedback_pub_, design_pub_;
+  CellDesignCoefficients design_;
+  bool design_sent_ = false;
+  std::uint32_t injected_to_ = UINT32_MAX;  // the fewest subscribers a bad feedback reached
+  std::map<std::string, DesignAck> acks_;   // "axis block" -> the last answer
+  std::map<std::string, std::map<std::string, std::string>> diagnostics_;  // status -> key -> value
 };
+
+// The counter `key` of the diagnostics status whose name ends with `task` (e.g. "zpetc x").
+long counter(Observer& o, const std::string& task, const std::string& key) {
+  for (const auto& [name, values] : o.diagnostics_)
+    if (name.size() >= task.size() &&
+        name.compare(name.size() - task.size(), task.size(), task) == 0 && values.count(key))
+      return std::stol(values.at(key));
+  return -1;
+}
 
 // Zero applied commands after the fault cycle (the cycle the fault was detected in, or the last one
 // processed when it came from outside), and the axes come to rest.
@@ -197,6 +273,46 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     double travelled = 0.0;
     for (const auto& [k, v] : o.velocities_[0]) travelled += std::abs(v) * 1e-3;
     EXPECT_GT(travelled, 1e-3) << "the axes followed the circle";
+    return;
+  } else if (scenario == "bad_inputs") {
+    ASSERT_TRUE(o.reachCycle(2999));
+    EXPECT_EQ(o.status_.state, "running") << o.status_.reason;
+    EXPECT_TRUE(o.first_fault_.state.empty())
+        << "a bad input faulted the bridge: " << o.first_fault_.reason;
+    for (std::size_t i = 0; i < 2; ++i)
+      for (const auto& [k, v] : o.applied_[i]) ASSERT_TRUE(std::isfinite(v)) << "cycle " << k;
+    EXPECT_GE(o.injected_to_, 2u) << "the bad feedback reached the manager and this node";
+    ASSERT_TRUE(o.design_sent_) << "no design to copy";
+    // Every bad message counted where it was refused (the diagnostics come once a second).
+    const auto counted = [&] {
+      return counter(o, "zpetc x", "invalid") >= 1 && counter(o, "zpetc x", "stale") >= 2 &&
+             counter(o, "pmfbc x", "invalid") >= 2 && counter(o, "pmfbc x", "stale") >= 1 &&
+             counter(o, "ddob x", "invalid") >= 2 && counter(o, "ddob x", "stale") >= 1 &&
+             counter(o, "zpetc x", "rejected designs") >= 1 &&
+             counter(o, "pmfbc x", "rejected designs") >= 1 &&
+             counter(o, "ddob x", "rejected designs") >= 1 &&
+             counter(o, "zpetc y", "rejected designs") >= 1 &&
+             counter(o, "pmfbc y", "rejected designs") >= 1 &&
+             counter(o, "ddob y", "rejected designs") >= 1;
+    };
+    EXPECT_TRUE(o.spinUntil(counted, 10.0))
+        << "zpetc x invalid " << counter(o, "zpetc x", "invalid") << " stale "
+        << counter(o, "zpetc x", "stale") << ", pmfbc x invalid "
+        << counter(o, "pmfbc x", "invalid") << " stale " << counter(o, "pmfbc x", "stale")
+        << ", ddob x invalid " << counter(o, "ddob x", "invalid") << " stale "
+        << counter(o, "ddob x", "stale");
+    // The design for x alone: refused by every block, so the one in force stays everywhere.
+    for (const char* axis : {"x", "y"})
+      for (const char* block : {"zpetc", "pmfbc", "ddob"}) {
+        const std::string b = std::string(axis) + " " + block;
+        EXPECT_EQ(counter(o, std::string(block) + " " + axis, "rejected designs"), 1) << b;
+        ASSERT_TRUE(o.acks_.count(b)) << "no answer from " << b;
+        EXPECT_FALSE(o.acks_[b].accepted) << b;
+        EXPECT_NE(o.acks_[b].reason.find(axis[0] == 'x' ? "are not those of the design in force"
+                                                        : "it has no axis 'y'"),
+                  std::string::npos)
+            << b << ": " << o.acks_[b].reason;
+      }
     return;
   } else if (scenario == "estop") {
     expectSafe(o, 20);

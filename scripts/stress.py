@@ -1,0 +1,99 @@
+#!/usr/bin/python3
+"""Realtime stress: the simulated cell in realtime mode at 1 kHz, running the 5 m/min circle with
+case (vi) over and over for SECONDS of wall time, while a CPU hog keeps one core busy (issue:
+reliability, "Load and endurance"). Not part of `make test` (ten minutes by default).
+
+usage: stress.py SECONDS OUT.md
+
+Prints and writes to OUT.md the bridge's figures over the whole run: cycles, overruns (a command
+not in at the start of the next period), missing commands, wake-up jitter p99 / p99.9 / max, the
+pipeline latency p50 / p99.9 / max (feedback(k) published to every command(k) held), the state at
+the end, and every contour's report status. Exits 1 when the bridge faulted or a contour was not
+complete.
+"""
+import os
+import platform
+import signal
+import subprocess
+import sys
+import time
+
+import rospy
+from pmfbc_motion.msg import BridgeStatus, ContourReport
+from pmfbc_motion.srv import RunContour
+
+
+def main():
+    seconds, out = float(sys.argv[1]), sys.argv[2]
+    master = subprocess.Popen(["roscore"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              start_new_session=True)
+    time.sleep(3.0)
+    launch = subprocess.Popen(["roslaunch", "pmfbc_motion", "cell.launch", "case:=vi",
+                               "mode:=realtime"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              start_new_session=True)
+    # The load: a busy loop pinned to the second core (the bridge's thread may run on either).
+    cores = os.cpu_count() or 1
+    hog = subprocess.Popen(["taskset", "-c", str(cores - 1), "/usr/bin/python3", "-c",
+                            "while True: pass"], start_new_session=True)
+    ok = True
+    try:
+        rospy.init_node("stress", anonymous=True, disable_signals=True)
+        reports, status = {}, {}
+        rospy.Subscriber("/cell/report", ContourReport, lambda m: reports.__setitem__(m.contour_id, m))
+        rospy.Subscriber("/cell/bridge_status", BridgeStatus, lambda m: status.__setitem__("s", m))
+        rospy.wait_for_service("/cell/trajectory/run", timeout=60)
+        run = rospy.ServiceProxy("/cell/trajectory/run", RunContour)
+        while "s" not in status or status["s"].state != "running":
+            time.sleep(0.1)
+        start, ids = time.time(), []
+        while time.time() - start < seconds and status["s"].state == "running":
+            r = run(contour="circle", feed=5.0 / 60.0, radius=0.03)
+            if not r.success:
+                print("stress: refused: " + r.message)
+                ok = False
+                break
+            ids.append(r.contour_id)
+            while r.contour_id not in reports and status["s"].state == "running":
+                time.sleep(0.05)
+        wall = time.time() - start
+        time.sleep(1.5)
+        s = status["s"]
+        incomplete = [i for i in ids if i not in reports or reports[i].status != "complete"]
+        vi = [reports[i].contour_rms for i in ids if i in reports and reports[i].status == "complete"]
+        lines = [
+            "# Realtime stress (`scripts/stress %d`)" % seconds,
+            "",
+            "Machine: %s, %d cores, %s. The cell in realtime mode at 1 kHz (`cell.launch "
+            "mode:=realtime case:=vi`), the 5 m/min circle over and over, one core kept busy by a "
+            "CPU hog (`taskset -c %d`, a Python busy loop) for %.0f s of wall time." % (
+                platform.platform(), cores, platform.processor() or platform.machine(), cores - 1,
+                wall),
+            "",
+            "| cycles | overruns | missing commands | jitter p99 | p99.9 | max | latency p50 | "
+            "p99.9 | max | state | circles (complete) |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
+            "| %d | %d | %d | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us | %s | %d (%d) |"
+            % (s.cycle, s.overruns, s.missing_commands, s.jitter_p99 * 1e6, s.jitter_p999 * 1e6,
+               s.jitter_max * 1e6, s.latency_p50 * 1e6, s.latency_p999 * 1e6, s.latency_max * 1e6,
+               s.state + (" (" + s.reason + ")" if s.reason else ""), len(ids),
+               len(ids) - len(incomplete)),
+            "",
+            "Contour RMS of the complete circles: %s." % (
+                "%.4f to %.4f mm" % (min(vi) * 1e3, max(vi) * 1e3) if vi else "none"),
+        ]
+        text = "\n".join(lines) + "\n"
+        print(text)
+        with open(out, "w") as f:
+            f.write(text)
+        ok = ok and s.state == "running" and not incomplete
+    finally:
+        for p in (hog, launch, master):
+            os.killpg(p.pid, signal.SIGINT if p is not hog else signal.SIGKILL)
+            p.wait()
+    print("stress: " + ("PASS" if ok else "FAIL"))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
