@@ -6,7 +6,8 @@ file(GLOB_RECURSE core_files
   ${ROOT}/include/pmfbc_motion/plant/*.hpp ${ROOT}/src/plant/*.cpp
   ${ROOT}/include/pmfbc_motion/drive/*.hpp ${ROOT}/src/drive/*.cpp
   ${ROOT}/include/pmfbc_motion/path/*.hpp ${ROOT}/src/path/*.cpp
-  ${ROOT}/include/pmfbc_motion/metrics/*.hpp ${ROOT}/src/metrics/*.cpp)
+  ${ROOT}/include/pmfbc_motion/metrics/*.hpp ${ROOT}/src/metrics/*.cpp
+  ${ROOT}/include/pmfbc_motion/identify/*.hpp ${ROOT}/src/identify/*.cpp)
 set(bad "")
 foreach(f ${core_files})
   file(STRINGS ${f} includes REGEX "^[ \t]*#[ \t]*include")

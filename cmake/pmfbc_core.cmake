@@ -1,6 +1,6 @@
 # The ROS-free part of pmfbc_motion, shared by the catkin build (../CMakeLists.txt) and the plain
 # CMake build (standalone/CMakeLists.txt) that proves the core needs no ROS:
-#   pmfbc_core    std + Eigen only: include/pmfbc_motion/{design,control,plant,drive}, src/...
+#   pmfbc_core    std + Eigen only: include/pmfbc_motion/{design,control,plant,drive,path,metrics,identify}, src/...
 #   pmfbc_config  + yaml-cpp: config files into the core's structs, text reports
 #   pmfbc_design  the design tool
 # Callers set PMFBC_ROOT (the package source dir) and provide pmfbc_add_unit_test(name sources...).
@@ -45,6 +45,8 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
   ${PMFBC_ROOT}/src/drive/safety_supervisor.cpp
   ${PMFBC_ROOT}/src/drive/simulated_drive.cpp
+  ${PMFBC_ROOT}/src/identify/excitation.cpp
+  ${PMFBC_ROOT}/src/identify/fit.cpp
   ${PMFBC_ROOT}/src/metrics/contour_metrics.cpp
   ${PMFBC_ROOT}/src/path/contours.cpp
   ${PMFBC_ROOT}/src/path/gcode.cpp
@@ -88,6 +90,7 @@ set(PMFBC_UNIT_TESTS
   test_simulated_axis
   test_paper_designs
   test_gcode
+  test_identify
   test_path
   test_random_designs
   test_machine_config
