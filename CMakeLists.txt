@@ -40,7 +40,7 @@ add_message_files(FILES
   TrajectoryEvent.msg
   ZpetcState.msg
 )
-add_service_files(FILES RunContour.srv SelectCase.srv)
+add_service_files(FILES Excite.srv Identify.srv RunContour.srv SelectCase.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 generate_dynamic_reconfigure_options(cfg/CellDesigner.cfg)
 
@@ -72,6 +72,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ddob_ros.cpp
   src/ros/design_conversion.cpp
   src/ros/drive_bridge_ros.cpp
+  src/ros/identifier_ros.cpp
   src/ros/path_conversion.cpp
   src/ros/pmfbc_ros.cpp
   src/ros/trajectory_generator_ros.cpp
@@ -83,7 +84,8 @@ target_compile_options(${PROJECT_NAME}_ros PRIVATE ${PMFBC_WARNINGS})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_library(${PROJECT_NAME}_nodelets src/nodelets/axis_block_nodelets.cpp
-  src/nodelets/contour_monitor_nodelet.cpp src/nodelets/drive_bridge_nodelet.cpp src/nodelets/trajectory_generator_nodelet.cpp)
+  src/nodelets/contour_monitor_nodelet.cpp src/nodelets/drive_bridge_nodelet.cpp src/nodelets/identifier_nodelet.cpp
+  src/nodelets/trajectory_generator_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets PRIVATE ${PROJECT_NAME}_ros)
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${PMFBC_WARNINGS})
@@ -123,6 +125,12 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_monitor SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_monitor ${PROJECT_NAME}_ros GTest::gtest)
   target_compile_options(test_monitor PRIVATE ${PMFBC_WARNINGS})
+
+  add_rostest_gtest(test_identify_cell test/rostest/identify.test
+    test/rostest/test_identify_cell.cpp)
+  target_include_directories(test_identify_cell SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_identify_cell ${PROJECT_NAME}_ros GTest::gtest)
+  target_compile_options(test_identify_cell PRIVATE ${PMFBC_WARNINGS})
 
   add_rostest_gtest(test_cell test/rostest/cell.test test/rostest/test_cell.cpp)
   target_include_directories(test_cell SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

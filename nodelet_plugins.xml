@@ -17,4 +17,7 @@
   <class name="pmfbc_motion/ContourMonitorNodelet" type="pmfbc_motion::ContourMonitorNodelet" base_class_type="nodelet::Nodelet">
     <description>The contour-error monitor: contour and tracking errors per cycle, rviz markers, a report per contour.</description>
   </class>
+  <class name="pmfbc_motion/IdentifierNodelet" type="pmfbc_motion::IdentifierNodelet" base_class_type="nodelet::Nodelet">
+    <description>/cell/identify: excites each axis through the bridge, fits its velocity loop, writes a plants file.</description>
+  </class>
 </library>

@@ -33,6 +33,7 @@
     <arg name="z" value="$(arg z)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="manager_priority" value="$(eval 70 if mode == 'realtime' else 0)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/bridge.launch">
     <arg name="config" value="$(arg config)"/>
@@ -49,6 +50,9 @@
       <param name="config" value="$(arg config)"/>
       <param name="magnification" value="$(arg magnification)"/>
       <param name="record_dir" value="$(arg record_dir)"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="identifier" args="load pmfbc_motion/IdentifierNodelet /cell/manager --no-bond" output="screen">
+      <param name="config" value="$(arg config)"/>
     </node>
     <node if="$(arg run)" pkg="pmfbc_motion" type="cell_run" name="run" output="screen" required="true">
       <rosparam param="cases" subst_value="true">$(arg cases)</rosparam>

@@ -9,6 +9,9 @@
   <arg name="switch_lead" default="100"/>  <!-- [cycles] from a new design to its switch -->
   <arg name="blend_cycles" default="100"/> <!-- [cycles] the blocks blend into a new design -->
   <arg name="start_manager" default="true"/>
+  <!-- SCHED_FIFO priority of the manager's threads (scripts/rt_exec; 0 = normal scheduling): in
+       realtime mode the controllers must not wait behind other work on a busy core -->
+  <arg name="manager_priority" default="0"/>
   <arg name="manager" default="/cell/manager"/>
   <arg name="x_command_topic" default="command"/>
   <arg name="standalone" default="false"/>  <!-- each block its own process (TCPROS) -->  <!-- tests put a relay between x's DDOB and the bridge -->
@@ -16,7 +19,8 @@
   <group ns="/cell">
     <!-- Required: the nodelets are loaded without bonds (axis.launch), so the launch ends when the
          manager dies. -->
-    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true">
+    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true"
+          launch-prefix="$(eval '' if int(manager_priority) == 0 else find('pmfbc_motion') + '/scripts/rt_exec ' + str(manager_priority))">
       <param name="num_worker_threads" value="2"/>
     </node>
     <node pkg="pmfbc_motion" type="cell_designer" name="designer" output="screen" required="true">

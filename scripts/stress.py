@@ -7,9 +7,9 @@ usage: stress.py SECONDS OUT.md
 
 Prints and writes to OUT.md the bridge's figures over the whole run: cycles, overruns (a command
 not in at the start of the next period), missing commands, wake-up jitter p99 / p99.9 / max, the
-pipeline latency p50 / p99.9 / max (feedback(k) published to every command(k) held), the state at
-the end, and every contour's report status. Exits 1 when the bridge faulted or a contour was not
-complete.
+pipeline latency p50 / p99.9 / max (feedback(k) published to every command(k) held), the faults
+(the bridge is recovered after each and the run goes on) and every contour's report status. Exits 1
+when the bridge faulted or a contour was not complete.
 """
 import os
 import platform
@@ -21,6 +21,7 @@ import time
 import rospy
 from pmfbc_motion.msg import BridgeStatus, ContourReport
 from pmfbc_motion.srv import RunContour
+from std_srvs.srv import Trigger
 
 
 def main():
@@ -46,13 +47,20 @@ def main():
         run = rospy.ServiceProxy("/cell/trajectory/run", RunContour)
         while "s" not in status or status["s"].state != "running":
             time.sleep(0.1)
-        start, ids = time.time(), []
-        while time.time() - start < seconds and status["s"].state == "running":
+        recover = rospy.ServiceProxy("/cell/recover", Trigger)
+        start, ids, faults = time.time(), [], []
+        while time.time() - start < seconds:
+            if status["s"].state != "running":
+                faults.append("cycle %d: %s" % (status["s"].fault_cycle, status["s"].reason))
+                print("stress: " + faults[-1])
+                time.sleep(0.5)
+                recover()
+                time.sleep(0.5)
+                continue
             r = run(contour="circle", feed=5.0 / 60.0, radius=0.03)
             if not r.success:
-                print("stress: refused: " + r.message)
-                ok = False
-                break
+                time.sleep(0.2)
+                continue
             ids.append(r.contour_id)
             while r.contour_id not in reports and status["s"].state == "running":
                 time.sleep(0.05)
@@ -71,22 +79,25 @@ def main():
                 wall),
             "",
             "| cycles | overruns | missing commands | jitter p99 | p99.9 | max | latency p50 | "
-            "p99.9 | max | state | circles (complete) |",
+            "p99.9 | max | faults | circles (complete) |",
             "|---|---|---|---|---|---|---|---|---|---|---|",
-            "| %d | %d | %d | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us | %s | %d (%d) |"
+            "| %d | %d | %d | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us | %d | %d (%d) |"
             % (s.cycle, s.overruns, s.missing_commands, s.jitter_p99 * 1e6, s.jitter_p999 * 1e6,
                s.jitter_max * 1e6, s.latency_p50 * 1e6, s.latency_p999 * 1e6, s.latency_max * 1e6,
-               s.state + (" (" + s.reason + ")" if s.reason else ""), len(ids),
-               len(ids) - len(incomplete)),
+               len(faults), len(ids), len(ids) - len(incomplete)),
             "",
             "Contour RMS of the complete circles: %s." % (
                 "%.4f to %.4f mm" % (min(vi) * 1e3, max(vi) * 1e3) if vi else "none"),
+            "",
+            "Faults (each recovered with /cell/recover): %s" % (
+                "none" if not faults else "; ".join(faults[:10]) + (" ..." if len(faults) > 10 else "")),
         ]
         text = "\n".join(lines) + "\n"
         print(text)
         with open(out, "w") as f:
             f.write(text)
-        ok = ok and s.state == "running" and not incomplete
+        # A contour aborted by a fault is not complete; the run fails on any fault.
+        ok = ok and not faults and not incomplete
     finally:
         for p in (hog, launch, master):
             os.killpg(p.pid, signal.SIGINT if p is not hog else signal.SIGKILL)

@@ -10,6 +10,7 @@
 #include <sys/mman.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -65,6 +66,8 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
                                 "' (available: simulated)");
   drive_ = std::make_unique<SimulatedDrive>(axes_, cfg.axes);
   safety_ = std::make_unique<SafetySupervisor>(axes_, cfg.limits, ts_);
+  limits_ = cfg.limits;
+  excitation_ = std::make_unique<ExcitationPlayer>(ts_);
 
   std::string mode;
   pnh_.param<std::string>("mode", mode, "lockstep");
@@ -186,6 +189,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   status_pub_ = nh_.advertise<BridgeStatus>("bridge_status", 10, true);
   halt_srv_ = nh_.advertiseService("halt", &DriveBridgeRos::onHalt, this);
   recover_srv_ = nh_.advertiseService("recover", &DriveBridgeRos::onRecover, this);
+  excite_srv_ = nh_.advertiseService("excite", &DriveBridgeRos::onExcite, this);
   updater_.setHardwareID("cell/drives");
   updater_.add("drive bridge", this, &DriveBridgeRos::diagnose);
   diag_timer_ = nh_.createWallTimer(
@@ -289,6 +293,30 @@ void DriveBridgeRos::apply(std::uint64_t k) {
       const ReferenceSlot& r = references_[i][k % kReferenceSlots];
       reference_now_[i] = r.cycle == k ? r.position : NAN;
     }
+    if (excitation_->active()) {
+      if (!safety_->running()) {
+        excitation_->cancel();  // halted or faulted meanwhile: it does not resume
+      } else {
+        const std::size_t a = excitation_->axis();
+        switch (excitation_->step(k, readings_[a].position, commands_)) {
+          case ExcitationPlayer::Step::kPlaying:  // open loop: no reference to follow
+            std::fill(reference_now_.begin(), reference_now_.end(), NAN);
+            break;
+          case ExcitationPlayer::Step::kDone: {
+            char buf[96];
+            std::snprintf(buf, sizeof(buf), "excitation of axis %s done", axes_[a].c_str());
+            safety_->halt(buf);
+            break;
+          }
+          case ExcitationPlayer::Step::kFault:
+            safety_->fault(excitation_->reason());
+            break;
+          case ExcitationPlayer::Step::kIdle:
+            break;
+        }
+      }
+    }
+    last_applied_ = k;
     safety_->process(k, readings_, reference_now_, commands_);
   }
   drive_->enable(safety_->running());
@@ -499,7 +527,7 @@ void DriveBridgeRos::publishStatus(std::uint64_t k) {
   auto s = boost::make_shared<BridgeStatus>();
   s->cycle = k;
   s->mode = lockstep_ ? "lockstep" : "realtime";
-  s->state = toString(safety_->state());
+  s->state = excitation_->active() && safety_->running() ? "exciting" : toString(safety_->state());
   s->reason = safety_->reason();
   s->fault_cycle = safety_->faultCycle();
   s->missing_commands = missing_;
@@ -542,6 +570,47 @@ bool DriveBridgeRos::onRecover(std_srvs::Trigger::Request&, std_srvs::Trigger::R
   res.success = safety_->recover(causePresent(), &why);
   res.message = why;
   if (!res.success) ROS_WARN("drive bridge: recover %s", why.c_str());
+  return true;
+}
+
+bool DriveBridgeRos::onExcite(Excite::Request& req, Excite::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto refuse = [&](const std::string& why) {
+    res.success = false;
+    res.message = why;
+    ROS_WARN("drive bridge: excite refused: %s", why.c_str());
+    return true;
+  };
+  if (!safety_->running())
+    return refuse(std::string("the bridge is ") + toString(safety_->state()) + " (" +
+                  safety_->reason() + ")");
+  if (excitation_->active()) return refuse("an excitation is running");
+  const auto it = std::find(axes_.begin(), axes_.end(), req.axis);
+  if (it == axes_.end()) return refuse("unknown axis '" + req.axis + "'");
+  const std::size_t a = static_cast<std::size_t>(it - axes_.begin());
+  if (req.velocity.empty() || req.velocity.size() > 600000)
+    return refuse("velocity: 1 to 600000 samples, got " + std::to_string(req.velocity.size()));
+  for (std::size_t i = 0; i < req.velocity.size(); ++i)
+    if (!(std::abs(req.velocity[i]) <= limits_[a].max_velocity))
+      return refuse("velocity[" + std::to_string(i) + "] = " + std::to_string(req.velocity[i]) +
+                    " is not finite or beyond max_velocity " +
+                    std::to_string(limits_[a].max_velocity) + " m/s");
+  for (const auto& [name, v] : {std::pair<const char*, double>{"max_travel", req.max_travel},
+                                {"max_following_error", req.max_following_error},
+                                {"gain", req.gain}})
+    if (!(std::isfinite(v) && v > 0.0)) return refuse(std::string(name) + " must be > 0");
+  ExcitationRequest r;
+  r.axis = a;
+  r.velocity = req.velocity;
+  r.max_travel = req.max_travel;
+  r.max_following_error = req.max_following_error;
+  r.gain = req.gain;
+  res.start_cycle = last_applied_ + 2;  // a cycle whose commands are not applied yet
+  excitation_->start(std::move(r), res.start_cycle);
+  res.success = true;
+  res.message = "axis " + req.axis + ": " + std::to_string(req.velocity.size()) +
+                " samples from cycle " + std::to_string(res.start_cycle);
+  ROS_INFO("drive bridge: excitation of %s", res.message.c_str());
   return true;
 }
 

@@ -36,6 +36,7 @@
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/DesignAck.h>
+#include <pmfbc_motion/Excite.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
@@ -53,6 +54,7 @@
 
 #include "pmfbc_motion/drive/cycle_statistics.hpp"
 #include "pmfbc_motion/drive/drive.hpp"
+#include "pmfbc_motion/drive/excitation_player.hpp"
 #include "pmfbc_motion/drive/safety_supervisor.hpp"
 
 namespace pmfbc_motion {
@@ -91,11 +93,15 @@ class DriveBridgeRos {
   std::string causePresent();
   bool onHalt(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onRecover(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onExcite(Excite::Request& req, Excite::Response& res);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   std::unique_ptr<Drive> drive_;
   std::unique_ptr<SafetySupervisor> safety_;
+  std::vector<AxisLimits> limits_;
+  std::unique_ptr<ExcitationPlayer> excitation_;  // guarded by mutex_; stepped in apply()
+  std::uint64_t last_applied_ = 0;                // the last cycle apply() ran (under mutex_)
   std::vector<std::string> axes_;
   double ts_ = 0.001;
   bool lockstep_ = true;
@@ -123,6 +129,7 @@ class DriveBridgeRos {
   std::vector<ros::Subscriber> subs_;
   ros::ServiceServer halt_srv_;
   ros::ServiceServer recover_srv_;
+  ros::ServiceServer excite_srv_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   diagnostic_updater::Updater updater_;

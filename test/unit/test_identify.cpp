@@ -9,6 +9,7 @@
 #include <string>
 
 #include "pmfbc_motion/design/balanced_truncation.hpp"
+#include "pmfbc_motion/drive/excitation_player.hpp"
 #include "pmfbc_motion/identify/excitation.hpp"
 #include "pmfbc_motion/identify/fit.hpp"
 #include "pmfbc_motion/plant/simulated_axis.hpp"
@@ -175,6 +176,39 @@ TEST(Identify, BadDataIsRefusedWithTheReason) {
       [&] { fitArx(std::vector<double>(20, 0.0), std::vector<double>(20, 0.0), {}, kTs); },
       "too few samples");
   expectRefused([&] { fitArx(u, std::vector<double>(500, 0.0), {3, 3, 0}, kTs); }, "delay");
+}
+
+TEST(ExcitationPlayer, PlaysOneAxisOpenLoopThenIsDoneOrFaultsOutsideItsLimits) {
+  const auto request = [](double travel, double ferror) {
+    ExcitationRequest r;
+    r.axis = 1;
+    r.velocity = {0.01, 0.02, 0.02, 0.0};
+    r.max_travel = travel;
+    r.max_following_error = ferror;
+    return r;
+  };
+  ExcitationPlayer p(kTs);
+  std::vector<double> c{5.0, 5.0};
+  EXPECT_EQ(p.step(0, 0.0, c), ExcitationPlayer::Step::kIdle);
+  p.start(request(1.0, 1.0), 10);
+  EXPECT_EQ(p.step(9, 0.0, c), ExcitationPlayer::Step::kIdle) << "before its start cycle";
+  for (std::uint64_t k = 10; k < 14; ++k) {
+    ASSERT_EQ(p.step(k, 0.1, c), ExcitationPlayer::Step::kPlaying);
+    EXPECT_EQ(c[0], 0.0) << "the other axes get zero";
+    EXPECT_EQ(c[1], (std::vector<double>{0.01, 0.02, 0.02, 0.0}[k - 10]));
+  }
+  EXPECT_EQ(p.step(14, 0.1, c), ExcitationPlayer::Step::kDone);
+  EXPECT_FALSE(p.active());
+
+  p.start(request(0.05, 1.0), 0);
+  ASSERT_EQ(p.step(0, 0.0, c), ExcitationPlayer::Step::kPlaying);
+  EXPECT_EQ(p.step(1, 0.06, c), ExcitationPlayer::Step::kFault);
+  EXPECT_NE(std::string(p.reason()).find("beyond 0.05 m"), std::string::npos) << p.reason();
+  p.start(request(1.0, 1e-3), 0);
+  ASSERT_EQ(p.step(0, 0.0, c), ExcitationPlayer::Step::kPlaying);
+  EXPECT_EQ(p.step(1, 0.0, c), ExcitationPlayer::Step::kPlaying) << "10 um behind the command";
+  EXPECT_EQ(p.step(2, 0.01, c), ExcitationPlayer::Step::kFault) << "10 mm ahead of 30 um";
+  EXPECT_NE(std::string(p.reason()).find("following error"), std::string::npos) << p.reason();
 }
 
 }  // namespace

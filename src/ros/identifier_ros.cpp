@@ -1,0 +1,200 @@
+#include "identifier_ros.hpp"
+
+#include <pmfbc_motion/Excite.h>
+#include <std_srvs/Trigger.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/config/simulation_config.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+std::string coefficients(const Polynomial& p) {
+  std::ostringstream s;
+  s << "[";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.10g", p[i]);
+    s << (i ? ", " : "") << buf;
+  }
+  return s.str() + "]";
+}
+
+}  // namespace
+
+IdentifierRos::IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), service_nh_(nh) {
+  std::string config;
+  if (!pnh.getParam("config", config))
+    throw std::invalid_argument(pnh.resolveName("config") + ": required (the machine config)");
+  machine_ = loadMachineConfig(config).machine;
+  limits_ = loadSimulationConfig(config).limits;
+  for (std::size_t i = 0; i < machine_.axis_names.size(); ++i)
+    subs_.push_back(nh_.subscribe<AxisFeedback>(
+        machine_.axis_names[i] + "/feedback", 100000, [this, i](const AxisFeedback::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (recording_ == static_cast<int>(i))
+            record_[m->cycle] = Sample{m->velocity, m->applied_command};
+        }));
+  subs_.push_back(
+      nh_.subscribe<BridgeStatus>("bridge_status", 10, [this](const BridgeStatus::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        bridge_state_ = m->state;
+        bridge_reason_ = m->reason;
+        changed_.notify_all();
+      }));
+  subs_.push_back(nh_.subscribe<TrajectoryEvent>(
+      "trajectory/events", 10, [this](const TrajectoryEvent::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        contour_running_ = m->event == TrajectoryEvent::STARTED;
+      }));
+  identify_srv_ = service_nh_.advertiseService("identify", &IdentifierRos::onIdentify, this);
+  ROS_INFO("identifier: %zu axes, /cell/identify ready", machine_.axis_names.size());
+}
+
+bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) {
+  const auto refuse = [&](const std::string& why) {
+    res.success = false;
+    res.message = why;
+    ROS_WARN("identifier: refused: %s", why.c_str());
+    return true;
+  };
+  std::vector<std::size_t> axes;
+  for (const std::string& a : req.axes) {
+    const auto it = std::find(machine_.axis_names.begin(), machine_.axis_names.end(), a);
+    if (it == machine_.axis_names.end()) return refuse("axes: unknown axis '" + a + "'");
+    axes.push_back(static_cast<std::size_t>(it - machine_.axis_names.begin()));
+  }
+  if (axes.empty())
+    for (std::size_t i = 0; i < machine_.axis_names.size(); ++i) axes.push_back(i);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (bridge_state_ != "running")
+      return refuse("the bridge is " + (bridge_state_.empty() ? "not there" : bridge_state_));
+    if (contour_running_) return refuse("a contour is running");
+  }
+  PrbsSpec spec;
+  spec.bias = req.bias;
+  spec.amplitude = req.amplitude;
+  spec.register_bits = req.register_bits == 0 ? 12 : req.register_bits;
+  const std::size_t max_order = req.max_order == 0 ? 6 : req.max_order;
+  std::vector<IdentifiedAxis> results;
+  try {
+    // Every excitation is built (and refused) before any axis moves.
+    for (std::size_t a : axes) {
+      const ExcitationLimits limits{
+          req.max_velocity > 0.0 ? req.max_velocity : limits_[a].max_velocity,
+          req.max_travel > 0.0 ? req.max_travel : 0.3};
+      prbsExcitation(spec, machine_.sample_time, limits);
+    }
+    for (std::size_t a : axes) {
+      const ExcitationLimits limits{
+          req.max_velocity > 0.0 ? req.max_velocity : limits_[a].max_velocity,
+          req.max_travel > 0.0 ? req.max_travel : 0.3};
+      results.push_back(identifyOne(a, spec, limits, max_order));
+    }
+  } catch (const std::exception& e) {
+    return refuse(e.what());
+  }
+  std::ostringstream yaml, msg;
+  yaml << "# Identified by /cell/identify (PRBS, bias " << spec.bias << " m/s, amplitude "
+       << spec.amplitude << " m/s, " << spec.register_bits << " bits)\n";
+  yaml << "sample_time: " << machine_.sample_time << "\naxes:\n";
+  for (std::size_t j = 0; j < axes.size(); ++j) {
+    const std::size_t a = axes[j];
+    const IdentifiedAxis& r = results[j];
+    const double nominal = frequencyResponseError(r.model, machine_.nominal[a], 1000.0);
+    res.axes.push_back(machine_.axis_names[a]);
+    res.orders.push_back(static_cast<std::uint32_t>(r.orders.na));
+    res.fit_validation.push_back(r.fit_validation);
+    res.nominal_difference.push_back(nominal);
+    yaml << "  " << machine_.axis_names[a] << ": {num: " << coefficients(r.model.num())
+         << ", den: " << coefficients(r.model.den()) << "}\n";
+    char line[200];
+    std::snprintf(line, sizeof(line),
+                  "%s%s: order %zu, fit %.1f %%, %.1f %% from the nominal model", j ? "; " : "",
+                  machine_.axis_names[a].c_str(), r.orders.na, r.fit_validation, nominal * 100);
+    msg << line;
+  }
+  if (!req.plants_file.empty()) {
+    std::ofstream f(req.plants_file);
+    f << yaml.str();
+    if (!f) return refuse("plants_file: cannot write " + req.plants_file);
+    msg << "; written to " << req.plants_file;
+  }
+  res.success = true;
+  res.message = msg.str();
+  ROS_INFO("identifier: %s", res.message.c_str());
+  return true;
+}
+
+IdentifiedAxis IdentifierRos::identifyOne(std::size_t axis, const PrbsSpec& spec,
+                                          const ExcitationLimits& limits, std::size_t max_order) {
+  const std::string& name = machine_.axis_names[axis];
+  const double ts = machine_.sample_time;
+  const Excitation e = prbsExcitation(spec, ts, limits);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    record_.clear();
+    recording_ = static_cast<int>(axis);
+  }
+  Excite ex;
+  ex.request.axis = name;
+  ex.request.velocity = e.velocity;
+  ex.request.max_travel = limits.max_travel;
+  // Open loop the position drifts from the integrated command by the DC-gain error and friction:
+  // a tenth of the excursion plus 5 mm.
+  ex.request.max_following_error = 0.1 * peakExcursion(e.velocity, ts) + 0.005;
+  ex.request.gain = machine_.nominal[axis].dcGain();
+  if (!ros::service::call("excite", ex))
+    throw IdentifyError("the bridge's excite service did not answer");
+  if (!ex.response.success) throw IdentifyError("the bridge refused: " + ex.response.message);
+  ROS_INFO("identifier: exciting %s", ex.response.message.c_str());
+  const std::uint64_t s = ex.response.start_cycle;
+  const std::uint64_t end = s + e.velocity.size() + 1;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const auto timeout = std::chrono::duration<double>(30.0 + 10.0 * ts * e.velocity.size());
+    const bool over = changed_.wait_for(lock, timeout, [&] {
+      return bridge_state_ == "faulted" ||
+             (bridge_state_ == "halted" && !record_.empty() && record_.rbegin()->first >= end);
+    });
+    recording_ = -1;
+    if (!over) throw IdentifyError("axis " + name + ": the excitation did not finish in time");
+    if (bridge_state_ == "faulted")
+      throw IdentifyError("axis " + name + ": the bridge faulted: " + bridge_reason_);
+  }
+  recover();
+  // u(k): the command applied in cycle k (in the feedback of k + 1); y(k): measured in k. Per
+  // sample.
+  std::vector<double> u, y;
+  for (std::uint64_t k = s + e.first; k < s + e.last; ++k) {
+    if (!record_.count(k) || !record_.count(k + 1))
+      throw IdentifyError("axis " + name + ": the feedback of cycle " + std::to_string(k) +
+                          " was not recorded");
+    u.push_back(record_[k + 1].applied * ts);
+    y.push_back(record_[k].velocity * ts);
+  }
+  const auto part = [](const std::vector<double>& x, std::size_t from, std::size_t to) {
+    return std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(from),
+                               x.begin() + static_cast<std::ptrdiff_t>(to));
+  };
+  return identifyAxis(part(u, 0, e.period), part(y, 0, e.period), part(u, e.period, u.size()),
+                      part(y, e.period, y.size()), 1, max_order, ts);
+}
+
+void IdentifierRos::recover() {
+  std_srvs::Trigger t;
+  if (!ros::service::call("recover", t) || !t.response.success)
+    throw IdentifyError("recover after the excitation failed: " + t.response.message);
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait_for(lock, std::chrono::seconds(10), [&] { return bridge_state_ == "running"; });
+}
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,70 @@
+// The identification service (issue: identification): /cell/identify (Identify.srv) excites one
+// axis at a time through the drive bridge (/cell/excite: a PRBS around a bias velocity, open loop,
+// the bridge's travel and following-error checks on), records the axis's feedback (the command as
+// the drive applied it and the measured velocity), fits V(z^-1) (identify/fit.hpp: orders
+// 1..max_order, chosen on the second PRBS period), recovers the bridge, and writes the models as a
+// plants file in the design tool's format. The running design is not touched: design from the
+// file (pmfbc_design --plants, or nominal_model in a config) to use them.
+//
+//   services    identify (Identify)
+//   calls       excite (Excite), recover (std_srvs/Trigger)
+//   subscribes  <axis>/feedback (AxisFeedback), bridge_status (BridgeStatus), trajectory/events
+//               (TrajectoryEvent: no identification while a contour runs)
+//   parameters  ~config (string, required: axes, sample time, nominal models, bridge limits)
+#pragma once
+
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/Identify.h>
+#include <pmfbc_motion/TrajectoryEvent.h>
+#include <ros/ros.h>
+
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "own_callback_queue.hpp"
+#include "pmfbc_motion/design/cell_designer.hpp"
+#include "pmfbc_motion/drive/safety_supervisor.hpp"
+#include "pmfbc_motion/identify/fit.hpp"
+
+namespace pmfbc_motion {
+
+class IdentifierRos {
+ public:
+  IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  IdentifierRos(const IdentifierRos&) = delete;
+  IdentifierRos& operator=(const IdentifierRos&) = delete;
+
+ private:
+  struct Sample {
+    double velocity = 0.0;  // [m/s] measured in cycle k
+    double applied = 0.0;   // [m/s] the command applied in cycle k - 1
+  };
+  bool onIdentify(Identify::Request& req, Identify::Response& res);
+  // One axis: excite, record, fit; throws IdentifyError with the reason.
+  IdentifiedAxis identifyOne(std::size_t axis, const PrbsSpec& spec, const ExcitationLimits& limits,
+                             std::size_t max_order);
+  void recover();
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle service_nh_;
+  OwnCallbackQueue queue_{nh_};                  // feedback and status, while a request waits
+  OwnCallbackQueue service_queue_{service_nh_};  // the (long) identify requests
+  MachineModel machine_;
+  std::vector<AxisLimits> limits_;
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::string bridge_state_, bridge_reason_;
+  bool contour_running_ = false;
+  int recording_ = -1;                      // the axis being recorded
+  std::map<std::uint64_t, Sample> record_;  // by cycle
+
+  std::vector<ros::Subscriber> subs_;
+  ros::ServiceServer identify_srv_;
+};
+
+}  // namespace pmfbc_motion
