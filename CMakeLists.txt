@@ -131,6 +131,7 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_identify_cell SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_identify_cell ${PROJECT_NAME}_ros GTest::gtest)
   target_compile_options(test_identify_cell PRIVATE ${PMFBC_WARNINGS})
+  target_compile_definitions(test_identify_cell PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
 
   add_rostest_gtest(test_cell test/rostest/cell.test test/rostest/test_cell.cpp)
   target_include_directories(test_cell SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

@@ -85,6 +85,7 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
   spec.register_bits = req.register_bits == 0 ? 12 : req.register_bits;
   const std::size_t max_order = req.max_order == 0 ? 6 : req.max_order;
   std::vector<IdentifiedAxis> results;
+  std::vector<std::vector<double>> us(axes.size()), ys(axes.size());
   try {
     // Every excitation is built (and refused) before any axis moves.
     for (std::size_t a : axes) {
@@ -93,11 +94,12 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
           req.max_travel > 0.0 ? req.max_travel : 0.3};
       prbsExcitation(spec, machine_.sample_time, limits);
     }
-    for (std::size_t a : axes) {
+    for (std::size_t j = 0; j < axes.size(); ++j) {
+      const std::size_t a = axes[j];
       const ExcitationLimits limits{
           req.max_velocity > 0.0 ? req.max_velocity : limits_[a].max_velocity,
           req.max_travel > 0.0 ? req.max_travel : 0.3};
-      results.push_back(identifyOne(a, spec, limits, max_order));
+      results.push_back(identifyOne(a, spec, limits, max_order, us[j], ys[j]));
     }
   } catch (const std::exception& e) {
     return refuse(e.what());
@@ -126,7 +128,17 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
     std::ofstream f(req.plants_file);
     f << yaml.str();
     if (!f) return refuse("plants_file: cannot write " + req.plants_file);
-    msg << "; written to " << req.plants_file;
+    const std::string data = req.plants_file + ".csv";
+    std::ofstream d(data);
+    d << "axis,sample,u,y\n";
+    for (std::size_t j = 0; j < axes.size(); ++j)
+      for (std::size_t k = 0; k < us[j].size(); ++k) {
+        char line[96];
+        std::snprintf(line, sizeof(line), ",%zu,%.12g,%.12g\n", k, us[j][k], ys[j][k]);
+        d << machine_.axis_names[axes[j]] << line;
+      }
+    if (!d) return refuse("plants_file: cannot write " + data);
+    msg << "; written to " << req.plants_file << " (data: " << data << ")";
   }
   res.success = true;
   res.message = msg.str();
@@ -135,7 +147,8 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
 }
 
 IdentifiedAxis IdentifierRos::identifyOne(std::size_t axis, const PrbsSpec& spec,
-                                          const ExcitationLimits& limits, std::size_t max_order) {
+                                          const ExcitationLimits& limits, std::size_t max_order,
+                                          std::vector<double>& u, std::vector<double>& y) {
   const std::string& name = machine_.axis_names[axis];
   const double ts = machine_.sample_time;
   const Excitation e = prbsExcitation(spec, ts, limits);
@@ -173,7 +186,8 @@ IdentifiedAxis IdentifierRos::identifyOne(std::size_t axis, const PrbsSpec& spec
   recover();
   // u(k): the command applied in cycle k (in the feedback of k + 1); y(k): measured in k. Per
   // sample.
-  std::vector<double> u, y;
+  u.clear();
+  y.clear();
   for (std::uint64_t k = s + e.first; k < s + e.last; ++k) {
     if (!record_.count(k) || !record_.count(k + 1))
       throw IdentifyError("axis " + name + ": the feedback of cycle " + std::to_string(k) +

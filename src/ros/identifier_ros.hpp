@@ -3,8 +3,10 @@
 // the bridge's travel and following-error checks on), records the axis's feedback (the command as
 // the drive applied it and the measured velocity), fits V(z^-1) (identify/fit.hpp: orders
 // 1..max_order, chosen on the second PRBS period), recovers the bridge, and writes the models as a
-// plants file in the design tool's format. The running design is not touched: design from the
-// file (pmfbc_design --plants, or nominal_model in a config) to use them.
+// plants file in the design tool's format, with the recorded data beside it (<file>.csv: axis,
+// sample, u, y per sample; scripts/identify_plot.py draws measured against model responses). The
+// running design is not touched: design from the file (pmfbc_design --plants, or nominal_model in a
+// config) to use them.
 //
 //   services    identify (Identify)
 //   calls       excite (Excite), recover (std_srvs/Trigger)
@@ -44,15 +46,17 @@ class IdentifierRos {
     double applied = 0.0;   // [m/s] the command applied in cycle k - 1
   };
   bool onIdentify(Identify::Request& req, Identify::Response& res);
-  // One axis: excite, record, fit; throws IdentifyError with the reason.
+  // One axis: excite, record, fit; throws IdentifyError with the reason. `u` and `y` get the
+  // recorded excitation (command applied, velocity measured, per sample).
   IdentifiedAxis identifyOne(std::size_t axis, const PrbsSpec& spec, const ExcitationLimits& limits,
-                             std::size_t max_order);
+                             std::size_t max_order, std::vector<double>& u, std::vector<double>& y);
   void recover();
 
   ros::NodeHandle nh_;
   ros::NodeHandle service_nh_;
-  OwnCallbackQueue queue_{nh_};                  // feedback and status, while a request waits
-  OwnCallbackQueue service_queue_{service_nh_};  // the (long) identify requests
+  // Feedback and status while a request waits; the requests. Off the cycle: normal scheduling.
+  OwnCallbackQueue queue_{nh_, OwnCallbackQueue::Scheduling::kNormal};
+  OwnCallbackQueue service_queue_{service_nh_, OwnCallbackQueue::Scheduling::kNormal};
   MachineModel machine_;
   std::vector<AxisLimits> limits_;
 

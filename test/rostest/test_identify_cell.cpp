@@ -1,6 +1,7 @@
 // rostest: /cell/identify on the simulated cell in lockstep (friction on, 1 um encoder). Both axes
 // identified through the drive bridge within 10 % of their true plants (eq. 5-6) up to 1000 rad/s,
-// the plants file written loads as a design tool plants file, the excitation never leaves its
+// the plants file written loads as a design tool plants file (and scripts/identify_plot.py draws
+// the measured and identified responses from the data beside it), the excitation never leaves its
 // travel limit, and afterwards the cell runs the 5 m/min circle normally. Bad requests (unknown
 // axis, zero amplitude, a travel limit too tight for the excitation) are refused with the reason
 // and move nothing.
@@ -15,6 +16,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <map>
 #include <mutex>
 
@@ -121,6 +124,14 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
     std::printf("identify %s through the bridge: within %.2f %% of the true plant\n",
                 truth.axis_names[i].c_str(), err * 100);
   }
+
+  // The responses drawn from the data written beside the plants file.
+  const std::string png = file + ".png";
+  const std::string plot = std::string("/usr/bin/python3 ") + PMFBC_SOURCE_DIR +
+                           "/scripts/identify_plot.py " + file + " " + png + " " + config;
+  ASSERT_EQ(std::system(plot.c_str()), 0) << plot;
+  std::ifstream image(png, std::ios::binary | std::ios::ate);
+  EXPECT_GT(static_cast<long>(image.tellg()), 10000L) << png;
 
   ASSERT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
   RunContour c;
