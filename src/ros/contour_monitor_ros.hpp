@@ -86,8 +86,7 @@ class ContourMonitorRos {
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
-  // Off the cycle: normal scheduling even in realtime mode. Before every subscription and timer.
-  OwnCallbackQueue queue_{nh_, OwnCallbackQueue::Scheduling::kNormal};
+  OwnCallbackQueue queue_{nh_};  // before every subscription, timer and service
   std::vector<std::string> axes_;
   std::uint64_t settle_cycles_ = 300;
   std::string frame_id_;

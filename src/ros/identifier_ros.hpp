@@ -54,9 +54,8 @@ class IdentifierRos {
 
   ros::NodeHandle nh_;
   ros::NodeHandle service_nh_;
-  // Feedback and status while a request waits; the requests. Off the cycle: normal scheduling.
-  OwnCallbackQueue queue_{nh_, OwnCallbackQueue::Scheduling::kNormal};
-  OwnCallbackQueue service_queue_{service_nh_, OwnCallbackQueue::Scheduling::kNormal};
+  OwnCallbackQueue queue_{nh_};                  // feedback and status, while a request waits
+  OwnCallbackQueue service_queue_{service_nh_};  // the (long) identify requests
   MachineModel machine_;
   std::vector<AxisLimits> limits_;
 
