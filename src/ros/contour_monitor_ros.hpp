@@ -86,7 +86,7 @@ class ContourMonitorRos {
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
-  OwnCallbackQueue queue_{nh_};  // before every subscription, timer and service
+  OwnCallbackQueue queue_{nh_, 10};  // off the cycle; before every subscription and timer
   std::vector<std::string> axes_;
   std::uint64_t settle_cycles_ = 300;
   std::string frame_id_;

@@ -54,8 +54,8 @@ class IdentifierRos {
 
   ros::NodeHandle nh_;
   ros::NodeHandle service_nh_;
-  OwnCallbackQueue queue_{nh_};                  // feedback and status, while a request waits
-  OwnCallbackQueue service_queue_{service_nh_};  // the (long) identify requests
+  OwnCallbackQueue queue_{nh_, 10};                  // feedback and status, while a request waits
+  OwnCallbackQueue service_queue_{service_nh_, 10};  // the (long) identify requests
   MachineModel machine_;
   std::vector<AxisLimits> limits_;
 
