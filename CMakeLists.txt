@@ -108,43 +108,27 @@ target_compile_options(drive_bridge PRIVATE ${PMFBC_WARNINGS})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  add_rostest_gtest(test_closed_loop_lockstep test/rostest/closed_loop_lockstep.test
-    test/rostest/test_closed_loop_lockstep.cpp)
-  target_include_directories(test_closed_loop_lockstep SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_closed_loop_lockstep ${PROJECT_NAME}_ros GTest::gtest)
-  target_compile_options(test_closed_loop_lockstep PRIVATE ${PMFBC_WARNINGS})
-  target_compile_definitions(test_closed_loop_lockstep PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
-
-  add_rostest_gtest(test_trajectory_generator test/rostest/trajectory_generator.test
-    test/rostest/test_trajectory_generator.cpp)
-  target_include_directories(test_trajectory_generator SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_trajectory_generator ${PROJECT_NAME}_ros GTest::gtest)
-  target_compile_options(test_trajectory_generator PRIVATE ${PMFBC_WARNINGS})
-
-  add_rostest_gtest(test_monitor test/rostest/monitor.test test/rostest/test_monitor.cpp)
-  target_include_directories(test_monitor SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_monitor ${PROJECT_NAME}_ros GTest::gtest)
-  target_compile_options(test_monitor PRIVATE ${PMFBC_WARNINGS})
-
-  add_rostest_gtest(test_identify_cell test/rostest/identify.test
-    test/rostest/test_identify_cell.cpp)
-  target_include_directories(test_identify_cell SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_identify_cell ${PROJECT_NAME}_ros GTest::gtest)
-  target_compile_options(test_identify_cell PRIVATE ${PMFBC_WARNINGS})
-  target_compile_definitions(test_identify_cell PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
-
-  add_rostest_gtest(test_cell test/rostest/cell.test test/rostest/test_cell.cpp)
-  target_include_directories(test_cell SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_cell ${catkin_LIBRARIES} GTest::gtest)
-  target_compile_options(test_cell PRIVATE ${PMFBC_WARNINGS})
-  add_dependencies(test_cell ${PROJECT_NAME}_generate_messages_cpp)
-
-  add_rostest_gtest(test_cell_faults test/rostest/cell_faults.test
-    test/rostest/test_cell_faults.cpp)
-  target_include_directories(test_cell_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_cell_faults ${catkin_LIBRARIES} GTest::gtest)
-  target_compile_options(test_cell_faults PRIVATE ${PMFBC_WARNINGS})
-  add_dependencies(test_cell_faults ${PROJECT_NAME}_generate_messages_cpp)
+  # A rostest whose test node is a gtest: target, launch file, source, then the libraries.
+  function(pmfbc_add_rostest_gtest target launch source)
+    add_rostest_gtest(${target} ${launch} ${source})
+    target_include_directories(${target} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(${target} ${ARGN} GTest::gtest)
+    target_compile_options(${target} PRIVATE ${PMFBC_WARNINGS})
+    target_compile_definitions(${target} PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
+    add_dependencies(${target} ${PROJECT_NAME}_generate_messages_cpp)
+  endfunction()
+  pmfbc_add_rostest_gtest(test_closed_loop_lockstep test/rostest/closed_loop_lockstep.test
+    test/rostest/test_closed_loop_lockstep.cpp ${PROJECT_NAME}_ros)
+  pmfbc_add_rostest_gtest(test_trajectory_generator test/rostest/trajectory_generator.test
+    test/rostest/test_trajectory_generator.cpp ${PROJECT_NAME}_ros)
+  pmfbc_add_rostest_gtest(test_monitor test/rostest/monitor.test test/rostest/test_monitor.cpp
+    ${PROJECT_NAME}_ros)
+  pmfbc_add_rostest_gtest(test_identify_cell test/rostest/identify.test
+    test/rostest/test_identify_cell.cpp ${PROJECT_NAME}_ros)
+  pmfbc_add_rostest_gtest(test_cell test/rostest/cell.test test/rostest/test_cell.cpp
+    ${catkin_LIBRARIES})
+  pmfbc_add_rostest_gtest(test_cell_faults test/rostest/cell_faults.test
+    test/rostest/test_cell_faults.cpp ${catkin_LIBRARIES})
 
   add_executable(test_bridge_faults EXCLUDE_FROM_ALL test/rostest/test_bridge_faults.cpp)
   target_include_directories(test_bridge_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include "pmfbc_motion/design/design_error.hpp"
+#include <optional>
+#include <stdexcept>
 
 namespace pmfbc_motion {
 namespace {
@@ -142,20 +142,19 @@ IdentifiedAxis identifyAxis(const std::vector<double>& u_estimation,
                             const std::vector<double>& y_validation, std::size_t delay,
                             std::size_t max_order, double sample_time, const FitOptions& options) {
   if (max_order == 0) throw IdentifyError("max_order must be >= 1");
-  std::vector<TransferFunction> models;
+  std::vector<std::optional<TransferFunction>> models;  // one per order; none where it failed
   IdentifiedAxis best;
   for (std::size_t n = 1; n <= max_order; ++n) {
     const ModelOrders o{n, n, delay};
-    double fit = -1e300;
     try {
-      models.push_back(fitOutputError(u_estimation, y_estimation, o, sample_time, options));
-      fit = fitPercent(models.back(), u_validation, y_validation, options.skip);
-    } catch (const IdentifyError&) {
-      models.push_back(fitArx(u_estimation, y_estimation, o, sample_time, options));
-    } catch (const DesignError&) {
-      models.push_back(fitArx(u_estimation, y_estimation, o, sample_time, options));
+      TransferFunction m = fitOutputError(u_estimation, y_estimation, o, sample_time, options);
+      const double fit = fitPercent(m, u_validation, y_validation, options.skip);
+      models.emplace_back(std::move(m));
+      best.fit_by_order.push_back(fit);
+    } catch (const std::runtime_error&) {  // IdentifyError, DesignError: no model of this order
+      models.emplace_back();
+      best.fit_by_order.push_back(-1e300);
     }
-    best.fit_by_order.push_back(fit);
   }
   const double top = *std::max_element(best.fit_by_order.begin(), best.fit_by_order.end());
   if (!(top > -1e299)) throw IdentifyError("no order gave a stable model");
@@ -163,7 +162,7 @@ IdentifiedAxis identifyAxis(const std::vector<double>& u_estimation,
   // of the validation itself) wins the tie.
   std::size_t chosen = 0;
   while (best.fit_by_order[chosen] < top - 0.01) ++chosen;
-  best.model = models[chosen];
+  best.model = *models[chosen];  // a fit above -1e299 has its model
   best.orders = ModelOrders{chosen + 1, chosen + 1, delay};
   best.fit_validation = best.fit_by_order[chosen];
   best.fit_estimation = fitPercent(best.model, u_estimation, y_estimation, options.skip);

@@ -44,12 +44,12 @@ void AxisBlockRos::start() {
 
 void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {
   const AxisCoefficients* mine = findAxis(*msg, axis_);
+  std::vector<std::string> names;  // the design's axes, sorted
+  for (const AxisCoefficients& a : msg->axes) names.push_back(a.axis);
+  std::sort(names.begin(), names.end());
   try {
     if (mine == nullptr) throw DesignError("it has no axis '" + axis_ + "'");
     // Every block of the cell runs a design of the same axes, or they would not be matched.
-    std::vector<std::string> names;
-    for (const AxisCoefficients& a : msg->axes) names.push_back(a.axis);
-    std::sort(names.begin(), names.end());
     if (!design_axes_.empty() && names != design_axes_)
       throw DesignError("its axes (" + join(names) + ") are not those of the design in force (" +
                         join(design_axes_) + ")");
@@ -64,9 +64,7 @@ void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {
     acknowledge(msg->design_id, false, e.what());
     return;
   }
-  design_axes_.clear();
-  for (const AxisCoefficients& a : msg->axes) design_axes_.push_back(a.axis);
-  std::sort(design_axes_.begin(), design_axes_.end());
+  design_axes_ = std::move(names);
   pending_ = true;
   pending_id_ = msg->design_id;
   switch_cycle_ = msg->switch_cycle;

@@ -66,7 +66,6 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
                                 "' (available: simulated)");
   drive_ = std::make_unique<SimulatedDrive>(axes_, cfg.axes);
   safety_ = std::make_unique<SafetySupervisor>(axes_, cfg.limits, ts_);
-  limits_ = cfg.limits;
   excitation_ = std::make_unique<ExcitationPlayer>(ts_);
 
   std::string mode;
@@ -591,10 +590,10 @@ bool DriveBridgeRos::onExcite(Excite::Request& req, Excite::Response& res) {
   if (req.velocity.empty() || req.velocity.size() > 600000)
     return refuse("velocity: 1 to 600000 samples, got " + std::to_string(req.velocity.size()));
   for (std::size_t i = 0; i < req.velocity.size(); ++i)
-    if (!(std::abs(req.velocity[i]) <= limits_[a].max_velocity))
+    if (!(std::abs(req.velocity[i]) <= safety_->limits()[a].max_velocity))
       return refuse("velocity[" + std::to_string(i) + "] = " + std::to_string(req.velocity[i]) +
                     " is not finite or beyond max_velocity " +
-                    std::to_string(limits_[a].max_velocity) + " m/s");
+                    std::to_string(safety_->limits()[a].max_velocity) + " m/s");
   for (const auto& [name, v] : {std::pair<const char*, double>{"max_travel", req.max_travel},
                                 {"max_following_error", req.max_following_error},
                                 {"gain", req.gain}})

@@ -99,7 +99,6 @@ class DriveBridgeRos {
   ros::NodeHandle pnh_;
   std::unique_ptr<Drive> drive_;
   std::unique_ptr<SafetySupervisor> safety_;
-  std::vector<AxisLimits> limits_;
   std::unique_ptr<ExcitationPlayer> excitation_;  // guarded by mutex_; stepped in apply()
   std::uint64_t last_applied_ = 0;                // the last cycle apply() ran (under mutex_)
   std::vector<std::string> axes_;

@@ -88,19 +88,17 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
   std::vector<std::vector<double>> us(axes.size()), ys(axes.size());
   try {
     // Every excitation is built (and refused) before any axis moves.
+    std::vector<Excitation> excitations;
+    std::vector<double> travels;
     for (std::size_t a : axes) {
       const ExcitationLimits limits{
           req.max_velocity > 0.0 ? req.max_velocity : limits_[a].max_velocity,
           req.max_travel > 0.0 ? req.max_travel : 0.3};
-      prbsExcitation(spec, machine_.sample_time, limits);
+      excitations.push_back(prbsExcitation(spec, machine_.sample_time, limits));
+      travels.push_back(limits.max_travel);
     }
-    for (std::size_t j = 0; j < axes.size(); ++j) {
-      const std::size_t a = axes[j];
-      const ExcitationLimits limits{
-          req.max_velocity > 0.0 ? req.max_velocity : limits_[a].max_velocity,
-          req.max_travel > 0.0 ? req.max_travel : 0.3};
-      results.push_back(identifyOne(a, spec, limits, max_order, us[j], ys[j]));
-    }
+    for (std::size_t j = 0; j < axes.size(); ++j)
+      results.push_back(identifyOne(axes[j], excitations[j], travels[j], max_order, us[j], ys[j]));
   } catch (const std::exception& e) {
     return refuse(e.what());
   }
@@ -146,12 +144,11 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
   return true;
 }
 
-IdentifiedAxis IdentifierRos::identifyOne(std::size_t axis, const PrbsSpec& spec,
-                                          const ExcitationLimits& limits, std::size_t max_order,
-                                          std::vector<double>& u, std::vector<double>& y) {
+IdentifiedAxis IdentifierRos::identifyOne(std::size_t axis, const Excitation& e, double max_travel,
+                                          std::size_t max_order, std::vector<double>& u,
+                                          std::vector<double>& y) {
   const std::string& name = machine_.axis_names[axis];
   const double ts = machine_.sample_time;
-  const Excitation e = prbsExcitation(spec, ts, limits);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     record_.clear();
@@ -160,7 +157,7 @@ IdentifiedAxis IdentifierRos::identifyOne(std::size_t axis, const PrbsSpec& spec
   Excite ex;
   ex.request.axis = name;
   ex.request.velocity = e.velocity;
-  ex.request.max_travel = limits.max_travel;
+  ex.request.max_travel = max_travel;
   // Open loop the position drifts from the integrated command by the DC-gain error and friction:
   // a tenth of the excursion plus 5 mm.
   ex.request.max_following_error = 0.1 * peakExcursion(e.velocity, ts) + 0.005;

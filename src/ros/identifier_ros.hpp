@@ -46,9 +46,10 @@ class IdentifierRos {
     double applied = 0.0;   // [m/s] the command applied in cycle k - 1
   };
   bool onIdentify(Identify::Request& req, Identify::Response& res);
-  // One axis: excite, record, fit; throws IdentifyError with the reason. `u` and `y` get the
-  // recorded excitation (command applied, velocity measured, per sample).
-  IdentifiedAxis identifyOne(std::size_t axis, const PrbsSpec& spec, const ExcitationLimits& limits,
+  // One axis: excite with `e` (built within max_travel), record, fit; throws IdentifyError with
+  // the reason. `u` and `y` get the recorded excitation (command applied, velocity measured, per
+  // sample).
+  IdentifiedAxis identifyOne(std::size_t axis, const Excitation& e, double max_travel,
                              std::size_t max_order, std::vector<double>& u, std::vector<double>& y);
   void recover();
 

@@ -25,6 +25,20 @@
 namespace pmfbc_motion {
 namespace {
 
+// Runs the 20 mm line at 5 m/min and `angle` [rad]; its report, or an empty one after a failure.
+ContourReport runLine(const std::map<std::uint32_t, ContourReport>& reports, double angle) {
+  RunContour line;
+  line.request.contour = "line";
+  line.request.feed = 5.0 / 60.0;
+  line.request.length = 0.02;
+  line.request.angle = angle;
+  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", line));
+  EXPECT_TRUE(line.response.success) << line.response.message;
+  const std::uint32_t id = line.response.contour_id;
+  EXPECT_TRUE(test::spinUntil([&] { return reports.count(id) > 0; }, 60)) << "no report";
+  return reports.count(id) ? reports.at(id) : ContourReport();
+}
+
 TEST(CellFaults, AControllerUnloadedMidContourHaltsSafelyAndTheCellRecoversWhenItIsBack) {
   ros::NodeHandle nh;
   BridgeStatus status;
@@ -96,31 +110,10 @@ TEST(CellFaults, AControllerUnloadedMidContourHaltsSafelyAndTheCellRecoversWhenI
       << "recover refused after the nodelet is back: " << status.reason;
   ASSERT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
 
-  RunContour line;
-  line.request.contour = "line";
-  line.request.feed = 5.0 / 60.0;
-  line.request.length = 0.02;
-  line.request.angle = 0.0;
-  ASSERT_TRUE(ros::service::call("/cell/trajectory/run", line));
-  ASSERT_TRUE(line.response.success) << line.response.message;
-  ASSERT_TRUE(test::spinUntil([&] { return reports.count(line.response.contour_id) > 0; }, 60));
-  const ContourReport& r = reports[line.response.contour_id];
+  const ContourReport r = runLine(reports, 0.0);
   EXPECT_EQ(r.status, "complete");
   EXPECT_LT(r.contour_max, 0.05e-3) << "the next contour runs normally";
   EXPECT_EQ(status.state, "running") << status.reason;
-}
-
-ContourReport runLine(const std::map<std::uint32_t, ContourReport>& reports) {
-  RunContour line;
-  line.request.contour = "line";
-  line.request.feed = 5.0 / 60.0;
-  line.request.length = 0.02;
-  line.request.angle = 0.5;
-  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", line));
-  EXPECT_TRUE(line.response.success) << line.response.message;
-  const std::uint32_t id = line.response.contour_id;
-  EXPECT_TRUE(test::spinUntil([&] { return reports.count(id) > 0; }, 60)) << "no report";
-  return reports.count(id) ? reports.at(id) : ContourReport();
 }
 
 TEST(CellFaults, ARestartedBridgeStartsANewCycleNumberingThatTheCellFollowsBumplessly) {
@@ -150,7 +143,7 @@ TEST(CellFaults, ARestartedBridgeStartsANewCycleNumberingThatTheCellFollowsBumpl
         }));
   ASSERT_TRUE(test::spinUntil([&] { return status.state == "running" && status.cycle > 0; }, 60))
       << "the cell is not running: " << status.reason;
-  const ContourReport before = runLine(reports);
+  const ContourReport before = runLine(reports, 0.5);
   ASSERT_EQ(before.status, "complete");
   old_cycle = status.cycle;
 
@@ -172,7 +165,7 @@ TEST(CellFaults, ARestartedBridgeStartsANewCycleNumberingThatTheCellFollowsBumpl
     ASSERT_TRUE(command.count(k)) << "no command for cycle " << k << " of the new numbering";
     ASSERT_EQ(command[k], 0.0) << "the axes at rest must get zero commands, cycle " << k;
   }
-  const ContourReport after = runLine(reports);
+  const ContourReport after = runLine(reports, 0.5);
   EXPECT_EQ(after.status, "complete");
   EXPECT_EQ(after.samples, before.samples);
   // The same line as before the restart, from another start point: its micrometre figures differ

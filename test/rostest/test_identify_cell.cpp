@@ -33,12 +33,12 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   BridgeStatus status;
   std::map<std::uint32_t, ContourReport> reports;
   std::array<double, 2> start{NAN, NAN}, excursion{0.0, 0.0};
-  bool exciting = false;
+  bool exciting = false;  // a bridge status "exciting" came
   std::vector<ros::Subscriber> subs;
   subs.push_back(
       nh.subscribe<BridgeStatus>("/cell/bridge_status", 100, [&](const BridgeStatus::ConstPtr& m) {
         status = *m;
-        exciting = m->state == "exciting";
+        exciting |= m->state == "exciting";
       }));
   subs.push_back(nh.subscribe<ContourReport>(
       "/cell/report", 10, [&](const ContourReport::ConstPtr& m) { reports[m->contour_id] = *m; }));
@@ -86,6 +86,7 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   ASSERT_TRUE(ros::service::call("/cell/identify", bad));
   EXPECT_NE(bad.response.message.find("more than max_travel"), std::string::npos)
       << bad.response.message;
+  test::spinUntil([] { return false; }, 0.5);  // the statuses of the cycles since
   EXPECT_FALSE(exciting) << "a refused request moved nothing";
 
   const std::string file = "/tmp/pmfbc_identified_" + std::to_string(getpid()) + ".yaml";
@@ -99,6 +100,7 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   ASSERT_TRUE(ros::service::call("/cell/identify", id));
   ASSERT_TRUE(id.response.success) << id.response.message;
   std::printf("identify: %s\n", id.response.message.c_str());
+  ASSERT_TRUE(test::spinUntil([&] { return exciting; }, 10)) << "no status said exciting";
   ASSERT_TRUE(test::spinUntil(
       [&] {
         std::lock_guard<std::mutex> lock(fb_mutex);

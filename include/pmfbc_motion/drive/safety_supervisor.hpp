@@ -55,6 +55,7 @@ class SafetySupervisor {
   const char* reason() const noexcept { return reason_.data(); }
   const SafetyCounters& counters() const noexcept { return counters_; }
   std::uint64_t faultCycle() const noexcept { return fault_cycle_; }
+  const std::vector<AxisLimits>& limits() const noexcept { return limits_; }
 
  private:
   void setReason(const char* fmt, ...) noexcept;
