@@ -37,14 +37,17 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/cell_designer.cpp
   ${PMFBC_ROOT}/src/design/ddob_designer.cpp
   ${PMFBC_ROOT}/src/design/frequency_response.cpp
+  ${PMFBC_ROOT}/src/design/minimal_realization.cpp
   ${PMFBC_ROOT}/src/design/pmfbc_designer.cpp
   ${PMFBC_ROOT}/src/design/polynomial.cpp
+  ${PMFBC_ROOT}/src/design/stability_margins.cpp
   ${PMFBC_ROOT}/src/design/state_space.cpp
   ${PMFBC_ROOT}/src/design/transfer_function.cpp
   ${PMFBC_ROOT}/src/design/zero_split.cpp
   ${PMFBC_ROOT}/src/design/zpetc_designer.cpp
   ${PMFBC_ROOT}/src/drive/safety_supervisor.cpp
   ${PMFBC_ROOT}/src/drive/simulated_drive.cpp
+  ${PMFBC_ROOT}/src/identify/commissioning.cpp
   ${PMFBC_ROOT}/src/identify/excitation.cpp
   ${PMFBC_ROOT}/src/identify/fit.cpp
   ${PMFBC_ROOT}/src/metrics/contour_metrics.cpp
@@ -91,6 +94,9 @@ set(PMFBC_UNIT_TESTS
   test_paper_designs
   test_gcode
   test_identify
+  test_stability_margins
+  test_commissioning
+  test_minimal_realization
   test_path
   test_random_designs
   test_machine_config

@@ -4,67 +4,17 @@
 // independently for case (i) and the paper's orderings of the cases (Tables 1-2).
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <cstdio>
-
-#include "pmfbc_motion/config/simulation_config.hpp"
-#include "pmfbc_motion/control/axis_controller.hpp"
-#include "pmfbc_motion/drive/simulated_drive.hpp"
-#include "pmfbc_motion/path/trajectory.hpp"
-#include "test_support.hpp"
+#include "cell_simulation.hpp"
 
 namespace pmfbc_motion {
 namespace {
 
-struct Errors {
-  double contour_rms = 0.0;   // [m]
-  double tracking_rms = 0.0;  // [m]
-  double roundness = 0.0;     // [m] max - min radius
-};
+using test::Errors;
 
 Errors runCircle(const std::string& case_name, double feed) {
-  constexpr double kTs = 1e-3;
-  constexpr std::size_t kPreview = 8;
   const MachineConfig& cfg = test::paperConfig();
-  CellSimulationConfig sim = loadSimulationConfig(test::sourcePath("config/dyna1007.yaml"));
-  const Trajectory tr({Segment::arc(Eigen::Vector3d(0.03, 0.0, 0.0), Eigen::Vector3d::Zero(),
-                                    2.0 * M_PI, true, Plane::kXY)},
-                      MotionLimits{feed, 1.0, 20.0}, kTs);
-  sim.axes[0].initial_position = 0.03;  // at rest on the start point
-  SimulatedDrive drive(sim.axis_names, sim.axes);
-  const CellDesign d = designCell(cfg.machine, cfg.caseSpec(case_name));
-  std::vector<AxisController> ctrl;
-  for (std::size_t i = 0; i < 2; ++i) {
-    ctrl.emplace_back(runtimeDesign(d.axes[i]), kPreview);
-    ctrl.back().prime(tr.at(0)[static_cast<Eigen::Index>(i)]);
-  }
-  std::vector<AxisReading> r(2);
-  std::vector<double> command(2);
-  Errors e;
-  double rmin = 1e9;
-  double rmax = 0.0;
-  const std::int64_t n = static_cast<std::int64_t>(tr.cycles()) + 300;
-  for (std::int64_t k = 0; k < n; ++k) {
-    drive.read(r);
-    const Eigen::Vector3d a(r[0].position, r[1].position, 0.0);
-    const Eigen::Vector3d ahead = tr.at(k + static_cast<std::int64_t>(kPreview));
-    for (std::size_t i = 0; i < 2; ++i)
-      command[i] =
-          ctrl[i].step(ahead[static_cast<Eigen::Index>(i)], r[i].position, r[i].velocity * kTs) /
-          kTs;
-    e.contour_rms += std::pow(tr.distance(a), 2);
-    e.tracking_rms += (tr.at(k) - a).squaredNorm();
-    rmin = std::min(rmin, a.norm());
-    rmax = std::max(rmax, a.norm());
-    drive.write(command);
-  }
-  e.contour_rms = std::sqrt(e.contour_rms / static_cast<double>(n));
-  e.tracking_rms = std::sqrt(e.tracking_rms / static_cast<double>(n));
-  e.roundness = rmax - rmin;
-  std::printf(
-      "case %-3s circle %.1f m/min: contour RMS %.4f mm, tracking RMS %.4f mm, roundness %.4f mm\n",
-      case_name.c_str(), feed * 60.0, e.contour_rms * 1e3, e.tracking_rms * 1e3, e.roundness * 1e3);
-  return e;
+  return test::runCircle(designCell(cfg.machine, cfg.caseSpec(case_name)), "case " + case_name,
+                         feed);
 }
 
 TEST(CoreCell, CaseIOnTheFastCircleMatchesTheIndependentSimulation) {

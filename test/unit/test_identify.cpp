@@ -8,17 +8,20 @@
 #include <cmath>
 #include <string>
 
+#include "identify_support.hpp"
 #include "pmfbc_motion/design/balanced_truncation.hpp"
 #include "pmfbc_motion/drive/excitation_player.hpp"
 #include "pmfbc_motion/identify/excitation.hpp"
 #include "pmfbc_motion/identify/fit.hpp"
-#include "pmfbc_motion/plant/simulated_axis.hpp"
 #include "test_support.hpp"
 
 namespace pmfbc_motion {
 namespace {
 
-constexpr double kTs = 1e-3;
+using test::identifyFrom;
+using test::kTs;
+using test::Record;
+using test::run;
 
 TEST(Prbs, MaximalLengthSequencesHaveTheirPeriodBalanceAndTwoLevelAutocorrelation) {
   for (unsigned bits = 3; bits <= 20; ++bits) {
@@ -85,41 +88,6 @@ TEST(Excitation, StaysWithinTheLimitsAndRefusesWhatDoesNotFit) {
         chirpExcitation(ChirpSpec{0.0, 0.01, 1.0, 4000.0, 4000, 100}, kTs, limits);
       },
       "Nyquist");
-}
-
-struct Record {
-  std::vector<double> u, y;  // command and measured velocity per sample [m]
-};
-
-// Runs the excitation open loop on a simulated axis: y(k) the increment measured at cycle k,
-// u(k) the command applied at cycle k (it first shows in y(k + 1)).
-Record run(const TransferFunction& plant, const Excitation& e, bool friction, double noise,
-           std::uint32_t seed) {
-  SimulatedAxisParams p;
-  p.velocity_loop = plant;
-  p.friction.enabled = friction;
-  p.encoder_resolution = 1e-6;
-  p.noise = noise;
-  p.seed = seed;
-  SimulatedAxis axis(p);
-  Record r;
-  for (double v : e.velocity) {
-    r.y.push_back(axis.measuredIncrement());
-    r.u.push_back(v * kTs);
-    axis.apply(v * kTs);
-  }
-  return r;
-}
-
-// Estimation on the first PRBS period, validation on the second.
-IdentifiedAxis identifyFrom(const Record& r, const Excitation& e) {
-  const auto part = [&](const std::vector<double>& x, std::size_t from, std::size_t to) {
-    return std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(from),
-                               x.begin() + static_cast<std::ptrdiff_t>(to));
-  };
-  const std::size_t mid = e.first + e.period;
-  return identifyAxis(part(r.u, e.first, mid), part(r.y, e.first, mid), part(r.u, mid, e.last),
-                      part(r.y, mid, e.last), 1, 6, kTs);
 }
 
 TEST(Identify, FrictionOffWithinThreePercentUpTo1000RadPerSecond) {
