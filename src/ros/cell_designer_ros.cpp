@@ -1,7 +1,11 @@
 #include "cell_designer_ros.hpp"
 
 #include "design_conversion.hpp"
+
+#include <cstdio>
+
 #include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/identify/commissioning.hpp"
 
 namespace pmfbc_motion {
 
@@ -12,6 +16,7 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw std::invalid_argument(pnh_.resolveName("config") +
                                 ": required (the machine config file)");
   cfg_ = loadMachineConfig(path);
+  machine_ = cfg_.machine;
   int max_preview = 8;
   int lead = 100;
   int blend = 100;
@@ -53,6 +58,7 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   server_->setCallback(
       [this](CellDesignerConfig& c, std::uint32_t level) { onReconfigure(c, level); });
   select_srv_ = pnh_.advertiseService("select_case", &CellDesignerRos::onSelectCase, this);
+  apply_srv_ = pnh_.advertiseService("apply_models", &CellDesignerRos::onApplyModels, this);
   if (!have_in_force_)
     throw DesignError("the initial case '" + initial_case + "' cannot be designed: " + last_error_);
 }
@@ -77,7 +83,8 @@ CellDesignerConfig CellDesignerRos::configForCase(const std::string& name,
   return c;
 }
 
-bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, std::string* why) {
+bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const MachineModel& models,
+                                       const std::string& source, std::string* why) {
   try {
     CaseSpec spec = cfg_.caseSpec(c.case_name);
     if (spec.feedback == FeedbackKind::kPmfbc) {
@@ -94,7 +101,7 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, std::string*
     } else {
       spec.zpetc.reset();
     }
-    MachineModel machine = cfg_.machine;
+    MachineModel machine = models;
     machine.unacceptable_zero_radius = c.unacceptable_zero_radius;
     const CellDesign d = designCell(machine, spec);
     for (const AxisDesign& a : d.axes) {
@@ -104,6 +111,16 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, std::string*
                           std::to_string(max_preview_));
       makeAxisBlocks(runtimeDesign(a), max_preview_);  // every filter realisable and stable
     }
+    std::vector<StabilityMargins> margins;
+    std::string margin_text;
+    for (std::size_t i = 0; i < d.axes.size(); ++i) {
+      margins.push_back(axisMargins(d.axes[i], machine.plants[i]));
+      char line[128];
+      std::snprintf(line, sizeof(line), "%s%s %.1f dB %.1f deg", i ? ", " : "",
+                    d.axes[i].name.c_str(), margins.back().gain_margin_db,
+                    margins.back().phase_margin_deg);
+      margin_text += line;
+    }
     const std::uint64_t switch_cycle = seen_cycle_ ? last_cycle_ + switch_lead_ : 0;
     const std::string description = cfg_.caseSpec(c.case_name).feedback == FeedbackKind::kPmfbc
                                         ? "alpha " + std::to_string(c.alpha)
@@ -112,9 +129,13 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, std::string*
         toMessage(d, ++design_id_, switch_cycle, max_preview_, description));
     msg->blend_cycles = static_cast<std::uint32_t>(blend_cycles_);
     design_pub_.publish(msg);
-    ROS_INFO("cell designer: design %u, case %s (%s%s%s), all axes switch at cycle %lu", design_id_,
-             c.case_name.c_str(), description.c_str(), c.ddob ? ", DDOB" : "",
-             c.zpetc ? ", ZPETC" : "", static_cast<unsigned long>(switch_cycle));
+    ROS_INFO(
+        "cell designer: design %u, case %s (%s%s%s) on the %s models, all axes switch at "
+        "cycle %lu; predicted margins %s",
+        design_id_, c.case_name.c_str(), description.c_str(), c.ddob ? ", DDOB" : "",
+        c.zpetc ? ", ZPETC" : "", source.c_str(), static_cast<unsigned long>(switch_cycle),
+        margin_text.c_str());
+    margins_ = std::move(margins);
     return true;
   } catch (const std::exception& e) {
     ++rejected_;
@@ -139,7 +160,7 @@ void CellDesignerRos::onReconfigure(CellDesignerConfig& config, std::uint32_t /*
     }
   }
   std::string why;
-  if (designAndPublish(config, &why)) {
+  if (designAndPublish(config, machine_, models_, &why)) {
     in_force_ = config;
     have_in_force_ = true;
   } else if (have_in_force_) {
@@ -152,7 +173,7 @@ bool CellDesignerRos::onSelectCase(SelectCase::Request& req, SelectCase::Respons
   std::string why;
   try {
     const CellDesignerConfig c = configForCase(req.case_name, in_force_);
-    res.success = designAndPublish(c, &why);
+    res.success = designAndPublish(c, machine_, models_, &why);
     if (res.success) {
       in_force_ = c;
       server_->updateConfig(c);
@@ -163,6 +184,53 @@ bool CellDesignerRos::onSelectCase(SelectCase::Request& req, SelectCase::Respons
   }
   res.design_id = design_id_;
   res.message = res.success ? "design " + std::to_string(design_id_) + " published" : why;
+  return true;
+}
+
+bool CellDesignerRos::onApplyModels(ApplyModels::Request& req, ApplyModels::Response& res) {
+  boost::recursive_mutex::scoped_lock lock(mutex_);
+  std::string why;
+  res.success = false;
+  try {
+    if (!(req.cancel_tolerance >= 0.0))
+      throw ConfigError("cancel_tolerance: must be >= 0 (0 = 0.05)");
+    MachineModel machine = cfg_.machine;
+    std::string source = "config";
+    if (!req.plants_file.empty()) {
+      ModelPreparation prep;
+      if (req.cancel_tolerance > 0.0) prep.cancel_tolerance = req.cancel_tolerance;
+      prep.reduce_order = req.reduce_order;
+      machine = withIdentifiedModels(cfg_.machine, loadPlantsFile(req.plants_file), prep);
+      source = req.plants_file;
+      if (req.reduce_order > 0) source += " (reduced to " + std::to_string(req.reduce_order) + ")";
+    }
+    const CellDesignerConfig c = req.case_name.empty() || req.case_name == in_force_.case_name
+                                     ? in_force_
+                                     : configForCase(req.case_name, in_force_);
+    if (designAndPublish(c, machine, source, &why)) {
+      res.success = true;
+      machine_ = std::move(machine);
+      models_ = source;
+      in_force_ = c;
+      server_->updateConfig(c);
+    }
+  } catch (const std::exception& e) {
+    why = e.what();
+    ++rejected_;
+    last_error_ = why;
+    ROS_ERROR("cell designer: apply_models %s refused: %s; the design in force stays",
+              req.plants_file.c_str(), e.what());
+  }
+  res.design_id = design_id_;
+  for (std::size_t i = 0; res.success && i < margins_.size(); ++i) {
+    res.axes.push_back(machine_.axis_names[i]);
+    res.gain_margin_db.push_back(margins_[i].gain_margin_db);
+    res.phase_margin_deg.push_back(margins_[i].phase_margin_deg);
+    res.modulus_margin.push_back(margins_[i].modulus_margin);
+  }
+  res.message = res.success ? "design " + std::to_string(design_id_) + " on the models of " +
+                                  models_ + " published"
+                            : why;
   return true;
 }
 
@@ -179,6 +247,14 @@ void CellDesignerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   stat.add("zpetc", in_force_.zpetc);
   stat.add("rejected designs", rejected_);
   stat.add("config", cfg_.source);
+  stat.add("models", models_);
+  for (std::size_t i = 0; i < margins_.size() && i < machine_.axis_names.size(); ++i) {
+    char text[96];
+    std::snprintf(text, sizeof(text), "%.2f dB, %.1f deg, |1+L| >= %.3f",
+                  margins_[i].gain_margin_db, margins_[i].phase_margin_deg,
+                  margins_[i].modulus_margin);
+    stat.add("predicted margins " + machine_.axis_names[i], std::string(text));
+  }
 }
 
 }  // namespace pmfbc_motion

@@ -4,7 +4,8 @@
 //
 //   publishes   /cell/design (CellDesignCoefficients, latched)
 //   subscribes  the cycle topic (AxisFeedback), to schedule switches ahead of the running cycle
-//   services    ~select_case (SelectCase)
+//   services    ~select_case (SelectCase), ~apply_models (ApplyModels: design on the velocity-loop
+//               models of a plants file, e.g. from /cell/identify, instead of the config's)
 //   dynamic_reconfigure  case_name, alpha, unacceptable_zero_radius, ddob, lpf_order, lpf_cutoff,
 //                        zpetc, zpetc_terms, zpetc_band (cfg/CellDesigner.cfg)
 //   parameters  ~config (string, required: machine config file), ~case (string, "vi"),
@@ -14,11 +15,14 @@
 //               ~cycle_topic (string, "/cell/<first axis>/feedback"),
 //               ~design_topic (string, "/cell/design")
 // A design that fails (unstable loop, Lemma 3.1, preview above max_preview) is rejected with a log
-// line naming the reason; the design in force stays, and so do its parameters.
+// line naming the reason; the design in force stays, and so do its parameters and models. Every
+// design's predicted stability margins (design/stability_margins.hpp, on the models designed on)
+// are logged and in the diagnostics.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
+#include <pmfbc_motion/ApplyModels.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/CellDesignerConfig.h>
 #include <pmfbc_motion/SelectCase.h>
@@ -26,9 +30,11 @@
 
 #include <boost/thread/recursive_mutex.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/design/stability_margins.hpp"
 
 namespace pmfbc_motion {
 
@@ -39,15 +45,21 @@ class CellDesignerRos {
  private:
   void onReconfigure(CellDesignerConfig& config, std::uint32_t level);
   bool onSelectCase(SelectCase::Request& req, SelectCase::Response& res);
+  bool onApplyModels(ApplyModels::Request& req, ApplyModels::Response& res);
   // The case's own parameters, in reconfigure form; throws ConfigError for an unknown case.
   CellDesignerConfig configForCase(const std::string& name, const CellDesignerConfig& base) const;
-  // Designs and publishes; false (and `why`) when the design fails.
-  bool designAndPublish(const CellDesignerConfig& config, std::string* why);
+  // Designs on `machine` and publishes; false (and `why`) when the design fails. On success the
+  // margins_ are the new design's. `source` names the models in the log line.
+  bool designAndPublish(const CellDesignerConfig& config, const MachineModel& machine,
+                        const std::string& source, std::string* why);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   MachineConfig cfg_;
+  MachineModel machine_;                   // the models designed on: the config's or applied ones
+  std::string models_ = "config";          // where they come from
+  std::vector<StabilityMargins> margins_;  // of the design in force
   std::size_t max_preview_ = 8;
   std::uint64_t switch_lead_ = 100;
   std::size_t blend_cycles_ = 100;
@@ -61,6 +73,7 @@ class CellDesignerRos {
   ros::Publisher design_pub_;
   ros::Subscriber cycle_sub_;
   ros::ServiceServer select_srv_;
+  ros::ServiceServer apply_srv_;
   boost::recursive_mutex mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<CellDesignerConfig>> server_;
   diagnostic_updater::Updater updater_;

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/config/simulation_config.hpp"
+#include "pmfbc_motion/identify/commissioning.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -33,7 +33,7 @@ IdentifierRos::IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
   std::string config;
   if (!pnh.getParam("config", config))
     throw std::invalid_argument(pnh.resolveName("config") + ": required (the machine config)");
-  machine_ = loadMachineConfig(config).machine;
+  cfg_ = loadMachineConfig(config);
   limits_ = loadSimulationConfig(config).limits;
   for (std::size_t i = 0; i < machine_.axis_names.size(); ++i)
     subs_.push_back(nh_.subscribe<AxisFeedback>(
@@ -79,6 +79,14 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
       return refuse("the bridge is " + (bridge_state_.empty() ? "not there" : bridge_state_));
     if (contour_running_) return refuse("a contour is running");
   }
+  if (!req.design_case.empty()) {
+    try {
+      cfg_.caseSpec(req.design_case);
+    } catch (const ConfigError& e) {
+      return refuse(std::string("design_case: ") + e.what());
+    }
+  }
+  if (!(req.cancel_tolerance >= 0.0)) return refuse("cancel_tolerance: must be >= 0 (0 = 0.05)");
   PrbsSpec spec;
   spec.bias = req.bias;
   spec.amplitude = req.amplitude;
@@ -121,6 +129,10 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
                   "%s%s: order %zu, fit %.1f %%, %.1f %% from the nominal model", j ? "; " : "",
                   machine_.axis_names[a].c_str(), r.orders.na, r.fit_validation, nominal * 100);
     msg << line;
+  }
+  if (!req.design_case.empty()) {
+    predict(req, axes, results, res);
+    msg << "; " << res.design_message;
   }
   if (!req.plants_file.empty()) {
     std::ofstream f(req.plants_file);
@@ -198,6 +210,44 @@ IdentifiedAxis IdentifierRos::identifyOne(std::size_t axis, const Excitation& e,
   };
   return identifyAxis(part(u, 0, e.period), part(y, 0, e.period), part(u, e.period, u.size()),
                       part(y, e.period, y.size()), 1, max_order, ts);
+}
+
+void IdentifierRos::predict(const Identify::Request& req, const std::vector<std::size_t>& axes,
+                            const std::vector<IdentifiedAxis>& results,
+                            Identify::Response& res) const {
+  MachineModel found;
+  found.sample_time = machine_.sample_time;
+  for (std::size_t j = 0; j < axes.size(); ++j) {
+    found.axis_names.push_back(machine_.axis_names[axes[j]]);
+    found.plants.push_back(results[j].model);
+  }
+  found.nominal = found.plants;
+  ModelPreparation prep;
+  if (req.cancel_tolerance > 0.0) prep.cancel_tolerance = req.cancel_tolerance;
+  prep.reduce_order = req.reduce_order;
+  std::ostringstream m;
+  try {
+    const Commissioning c = commission(machine_, found, cfg_.caseSpec(req.design_case), prep);
+    m << "case " << req.design_case << " designed on them, predicted margins";
+    for (std::size_t i = 0; i < c.design.axes.size(); ++i) {
+      const StabilityMargins& g = c.margins[i];
+      res.design_axes.push_back(c.design.axes[i].name);
+      res.gain_margin_db.push_back(g.gain_margin_db);
+      res.phase_margin_deg.push_back(g.phase_margin_deg);
+      res.modulus_margin.push_back(g.modulus_margin);
+      char line[160];
+      std::snprintf(line, sizeof(line), "%s %s %.1f dB, %.1f deg, |1+L| >= %.2f", i ? "," : "",
+                    c.design.axes[i].name.c_str(), g.gain_margin_db, g.phase_margin_deg,
+                    g.modulus_margin);
+      m << line;
+    }
+    std::size_t cancelled = 0;
+    for (std::size_t n : c.cancelled) cancelled += n;
+    if (cancelled > 0) m << " (" << cancelled << " near pole-zero pairs cancelled)";
+  } catch (const std::exception& e) {
+    m << "case " << req.design_case << " cannot be designed on them: " << e.what();
+  }
+  res.design_message = m.str();
 }
 
 void IdentifierRos::recover() {

@@ -5,8 +5,9 @@
 // 1..max_order, chosen on the second PRBS period), recovers the bridge, and writes the models as a
 // plants file in the design tool's format, with the recorded data beside it (<file>.csv: axis,
 // sample, u, y per sample; scripts/identify_plot.py draws measured against model responses). The
-// running design is not touched: design from the file (pmfbc_design --plants, or nominal_model in a
-// config) to use them.
+// running design is not touched. With design_case it also designs that case on the identified
+// models (identify/commissioning.hpp: near pole-zero pairs cancelled, optionally reduced) and
+// reports the predicted stability margins; /cell/designer/apply_models uses the file.
 //
 //   services    identify (Identify)
 //   calls       excite (Excite), recover (std_srvs/Trigger)
@@ -28,7 +29,7 @@
 #include <vector>
 
 #include "own_callback_queue.hpp"
-#include "pmfbc_motion/design/cell_designer.hpp"
+#include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/drive/safety_supervisor.hpp"
 #include "pmfbc_motion/identify/fit.hpp"
 
@@ -52,12 +53,16 @@ class IdentifierRos {
   IdentifiedAxis identifyOne(std::size_t axis, const Excitation& e, double max_travel,
                              std::size_t max_order, std::vector<double>& u, std::vector<double>& y);
   void recover();
+  // Designs req.design_case on the identified models into `res` (design_message says why not).
+  void predict(const Identify::Request& req, const std::vector<std::size_t>& axes,
+               const std::vector<IdentifiedAxis>& results, Identify::Response& res) const;
 
   ros::NodeHandle nh_;
   ros::NodeHandle service_nh_;
   OwnCallbackQueue queue_{nh_, 10};                  // feedback and status, while a request waits
   OwnCallbackQueue service_queue_{service_nh_, 10};  // the (long) identify requests
-  MachineModel machine_;
+  MachineConfig cfg_;
+  const MachineModel& machine_ = cfg_.machine;
   std::vector<AxisLimits> limits_;
 
   std::mutex mutex_;

@@ -4,10 +4,17 @@
 // the measured and identified responses from the data beside it), the excitation never leaves its
 // travel limit, and afterwards the cell runs the 5 m/min circle normally. Bad requests (unknown
 // axis, zero amplitude, a travel limit too tight for the excitation) are refused with the reason
-// and move nothing.
+// and move nothing. Second test (auto-commissioning): identified with design_case vi, the predicted
+// margins come back close to the true-models design's; applied through
+// /cell/designer/apply_models, the cell designed from the identified models runs the 5 m/min circle
+// with RMS contour and tracking errors within 20 % of the cell designed from the true models
+// (eq. 5-6, config/plants/dyna1007_true.yaml); a file that does not load is refused and the design
+// in force stays; an empty file goes back to the config's models.
 #include <gtest/gtest.h>
+#include <pmfbc_motion/ApplyModels.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/ContourReport.h>
 #include <pmfbc_motion/Identify.h>
 #include <pmfbc_motion/RunContour.h>
@@ -22,6 +29,7 @@
 #include <mutex>
 
 #include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/identify/commissioning.hpp"
 #include "pmfbc_motion/identify/fit.hpp"
 #include "spin_until.hpp"
 
@@ -145,6 +153,127 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   ASSERT_TRUE(test::spinUntil([&] { return reports.count(c.response.contour_id) > 0; }, 60));
   EXPECT_EQ(reports[c.response.contour_id].status, "complete");
   EXPECT_LT(reports[c.response.contour_id].contour_max, 0.05e-3) << "the cell runs on normally";
+}
+
+TEST(IdentifyCell, TheCellDesignedFromTheIdentifiedModelsWithinTwentyPercentOfTheTrueModels) {
+  ros::NodeHandle nh;
+  BridgeStatus status;
+  std::map<std::uint32_t, ContourReport> reports;
+  std::map<std::uint32_t, CellDesignCoefficients> designs;
+  std::vector<ros::Subscriber> subs;
+  subs.push_back(nh.subscribe<BridgeStatus>("/cell/bridge_status", 100,
+                                            [&](const BridgeStatus::ConstPtr& m) { status = *m; }));
+  subs.push_back(nh.subscribe<ContourReport>(
+      "/cell/report", 10, [&](const ContourReport::ConstPtr& m) { reports[m->contour_id] = *m; }));
+  subs.push_back(nh.subscribe<CellDesignCoefficients>(
+      "/cell/design", 10,
+      [&](const CellDesignCoefficients::ConstPtr& m) { designs[m->design_id] = *m; }));
+  ASSERT_TRUE(test::spinUntil([&] { return status.state == "running" && !designs.empty(); }, 60))
+      << "the cell did not start";
+  std::string config;
+  ASSERT_TRUE(ros::NodeHandle("~").getParam("config", config));
+  const MachineConfig cfg = loadMachineConfig(config);
+
+  Identify bad;
+  bad.request.bias = 0.03;
+  bad.request.amplitude = 0.02;
+  bad.request.design_case = "vii";
+  ASSERT_TRUE(ros::service::call("/cell/identify", bad));
+  EXPECT_FALSE(bad.response.success);
+  EXPECT_NE(bad.response.message.find("design_case: "), std::string::npos) << bad.response.message;
+  EXPECT_NE(bad.response.message.find("no case 'vii'"), std::string::npos) << bad.response.message;
+
+  const std::string file = "/tmp/pmfbc_commission_" + std::to_string(getpid()) + ".yaml";
+  Identify id;
+  id.request.bias = 0.03;
+  id.request.amplitude = 0.02;
+  id.request.max_travel = 0.3;
+  id.request.plants_file = file;
+  id.request.design_case = "vi";
+  ASSERT_TRUE(ros::service::call("/cell/identify", id));
+  ASSERT_TRUE(id.response.success) << id.response.message;
+  std::printf("identify: %s\n", id.response.message.c_str());
+  ASSERT_EQ(id.response.design_axes, cfg.machine.axis_names) << id.response.design_message;
+  // The prediction against the same case designed on the true plants.
+  MachineModel truth = cfg.machine;
+  const Commissioning from_truth = commission(cfg.machine, truth, cfg.caseSpec("vi"), {});
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(id.response.gain_margin_db[i], from_truth.margins[i].gain_margin_db, 1.0);
+    EXPECT_NEAR(id.response.phase_margin_deg[i], from_truth.margins[i].phase_margin_deg, 5.0);
+    EXPECT_GT(id.response.modulus_margin[i], 0.2);
+  }
+
+  const auto waitForDesign = [&](std::uint32_t design_id) {
+    return test::spinUntil(
+        [&] {
+          const auto it = designs.find(design_id);
+          return it != designs.end() &&
+                 status.cycle > it->second.switch_cycle + it->second.blend_cycles + 50;
+        },
+        30);
+  };
+  const auto apply = [&](const std::string& plants) {
+    ApplyModels a;
+    a.request.plants_file = plants;
+    EXPECT_TRUE(ros::service::call("/cell/designer/apply_models", a));
+    return a.response;
+  };
+  // The mean of three circles: one circle's micrometre-level figures vary by up to a third with the
+  // state it starts from (the 1 um encoder's phase, the friction's, the DDOB's estimate).
+  const auto circles = [&](const char* label) {
+    ContourReport mean;
+    EXPECT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
+    for (int n = 0; n < 3; ++n) {
+      RunContour c;
+      c.request.contour = "circle";
+      c.request.feed = 5.0 / 60.0;
+      c.request.radius = 0.03;
+      EXPECT_TRUE(ros::service::call("/cell/trajectory/run", c));
+      EXPECT_TRUE(c.response.success) << c.response.message;
+      EXPECT_TRUE(test::spinUntil([&] { return reports.count(c.response.contour_id) > 0; }, 60));
+      const ContourReport& r = reports[c.response.contour_id];
+      EXPECT_EQ(r.status, "complete");
+      std::printf("commissioning: %-24s circle %d: contour RMS %.2f um, tracking RMS %.2f um\n",
+                  label, n + 1, r.contour_rms * 1e6, r.tracking_rms * 1e6);
+      mean.contour_rms += r.contour_rms / 3.0;
+      mean.tracking_rms += r.tracking_rms / 3.0;
+    }
+    std::printf("commissioning: %-24s mean:     contour RMS %.2f um, tracking RMS %.2f um\n", label,
+                mean.contour_rms * 1e6, mean.tracking_rms * 1e6);
+    return mean;
+  };
+
+  const ApplyModels::Response missing = apply("/nonexistent/plants.yaml");
+  EXPECT_FALSE(missing.success);
+  EXPECT_NE(missing.message.find("/nonexistent/plants.yaml"), std::string::npos) << missing.message;
+  const std::uint32_t before = designs.rbegin()->first;
+  EXPECT_EQ(missing.design_id, before) << "the design in force stays";
+
+  const ContourReport shipped = circles("config (eq. 7-8)");
+  const ApplyModels::Response t =
+      apply(std::string(PMFBC_SOURCE_DIR) + "/config/plants/dyna1007_true.yaml");
+  ASSERT_TRUE(t.success) << t.message;
+  ASSERT_TRUE(waitForDesign(t.design_id));
+  const ContourReport from_true = circles("true models (eq. 5-6)");
+  const ApplyModels::Response f = apply(file);
+  ASSERT_TRUE(f.success) << f.message;
+  EXPECT_NE(f.message.find(file), std::string::npos) << f.message;
+  ASSERT_EQ(f.gain_margin_db.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_NEAR(f.gain_margin_db[i], id.response.gain_margin_db[i], 1e-9)
+        << "the applied design is the one predicted";
+  ASSERT_TRUE(waitForDesign(f.design_id));
+  const ContourReport from_found = circles("identified models");
+  EXPECT_NEAR(from_found.contour_rms, from_true.contour_rms, 0.2 * from_true.contour_rms);
+  EXPECT_NEAR(from_found.tracking_rms, from_true.tracking_rms, 0.2 * from_true.tracking_rms);
+  EXPECT_LT(from_found.contour_rms, 2.0 * shipped.contour_rms);
+
+  const ApplyModels::Response back = apply("");
+  ASSERT_TRUE(back.success) << back.message;
+  EXPECT_NE(back.message.find("models of config"), std::string::npos) << back.message;
+  ASSERT_TRUE(waitForDesign(back.design_id));
+  const ContourReport again = circles("config again");
+  EXPECT_NEAR(again.contour_rms, shipped.contour_rms, 0.2 * shipped.contour_rms);
 }
 
 }  // namespace
