@@ -53,6 +53,7 @@
     </node>
     <node pkg="nodelet" type="nodelet" name="identifier" args="load pmfbc_motion/IdentifierNodelet /cell/manager --no-bond" output="screen">
       <param name="config" value="$(arg config)"/>
+      <param name="plot_script" value="$(find pmfbc_motion)/scripts/identify_plot.py"/>
     </node>
     <node if="$(arg run)" pkg="pmfbc_motion" type="cell_run" name="run" output="screen" required="true">
       <rosparam param="cases" subst_value="true">$(arg cases)</rosparam>

@@ -3,6 +3,10 @@
 #include <pmfbc_motion/Excite.h>
 #include <std_srvs/Trigger.h>
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,7 +25,7 @@ std::string coefficients(const Polynomial& p) {
   s << "[";
   for (std::size_t i = 0; i < p.size(); ++i) {
     char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.10g", p[i]);
+    std::snprintf(buf, sizeof(buf), "%.17g", p[i]);  // exact: read back, the same model
     s << (i ? ", " : "") << buf;
   }
   return s.str() + "]";
@@ -30,11 +34,11 @@ std::string coefficients(const Polynomial& p) {
 }  // namespace
 
 IdentifierRos::IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), service_nh_(nh) {
-  std::string config;
-  if (!pnh.getParam("config", config))
+  if (!pnh.getParam("config", config_path_))
     throw std::invalid_argument(pnh.resolveName("config") + ": required (the machine config)");
-  cfg_ = loadMachineConfig(config);
-  limits_ = loadSimulationConfig(config).limits;
+  pnh.param<std::string>("plot_script", plot_script_, "");
+  cfg_ = loadMachineConfig(config_path_);
+  limits_ = loadSimulationConfig(config_path_).limits;
   for (std::size_t i = 0; i < machine_.axis_names.size(); ++i)
     subs_.push_back(nh_.subscribe<AxisFeedback>(
         machine_.axis_names[i] + "/feedback", 100000, [this, i](const AxisFeedback::ConstPtr& m) {
@@ -137,6 +141,7 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
   if (!req.plants_file.empty()) {
     std::ofstream f(req.plants_file);
     f << yaml.str();
+    f.close();
     if (!f) return refuse("plants_file: cannot write " + req.plants_file);
     const std::string data = req.plants_file + ".csv";
     std::ofstream d(data);
@@ -147,8 +152,20 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
         std::snprintf(line, sizeof(line), ",%zu,%.12g,%.12g\n", k, us[j][k], ys[j][k]);
         d << machine_.axis_names[axes[j]] << line;
       }
+    d.close();
     if (!d) return refuse("plants_file: cannot write " + data);
-    msg << "; written to " << req.plants_file << " (data: " << data << ")";
+    msg << "; written to " << req.plants_file << " (data: " << data;
+    if (!plot_script_.empty()) {
+      const std::string png = req.plants_file + ".png";
+      const std::string failed = plot(req.plants_file, png);
+      if (failed.empty()) {
+        res.png_file = png;
+        msg << ", responses: " << png;
+      } else {
+        msg << "; no PNG: " << failed;
+      }
+    }
+    msg << ")";
   }
   res.success = true;
   res.message = msg.str();
@@ -248,6 +265,23 @@ void IdentifierRos::predict(const Identify::Request& req, const std::vector<std:
     m << "case " << req.design_case << " cannot be designed on them: " << e.what();
   }
   res.design_message = m.str();
+}
+
+std::string IdentifierRos::plot(const std::string& plants_file, const std::string& png) const {
+  // posix_spawn with an argument vector: the file names come from a service request and never
+  // pass through a shell.
+  std::vector<std::string> args = {"/usr/bin/python3", plot_script_, plants_file, png,
+                                   config_path_};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+    return "cannot run /usr/bin/python3 " + plot_script_;
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return plot_script_ + " failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+  return "";
 }
 
 void IdentifierRos::recover() {

@@ -13,7 +13,9 @@
 //   calls       excite (Excite), recover (std_srvs/Trigger)
 //   subscribes  <axis>/feedback (AxisFeedback), bridge_status (BridgeStatus), trajectory/events
 //               (TrajectoryEvent: no identification while a contour runs)
-//   parameters  ~config (string, required: axes, sample time, nominal models, bridge limits)
+//   parameters  ~config (string, required: axes, sample time, nominal models, bridge limits),
+//               ~plot_script (string, "": scripts/identify_plot.py, run with /usr/bin/python3 to
+//               draw <file>.png beside the plants file; cell.launch sets it)
 #pragma once
 
 #include <pmfbc_motion/AxisFeedback.h>
@@ -53,6 +55,8 @@ class IdentifierRos {
   IdentifiedAxis identifyOne(std::size_t axis, const Excitation& e, double max_travel,
                              std::size_t max_order, std::vector<double>& u, std::vector<double>& y);
   void recover();
+  // Runs the plot script on the written files; "" when it drew the PNG, else why not.
+  std::string plot(const std::string& plants_file, const std::string& png) const;
   // Designs req.design_case on the identified models into `res` (design_message says why not).
   void predict(const Identify::Request& req, const std::vector<std::size_t>& axes,
                const std::vector<IdentifiedAxis>& results, Identify::Response& res) const;
@@ -61,6 +65,8 @@ class IdentifierRos {
   ros::NodeHandle service_nh_;
   OwnCallbackQueue queue_{nh_, 10};                  // feedback and status, while a request waits
   OwnCallbackQueue service_queue_{service_nh_, 10};  // the (long) identify requests
+  std::string config_path_;
+  std::string plot_script_;
   MachineConfig cfg_;
   const MachineModel& machine_ = cfg_.machine;
   std::vector<AxisLimits> limits_;

@@ -1,11 +1,11 @@
 // rostest: /cell/identify on the simulated cell in lockstep (friction on, 1 um encoder). Both axes
 // identified through the drive bridge within 10 % of their true plants (eq. 5-6) up to 1000 rad/s,
-// the plants file written loads as a design tool plants file (and scripts/identify_plot.py draws
-// the measured and identified responses from the data beside it), the excitation never leaves its
-// travel limit, and afterwards the cell runs the 5 m/min circle normally. Bad requests (unknown
-// axis, zero amplitude, a travel limit too tight for the excitation) are refused with the reason
-// and move nothing. Second test (auto-commissioning): identified with design_case vi, the predicted
-// margins come back close to the true-models design's; applied through
+// the plants file written loads as a design tool plants file (and the service drew the measured and
+// identified responses from the data beside it, scripts/identify_plot.py), the excitation never
+// leaves its travel limit, and afterwards the cell runs the 5 m/min circle normally. Bad requests
+// (unknown axis, zero amplitude, a travel limit too tight for the excitation) are refused with the
+// reason and move nothing. Second test (auto-commissioning): identified with design_case vi, the
+// predicted margins come back close to the true-models design's; applied through
 // /cell/designer/apply_models, the cell designed from the identified models runs the 5 m/min circle
 // with RMS contour and tracking errors within 20 % of the cell designed from the true models
 // (eq. 5-6, config/plants/dyna1007_true.yaml); a file that does not load is refused and the design
@@ -43,11 +43,12 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   std::array<double, 2> start{NAN, NAN}, excursion{0.0, 0.0};
   bool exciting = false;  // a bridge status "exciting" came
   std::vector<ros::Subscriber> subs;
-  subs.push_back(
-      nh.subscribe<BridgeStatus>("/cell/bridge_status", 100, [&](const BridgeStatus::ConstPtr& m) {
-        status = *m;
-        exciting |= m->state == "exciting";
-      }));
+  // Deep: the statuses of the whole (blocking) identify call wait here, "exciting" among them.
+  subs.push_back(nh.subscribe<BridgeStatus>("/cell/bridge_status", 100000,
+                                            [&](const BridgeStatus::ConstPtr& m) {
+                                              status = *m;
+                                              exciting |= m->state == "exciting";
+                                            }));
   subs.push_back(nh.subscribe<ContourReport>(
       "/cell/report", 10, [&](const ContourReport::ConstPtr& m) { reports[m->contour_id] = *m; }));
   // The feedback on a queue and thread of its own: it must be taken in while the (blocking)
@@ -135,13 +136,10 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
                 truth.axis_names[i].c_str(), err * 100);
   }
 
-  // The responses drawn from the data written beside the plants file.
-  const std::string png = file + ".png";
-  const std::string plot = std::string("/usr/bin/python3 ") + PMFBC_SOURCE_DIR +
-                           "/scripts/identify_plot.py " + file + " " + png + " " + config;
-  ASSERT_EQ(std::system(plot.c_str()), 0) << plot;
-  std::ifstream image(png, std::ios::binary | std::ios::ate);
-  EXPECT_GT(static_cast<long>(image.tellg()), 10000L) << png;
+  // The responses the service drew from the data written beside the plants file.
+  EXPECT_EQ(id.response.png_file, file + ".png") << id.response.message;
+  std::ifstream image(file + ".png", std::ios::binary | std::ios::ate);
+  EXPECT_GT(static_cast<long>(image.tellg()), 10000L) << file << ".png";
 
   ASSERT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
   RunContour c;
