@@ -86,7 +86,7 @@ void writeBodeCsv(std::ostream& out, const CellDesign& design, const MachineMode
   std::vector<TransferFunction> true_loops;
   for (std::size_t i = 0; i < design.axes.size(); ++i)
     true_loops.push_back(
-        design.axes[i].feedback.series(positionPlant(machine.plants[i])).feedback());
+        design.axes[i].feedback.series(positionPlant(loopPlant(machine, i))).feedback());
   for (double w : logSpace(1.0, w_max, points)) {
     out << formatNumber(w);
     for (std::size_t i = 0; i < design.axes.size(); ++i) {

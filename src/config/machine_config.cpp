@@ -141,6 +141,7 @@ MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string
       if (m.unacceptable_zero_radius > 1.0)
         r.fail("must be in (0, 1]: a larger radius would cancel unstable zeros");
     }
+    if (top.has("transport_delay")) m.transport_delay = top["transport_delay"].count(0, 10);
     cfg.nominal_method = "given";
     if (top.has("nominal_model")) {
       const Field nm = top["nominal_model"];

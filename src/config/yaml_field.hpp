@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -129,7 +130,15 @@ class Field {
   std::string source_;
 };
 
-inline YAML::Node parseYamlText(const std::string& text, const std::string& source) {
+inline std::string readTextFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline YAML::Node parseYamlOnly(const std::string& text, const std::string& source) {
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
@@ -140,12 +149,30 @@ inline YAML::Node parseYamlText(const std::string& text, const std::string& sour
   }
 }
 
-inline std::string readTextFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// A config may start from another: `base: FILE` (relative to this file's directory) reads FILE
+// first, and every other top-level key of this file replaces the base's (so
+// config/dyna1007_hal.yaml is dyna1007.yaml with the HAL backend's transport delay). Errors in keys
+// taken from the base name the base file's key path under this file's name. At most 8 levels.
+inline YAML::Node parseYamlText(const std::string& text, const std::string& source, int depth = 0) {
+  YAML::Node node = parseYamlOnly(text, source);
+  if (!node.IsMap() || !node["base"]) return node;
+  const YAML::Node base_key = node["base"];
+  if (!base_key.IsScalar() || base_key.Scalar().empty())
+    throw ConfigError(source + ": base: expected a file name");
+  if (depth >= 8) throw ConfigError(source + ": base: more than 8 levels (a loop?)");
+  std::string path = base_key.Scalar();
+  const std::size_t slash = source.rfind('/');
+  if (path.front() != '/' && slash != std::string::npos) path = source.substr(0, slash + 1) + path;
+  if (!std::filesystem::is_regular_file(path))
+    throw ConfigError(source + ": base: '" + path + "' is not a file");
+  YAML::Node merged = YAML::Clone(parseYamlText(readTextFile(path), path, depth + 1));
+  if (!merged.IsMap())
+    throw ConfigError(path + ": (top level): expected a map (base of " + source + ")");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (key != "base") merged[key] = kv.second;
+  }
+  return merged;
 }
 
 }  // namespace pmfbc_motion

@@ -16,11 +16,32 @@ namespace {
 
 }  // namespace
 
-CellDesign designCell(const MachineModel& machine, const CaseSpec& spec) {
-  const std::size_t n = machine.axis_names.size();
-  if (n == 0 || machine.plants.size() != n || machine.nominal.size() != n)
+namespace {
+
+TransferFunction delayed(const TransferFunction& v, std::size_t d) {
+  return d == 0 ? v : TransferFunction(Polynomial::delay(d) * v.num(), v.den(), v.sampleTime());
+}
+
+}  // namespace
+
+TransferFunction loopPlant(const MachineModel& machine, std::size_t axis) {
+  return delayed(machine.plants.at(axis), machine.transport_delay);
+}
+
+TransferFunction loopNominal(const MachineModel& machine, std::size_t axis) {
+  return delayed(machine.nominal.at(axis), machine.transport_delay);
+}
+
+CellDesign designCell(const MachineModel& given, const CaseSpec& spec) {
+  const std::size_t n = given.axis_names.size();
+  if (n == 0 || given.plants.size() != n || given.nominal.size() != n)
     fail(spec, "",
          "the machine needs the same number (>= 1) of axis names, plants and nominal models");
+  MachineModel machine = given;  // the loops the controllers see
+  for (std::size_t i = 0; i < n; ++i) {
+    machine.plants[i] = loopPlant(given, i);
+    machine.nominal[i] = loopNominal(given, i);
+  }
   const std::vector<TransferFunction>& design_plants =
       spec.model == DesignModel::kPlant ? machine.plants : machine.nominal;
 

@@ -47,7 +47,7 @@ Commissioning commission(const MachineModel& machine, const MachineModel& identi
   c.machine = prepare(machine, identified, preparation, &c.cancelled);
   c.design = designCell(c.machine, spec);
   for (std::size_t i = 0; i < c.design.axes.size(); ++i)
-    c.margins.push_back(axisMargins(c.design.axes[i], c.machine.plants[i]));
+    c.margins.push_back(axisMargins(c.design.axes[i], loopPlant(c.machine, i)));
   return c;
 }
 

@@ -114,7 +114,7 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const Machin
     std::vector<StabilityMargins> margins;
     std::string margin_text;
     for (std::size_t i = 0; i < d.axes.size(); ++i) {
-      margins.push_back(axisMargins(d.axes[i], machine.plants[i]));
+      margins.push_back(axisMargins(d.axes[i], loopPlant(machine, i)));
       char line[128];
       std::snprintf(line, sizeof(line), "%s%s %.1f dB %.1f deg", i ? ", " : "",
                     d.axes[i].name.c_str(), margins.back().gain_margin_db,

@@ -61,7 +61,8 @@ TEST(MachineConfig, EveryShippedFileLoadsAndDesigns) {
       s << in.rdbuf();
       return s.str();
     }();
-    if (text.find("cases:") == std::string::npos) continue;  // owned by another component
+    if (text.find("cases:") == std::string::npos && text.find("base:") == std::string::npos)
+      continue;  // owned by another component
     SCOPED_TRACE(entry.path().string());
     const MachineConfig cfg = loadMachineConfig(entry.path().string());
     for (const std::string& name : cfg.case_names)
@@ -79,6 +80,47 @@ TEST(MachineConfig, EveryShippedFileLoadsAndDesigns) {
     ++plants;
   }
   EXPECT_GE(plants, 3u);
+}
+
+// The HAL variant: dyna1007.yaml (its base) with one sample of transport delay, designed on z^-1·V:
+// the matched loop K·z^-1·V_n / (1 - z^-1) closes to the designed T on every axis.
+TEST(MachineConfig, HalVariantDesignsOnTheDelayedLoops) {
+  const MachineConfig hal = loadMachineConfig(test::sourcePath("config/dyna1007_hal.yaml"));
+  const MachineConfig& base = test::paperConfig();
+  EXPECT_EQ(hal.machine.transport_delay, 1u);
+  EXPECT_EQ(base.machine.transport_delay, 0u);
+  EXPECT_EQ(hal.case_names, base.case_names);
+  EXPECT_EQ(hal.machine.plants[0].num().coefficients(), base.machine.plants[0].num().coefficients())
+      << "the velocity loops themselves are the base's";
+  const CellDesign d = designCell(hal.machine, hal.caseSpec("iv"));
+  for (double w : {1.0, 30.0, 300.0, 1000.0})
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Complex z1 = std::polar(1.0, -w * 1e-3);
+      const Complex l = d.axes[i].feedback.at(w) * z1 * hal.machine.nominal[i].at(w) / (1.0 - z1);
+      EXPECT_LT(std::abs(l / (1.0 + l) - d.axes[i].closed_loop.at(w)), 1e-9) << "axis " << i;
+      EXPECT_LT(std::abs(loopPlant(hal.machine, i).at(w) - z1 * hal.machine.plants[i].at(w)),
+                1e-12);
+    }
+  EXPECT_EQ(designCell(hal.machine, hal.caseSpec("vi")).axes[0].zpetc->preview,
+            test::paperCase("vi").axes[0].zpetc->preview + 1)
+      << "the ZPETC previews one sample more";
+}
+
+TEST(MachineConfig, BaseErrorsNameTheFile) {
+  const auto refused = [](const std::string& text, const std::string& part) {
+    try {
+      parseMachineConfig(text, test::sourcePath("config/derived.yaml"));
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  refused("base: missing.yaml\n",
+          "base: '" + test::sourcePath("config/missing.yaml") + "' is not a file");
+  refused("base: [1, 2]\n", "base: expected a file name");
+  refused("base: /dev/zero\n", "is not a file");
+  // A derived key replaces the base's: a bad sample time in the derived file is its own error.
+  refused("base: dyna1007.yaml\nsample_time: -1\n", "sample_time");
 }
 
 // The three-axis variant: every PMFBC case matches X, Y and Z, with the paper's loop gain.

@@ -23,7 +23,15 @@ struct MachineModel {
   std::vector<std::string> axis_names;
   std::vector<TransferFunction> plants;   // true V_i
   std::vector<TransferFunction> nominal;  // nominal V_i
+  // Samples of delay between the controllers and the drives beyond the velocity loops' own: 0 for
+  // the simulated backend, 1 through LinuxCNC HAL (a command computed from feedback(k) is applied
+  // in servo period k + 1). Every design is made, and checked, on z^-d·V.
+  std::size_t transport_delay = 0;
 };
+
+// What the controllers of axis i see: z^-transport_delay · (its plant or nominal model).
+TransferFunction loopPlant(const MachineModel& machine, std::size_t axis);
+TransferFunction loopNominal(const MachineModel& machine, std::size_t axis);
 
 enum class FeedbackKind { kProportional, kMatchedDcGain, kPmfbc };
 enum class DesignModel { kPlant, kNominal };  // which models a case designs on
