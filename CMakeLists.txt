@@ -46,7 +46,7 @@ generate_dynamic_reconfigure_options(cfg/CellDesigner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pmfbc_config pmfbc_core
+  LIBRARIES pmfbc_config pmfbc_core pmfbc_hal
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime
                  nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_ros
                  visualization_msgs
@@ -64,6 +64,12 @@ function(pmfbc_add_unit_test name)
 endfunction()
 include(cmake/pmfbc_core.cmake)
 
+# The HAL backend's endpoint (Linux shared memory, no ROS): the drive bridge's hal backend.
+add_library(pmfbc_hal src/hal/hal_drive.cpp)
+target_link_libraries(pmfbc_hal PUBLIC pmfbc_core)
+target_compile_options(pmfbc_hal PRIVATE ${PMFBC_WARNINGS})
+set_target_properties(pmfbc_hal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # The thin ROS layer: one ROS-facing class per block, shared by nodelets and nodes.
 add_library(${PROJECT_NAME}_ros
   src/ros/axis_block_ros.cpp
@@ -79,7 +85,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/zpetc_ros.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_ros PUBLIC pmfbc_config ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC pmfbc_config pmfbc_hal ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_ros PRIVATE ${PMFBC_WARNINGS})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
@@ -125,6 +131,8 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_ros)
   pmfbc_add_rostest_gtest(test_identify_cell test/rostest/identify.test
     test/rostest/test_identify_cell.cpp ${PROJECT_NAME}_ros)
+  pmfbc_add_rostest_gtest(test_hal_cell test/rostest/hal.test test/rostest/test_hal_cell.cpp
+    ${PROJECT_NAME}_ros)
   pmfbc_add_rostest_gtest(test_cell test/rostest/cell.test test/rostest/test_cell.cpp
     ${catkin_LIBRARIES})
   pmfbc_add_rostest_gtest(test_cell_faults test/rostest/cell_faults.test
@@ -143,9 +151,9 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 install(TARGETS cell_designer cell_run drive_bridge pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS pmfbc_config pmfbc_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
+install(TARGETS pmfbc_config pmfbc_core pmfbc_hal ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config hal launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

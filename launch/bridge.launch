@@ -1,6 +1,9 @@
 <!-- The drive bridge (cycle master) with the simulated DYNA 1007 axes, as a nodelet in the cell's
-     manager. mode:=lockstep (simulation, tests: /clock, as fast as the controllers) or realtime. -->
+     manager. mode:=lockstep (simulation, tests: /clock, as fast as the controllers) or realtime;
+     backend:=hal drives LinuxCNC HAL pins through hal/pmfbc_bridge.comp (its servo thread is the
+     clock). -->
 <launch>
+  <arg name="backend" default="simulated"/>
   <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>
   <arg name="mode" default="lockstep"/>
   <arg name="manager" default="/cell/manager"/>
@@ -12,6 +15,7 @@
   <group ns="/cell">
     <node pkg="nodelet" type="nodelet" name="bridge" args="load pmfbc_motion/DriveBridgeNodelet $(arg manager) --no-bond" output="screen">
       <param name="config" value="$(arg config)"/>
+      <param name="backend" value="$(arg backend)"/>
       <param name="mode" value="$(arg mode)"/>
       <param name="cycles" value="$(arg cycles)"/>
       <param name="record" value="$(arg record)"/>

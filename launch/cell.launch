@@ -6,9 +6,17 @@
        roslaunch pmfbc_motion cell.launch                          # cell up, idle: use rostopic,
                                                                    # rosservice call /cell/trajectory/run
        roslaunch pmfbc_motion cell.launch run:=true case:=vi contour:=circle feed:=5000
-       roslaunch pmfbc_motion cell.launch rviz:=true               # with rviz (rviz/cell.rviz) -->
+       roslaunch pmfbc_motion cell.launch rviz:=true               # with rviz (rviz/cell.rviz)
+       roslaunch pmfbc_motion cell.launch backend:=hal             # through LinuxCNC HAL: the
+                                                                   # test machine of hal/sim_machine.hal,
+                                                                   # or hal_file:="" with your own HAL -->
 <launch>
-  <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>
+  <arg name="backend" default="simulated"/>     <!-- simulated or hal (LinuxCNC HAL, hal/README.md) -->
+  <arg name="hal_file" default="$(find pmfbc_motion)/hal/sim_machine.hal"/>  <!-- backend hal: a
+       HAL session started for the cell; "" = HAL is run by you (LinuxCNC, halrun) -->
+  <arg name="servo_period" default="1000000"/>  <!-- [ns] of hal_file's servo thread -->
+  <arg name="watchdog_periods" default="10"/>   <!-- of hal_file's pmfbc_bridge -->
+  <arg name="config" default="$(eval find('pmfbc_motion') + ('/config/dyna1007_hal.yaml' if backend == 'hal' else '/config/dyna1007.yaml'))"/>
   <arg name="case" default="vi"/>               <!-- i .. vi -->
   <arg name="mode" default="lockstep"/>         <!-- lockstep (simulation) or realtime -->
   <arg name="z" default="false"/>               <!-- a Z axis: with config:=.../dyna1007_3axis.yaml -->
@@ -20,12 +28,17 @@
   <arg name="contours" default="[$(arg contour):$(arg feed)]"/>  <!-- ... on every contour -->
   <arg name="csv" default=""/>                  <!-- cell_run appends a row per report here -->
   <arg name="record_dir" default=""/>           <!-- the monitor writes a CSV per contour here -->
+  <arg name="record" default=""/>               <!-- the bridge writes the feedback stream here -->
   <arg name="magnification" default="100"/>     <!-- of the error in rviz -->
   <arg name="max_preview" default="8"/>
   <arg name="cycles" default="0"/>              <!-- the bridge stops after this many; 0 = runs -->
   <arg name="standalone" default="false"/>      <!-- the blocks as processes of their own (TCPROS) -->
 
-  <param name="/use_sim_time" value="$(eval mode == 'lockstep')"/>
+  <param name="/use_sim_time" value="$(eval mode == 'lockstep' and backend != 'hal')"/>
+
+  <node if="$(eval backend == 'hal' and hal_file != '')" pkg="pmfbc_motion" type="hal_machine"
+        name="hal" args="$(arg hal_file) $(arg servo_period) $(arg watchdog_periods)"
+        output="screen" required="true"/>
 
   <include file="$(find pmfbc_motion)/launch/controllers.launch">
     <arg name="config" value="$(arg config)"/>
@@ -33,9 +46,11 @@
     <arg name="z" value="$(arg z)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="standalone" value="$(arg standalone)"/>
-    <arg name="manager_priority" value="$(eval 70 if mode == 'realtime' else 0)"/>
+    <arg name="manager_priority" value="$(eval 70 if mode == 'realtime' or backend == 'hal' else 0)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/bridge.launch">
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="record" value="$(arg record)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="cycles" value="$(arg cycles)"/>

@@ -1,6 +1,6 @@
 # The drive bridge (/cell/bridge_status, latched; on every change of state and at status_rate).
 uint64 cycle
-string mode                       # lockstep or realtime
+string mode                       # lockstep, realtime or hal (the HAL servo thread is the clock)
 string state                      # running, halted or faulted
 string reason                     # why halted or faulted ("" when running)
 uint64 fault_cycle

@@ -61,10 +61,19 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
   std::string backend;
   pnh_.param<std::string>("backend", backend, "simulated");
-  if (backend != "simulated")
+  if (backend != "simulated" && backend != "hal")
     throw std::invalid_argument(pnh_.resolveName("backend") + ": unknown backend '" + backend +
-                                "' (available: simulated)");
-  drive_ = std::make_unique<SimulatedDrive>(axes_, cfg.axes);
+                                "' (available: simulated, hal)");
+  pnh_.param("startup_timeout", startup_timeout_, 10.0);
+  if (backend == "hal") {
+    int key = PMFBC_HAL_KEY;
+    pnh_.param("hal_key", key, PMFBC_HAL_KEY);
+    auto hal = std::make_unique<HalDrive>(axes_, ts_, key, startup_timeout_);
+    hal_ = hal.get();
+    drive_ = std::move(hal);
+  } else {
+    drive_ = std::make_unique<SimulatedDrive>(axes_, cfg.axes);
+  }
   safety_ = std::make_unique<SafetySupervisor>(axes_, cfg.limits, ts_);
   excitation_ = std::make_unique<ExcitationPlayer>(ts_);
 
@@ -73,13 +82,20 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (mode != "lockstep" && mode != "realtime")
     throw std::invalid_argument(pnh_.resolveName("mode") + ": '" + mode +
                                 "' is neither lockstep nor realtime");
+  if (hal_ != nullptr) mode = "hal";  // HAL's servo thread is the clock
+  mode_ = mode;
   lockstep_ = mode == "lockstep";
   pnh_.param("command_timeout", command_timeout_, 2.0);
-  pnh_.param("startup_timeout", startup_timeout_, 10.0);
   if (!(startup_timeout_ > 0.0))
     throw std::invalid_argument(pnh_.resolveName("startup_timeout") + ": must be > 0 [s]");
   pnh_.param("period", period_, ts_);
-  pnh_.param("deadline", deadline_, period_);
+  if (hal_ != nullptr) {
+    // The component measures the servo thread's period on its first calls.
+    for (int i = 0; i < 200 && !(hal_->period() > 0.0); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (hal_->period() > 0.0) period_ = hal_->period();
+  }
+  pnh_.param("deadline", deadline_, hal_ != nullptr ? 0.8 * period_ : period_);
   pnh_.param("overrun_hold", overrun_hold_, 3);
   int grace = 500;
   pnh_.param("startup_grace", grace, 500);
@@ -195,7 +211,17 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
       ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
   ROS_INFO("drive bridge: %zu axes, %s mode, sample time %g s, config %s", n, mode.c_str(), ts_,
            path.c_str());
-  thread_ = std::thread([this] { lockstep_ ? lockstepLoop() : realtimeLoop(); });
+  if (hal_ != nullptr)
+    ROS_INFO("drive bridge: HAL servo period %g s, deadline %g s, component watchdog %u periods",
+             period_, deadline_, hal_->watchdogPeriods());
+  thread_ = std::thread([this] {
+    if (hal_ != nullptr)
+      halLoop();
+    else if (lockstep_)
+      lockstepLoop();
+    else
+      realtimeLoop();
+  });
 }
 
 DriveBridgeRos::~DriveBridgeRos() {
@@ -277,6 +303,8 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
       std::fwrite(&f->velocity, sizeof(double), 1, record_);
     }
   }
+  // A test and debugging aid: readable up to this cycle while the bridge runs (the hal test does).
+  if (record && record_ != nullptr && hal_ != nullptr) std::fflush(record_);
   // /clock after the feedback: it goes over TCP to every sim-time process.
   if (lockstep_) {
     auto clock = boost::make_shared<rosgraph_msgs::Clock>();
@@ -449,7 +477,7 @@ void DriveBridgeRos::lockstepLoop() {
     ROS_INFO("drive bridge: stopped after %lu cycles", static_cast<unsigned long>(cycle_ + 1));
 }
 
-void DriveBridgeRos::realtimeLoop() {
+void DriveBridgeRos::enterRealtime() {
   sched_param sp{};
   sp.sched_priority = priority_;
   if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0) {
@@ -466,6 +494,10 @@ void DriveBridgeRos::realtimeLoop() {
     ROS_WARN("drive bridge: mlockall not permitted (%s); page faults may add latency",
              std::strerror(errno));
   }
+}
+
+void DriveBridgeRos::realtimeLoop() {
+  enterRealtime();
   waitForControllers();
   double next = monotonicNow() + period_;
   double last_wake = 0.0;
@@ -522,10 +554,78 @@ void DriveBridgeRos::realtimeLoop() {
   }
 }
 
+void DriveBridgeRos::halLoop() {
+  enterRealtime();
+  waitForControllers();
+  std::uint64_t last_period = 0;
+  int consecutive_overruns = 0;
+  std::vector<double> held(axes_.size(), 0.0);
+  bool component_faulted = false;
+  for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
+    // The next servo period's feedback; a stopped servo thread faults (and is waited for).
+    while (!stop_ && !hal_->waitFeedback(1.0)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (safety_->state() != BridgeState::kFaulted) {
+        safety_->fault("HAL servo thread stopped: no feedback from pmfbc_bridge for 1 s");
+        afterCycle(k == 0 ? 0 : k - 1);
+      }
+    }
+    if (stop_) break;
+    const HalFeedback& fb = hal_->feedback();
+    if (k == 0) {
+      start_wall_ = monotonicNow();
+    } else if (fb.cycle > last_period + 1) {
+      skipped_periods_ += fb.cycle - last_period - 1;
+    }
+    last_period = fb.cycle;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      awaited_ = k;
+      std::fill(have_.begin(), have_.end(), false);
+      // A fault of the component's own (also one latched before this bridge started).
+      const std::string why = hal_->componentFault();
+      if (!why.empty() && !component_faulted) safety_->fault(why.c_str());
+      component_faulted = !why.empty();
+    }
+    commands_ = fb.applied;  // feedback(k).applied_command: what the drives got in period k - 1
+    const double published_at = monotonicNow();
+    drive_->read(readings_);
+    publishFeedback(k, true);
+    bool complete = false;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      const auto all_in = [this] {
+        return stop_ || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
+      };
+      complete =
+          arrived_.wait_for(lock, std::chrono::duration<double>(deadline_), all_in) && !stop_;
+      if (complete && k > startup_grace_)
+        latency_stats_.add(*std::max_element(arrival_.begin(), arrival_.end()) - published_at);
+      if (complete) held = pending_;
+    }
+    if (complete) {
+      consecutive_overruns = 0;
+    } else {
+      ++overruns_;
+      ++consecutive_overruns;
+      if (consecutive_overruns > overrun_hold_ && safety_->running() && k > startup_grace_) {
+        char buf[160];
+        std::snprintf(buf, sizeof(buf),
+                      "commands of %d consecutive cycles missed the deadline (cycle %llu)",
+                      consecutive_overruns, static_cast<unsigned long long>(k));
+        safety_->fault(buf);
+      }
+    }
+    commands_ = held;
+    apply(k);  // writes the commands of this period for the component's next one
+    afterCycle(k);
+  }
+}
+
 void DriveBridgeRos::publishStatus(std::uint64_t k) {
   auto s = boost::make_shared<BridgeStatus>();
   s->cycle = k;
-  s->mode = lockstep_ ? "lockstep" : "realtime";
+  s->mode = mode_;
   s->state = excitation_->active() && safety_->running() ? "exciting" : toString(safety_->state());
   s->reason = safety_->reason();
   s->fault_cycle = safety_->faultCycle();
@@ -564,6 +664,7 @@ bool DriveBridgeRos::onHalt(std_srvs::Trigger::Request&, std_srvs::Trigger::Resp
 }
 
 bool DriveBridgeRos::onRecover(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  drive_->clearFault();  // not under the lock: the HAL component acts within a servo period or two
   std::lock_guard<std::mutex> lock(mutex_);
   std::string why;
   res.success = safety_->recover(causePresent(), &why);
@@ -620,7 +721,13 @@ void DriveBridgeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
       s == BridgeState::kRunning ? diagnostic_msgs::DiagnosticStatus::OK
                                  : diagnostic_msgs::DiagnosticStatus::ERROR,
       s == BridgeState::kRunning ? "running" : std::string(toString(s)) + ": " + safety_->reason());
-  stat.add("mode", lockstep_ ? "lockstep" : "realtime");
+  stat.add("mode", mode_);
+  if (hal_ != nullptr) {
+    stat.add("HAL servo period [us]", period_ * 1e6);
+    stat.add("HAL late commands", hal_->feedback().late_commands);
+    stat.add("HAL periods skipped", skipped_periods_);
+    stat.add("HAL component", hal_->componentFault().empty() ? "ok" : hal_->componentFault());
+  }
   stat.add("cycle", cycle_);
   stat.add("missing commands", missing_);
   stat.add("stale commands", stale_commands_);

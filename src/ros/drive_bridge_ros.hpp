@@ -11,6 +11,11 @@
 //             mlockall where permitted (a warning where not). Commands of k are applied at the
 //             start of k + 1; one that has not arrived is an overrun: the last command is held for
 //             ~overrun_hold cycles, then the bridge faults.
+//   (backend hal) HAL's servo thread is the clock (~mode is not used): each period the bridge takes
+//             the feedback pmfbc_bridge.comp published, and hands back the commands of that cycle
+//             within ~deadline (0.8 of the servo period) for the component to apply in the next
+//             period; one that misses it is an overrun as in realtime mode. The component's own
+//             faults (watchdog, drive-fault pin, bad command) fault the bridge with their reason.
 //
 //   publishes   /cell/<axis>/feedback (AxisFeedback), /cell/<axis>/applied_command (AxisCommand,
 //               what the drive got after the limits: zero when halted), /cell/joint_states,
@@ -19,7 +24,8 @@
 //   subscribes  /cell/<axis>/command (AxisCommand), /cell/<axis>/reference (AxisReference, for the
 //               following error), /cell/estop (std_msgs/Bool), /cell/design and the blocks' acks
 //   services    /cell/halt, /cell/recover (std_srvs/Trigger)
-//   parameters  ~config (string, required), ~mode (lockstep), ~command_timeout (2.0 s),
+//   parameters  ~config (string, required), ~backend (simulated | hal), ~hal_key (0x504d4642),
+//               ~mode (lockstep), ~command_timeout (2.0 s),
 //               ~startup_timeout (10 s: cycle 0 is published again every 100 ms until it is
 //               answered), ~startup_grace (500 cycles in realtime mode without overrun faults),
 //               ~period (s, the config's sample time), ~deadline (s, = period), ~overrun_hold (3),
@@ -56,6 +62,7 @@
 #include "pmfbc_motion/drive/drive.hpp"
 #include "pmfbc_motion/drive/excitation_player.hpp"
 #include "pmfbc_motion/drive/safety_supervisor.hpp"
+#include "pmfbc_motion/hal/hal_drive.hpp"
 
 namespace pmfbc_motion {
 
@@ -80,6 +87,8 @@ class DriveBridgeRos {
   void waitForControllers();
   void lockstepLoop();
   void realtimeLoop();
+  void halLoop();
+  void enterRealtime();  // SCHED_FIFO ~priority and mlockall, where permitted
   // Publishes feedback(k) (and /clock in lockstep) from a fresh reading of the drives.
   void sampleAndPublish(std::uint64_t k);
   void publishFeedback(std::uint64_t k, bool record);
@@ -98,6 +107,9 @@ class DriveBridgeRos {
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   std::unique_ptr<Drive> drive_;
+  HalDrive* hal_ = nullptr;            // drive_, with the hal backend
+  std::string mode_;                   // lockstep, realtime or hal
+  std::uint64_t skipped_periods_ = 0;  // hal: servo periods the bridge did not take (too late)
   std::unique_ptr<SafetySupervisor> safety_;
   std::unique_ptr<ExcitationPlayer> excitation_;  // guarded by mutex_; stepped in apply()
   std::uint64_t last_applied_ = 0;                // the last cycle apply() ran (under mutex_)

@@ -33,6 +33,9 @@ class Drive {
   virtual std::string faultReason() const = 0;
   // Whether a fault condition is still present (recover is refused while it is).
   virtual bool faultPresent() const = 0;
+  // Asked on recover, before faultPresent(): a backend with a latched fault of its own (the HAL
+  // component's watchdog) clears it if its cause is gone. Non-realtime.
+  virtual void clearFault() {}
 };
 
 }  // namespace pmfbc_motion

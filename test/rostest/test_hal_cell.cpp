@@ -1,0 +1,252 @@
+// rostest: the whole ROS stack closed through LinuxCNC HAL (hal.test). (1) A line through the HAL
+// loop: the positions the bridge recorded equal, sample for sample, the core library's simulation
+// of the same loop (case vi designed on z^-1·V, the HAL plant's V, the transport delay of one
+// sample). (2) A drive-fault pin raised in HAL faults the stack with the axis named; recover is
+// refused while it is up, and works once it is down. (3) The ROS side stopped mid-contour (the
+// bridge nodelet unloaded): the component's watchdog zeroes every command, drops enable and
+// raises its fault exactly watchdog-periods + 1 periods after the last command; the bridge loaded
+// again starts faulted with the component's reason, and after /cell/recover the next line runs.
+#include <gtest/gtest.h>
+#include <nodelet/NodeletLoad.h>
+#include <nodelet/NodeletUnload.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/ContourReport.h>
+#include <pmfbc_motion/RunContour.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <sys/ipc.h>
+#include <sys/shm.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/config/trajectory_config.hpp"
+#include "pmfbc_motion/control/axis_controller.hpp"
+#include "pmfbc_motion/hal/exchange.h"
+#include "pmfbc_motion/path/contours.hpp"
+#include "pmfbc_motion/path/trajectory.hpp"
+#include "pmfbc_motion/plant/linear_axis.hpp"
+#include "spin_until.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+constexpr std::size_t kPreview = 8;
+
+// halcmd's answer (as root, HAL's uspace user and home, as scripts/hal_machine runs it).
+std::string halcmd(const std::string& args) {
+  const std::string cmd = "HOME=/tmp/pmfbc_hal_home RTAPI_UID=65534 halcmd -s " + args + " 2>&1";
+  std::string out;
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof(buf), p)) out += buf;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+// The component's shared memory, read-only.
+const pmfbc_hal_exchange* exchange() {
+  static const pmfbc_hal_exchange* x = [] {
+    const int id = shmget(PMFBC_HAL_KEY, 0, 0);
+    void* p = id < 0 ? reinterpret_cast<void*>(-1) : shmat(id, nullptr, SHM_RDONLY);
+    return p == reinterpret_cast<void*>(-1) ? nullptr : static_cast<const pmfbc_hal_exchange*>(p);
+  }();
+  return x;
+}
+
+class HalCell : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    subs_.push_back(nh_.subscribe<BridgeStatus>(
+        "/cell/bridge_status", 10000, [this](const BridgeStatus::ConstPtr& m) { status_ = *m; }));
+    subs_.push_back(nh_.subscribe<ContourReport>(
+        "/cell/report", 10,
+        [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
+    ros::NodeHandle("~").getParam("config", config_);
+    ros::NodeHandle("~").getParam("record", record_);
+    ros::NodeHandle("~").getParam("watchdog_periods", watchdog_);
+  }
+
+  bool running(double timeout = 60) {
+    return test::spinUntil(
+        [&] { return status_.state == "running" && status_.mode == "hal" && status_.cycle > 600; },
+        timeout);
+  }
+
+  RunContour line(double length, double feed) {
+    RunContour r;
+    r.request.contour = "line";
+    r.request.length = length;
+    r.request.angle = 0.5;
+    r.request.feed = feed;
+    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
+    EXPECT_TRUE(r.response.success) << r.response.message;
+    return r;
+  }
+
+  bool trigger(const std::string& service, std::string* message = nullptr) {
+    std_srvs::Trigger t;
+    EXPECT_TRUE(ros::service::call(service, t));
+    if (message) *message = t.response.message;
+    return t.response.success;
+  }
+
+  ros::NodeHandle nh_;
+  std::vector<ros::Subscriber> subs_;
+  BridgeStatus status_;
+  std::map<std::uint32_t, ContourReport> reports_;
+  std::string config_, record_;
+  int watchdog_ = 20;
+};
+
+TEST_F(HalCell, TheLoopThroughHalIsTheCoreSimulationSampleForSample) {
+  ASSERT_TRUE(running()) << "the cell did not run through HAL: " << status_.state << " "
+                         << status_.reason;
+  ASSERT_NE(exchange(), nullptr) << "no pmfbc_bridge shared memory";
+  const std::string late_before = halcmd("getp pmfbc-bridge.0.late-commands");
+  const std::uint64_t overruns_before = status_.overruns;
+  const RunContour r = line(0.01, 0.05);
+  const std::int64_t s = static_cast<std::int64_t>(r.response.start_cycle);
+  const std::int64_t e = static_cast<std::int64_t>(r.response.end_cycle);
+  ASSERT_TRUE(test::spinUntil([&] { return reports_.count(r.response.contour_id) > 0; }, 120));
+  const ContourReport& report = reports_[r.response.contour_id];
+  EXPECT_EQ(report.status, "complete");
+  ASSERT_TRUE(
+      test::spinUntil([&] { return static_cast<std::int64_t>(status_.cycle) > e + 320; }, 30));
+  const std::string late_after = halcmd("getp pmfbc-bridge.0.late-commands");
+  EXPECT_EQ(status_.overruns, overruns_before) << "the ROS side missed deadlines during the line";
+  EXPECT_EQ(late_after, late_before) << "the component lacked commands during the line";
+
+  // The bridge's record: per cycle and axis (cycle, position, velocity).
+  std::map<std::int64_t, std::array<double, 2>> recorded;
+  {
+    std::ifstream in(record_, std::ios::binary);
+    ASSERT_TRUE(in) << record_;
+    std::uint64_t cycle = 0;
+    double position = 0.0, velocity = 0.0;
+    std::size_t axis = 0;
+    while (in.read(reinterpret_cast<char*>(&cycle), sizeof(cycle)) &&
+           in.read(reinterpret_cast<char*>(&position), sizeof(position)) &&
+           in.read(reinterpret_cast<char*>(&velocity), sizeof(velocity))) {
+      recorded[static_cast<std::int64_t>(cycle)][axis] = position;
+      axis = 1 - axis;
+    }
+  }
+
+  // The core: the same design, the same trajectory, LinearAxis on z^-1·V, from rest at 0.
+  const MachineConfig cfg = loadMachineConfig(config_);
+  ASSERT_EQ(cfg.machine.transport_delay, 1u);
+  const CellDesign d = designCell(cfg.machine, cfg.caseSpec("vi"));
+  const double ts = cfg.machine.sample_time;
+  const Trajectory tr({lineFrom(Eigen::Vector3d::Zero(), 0.01, 0.5)}, {0.05},
+                      loadTrajectoryConfig(config_).limits, ts);
+  ASSERT_EQ(static_cast<std::int64_t>(tr.cycles()), e - s + 1);
+  std::vector<LinearAxis> axes;
+  std::vector<AxisController> ctrl;
+  for (std::size_t i = 0; i < 2; ++i) {
+    axes.emplace_back(loopPlant(cfg.machine, i));
+    ctrl.emplace_back(runtimeDesign(d.axes[i]), kPreview);
+    ctrl.back().prime(0.0);
+  }
+  double worst = 0.0, moved = 0.0;
+  std::int64_t compared = 0;
+  for (std::int64_t k = s - 100; k <= e + 300; ++k) {
+    ASSERT_TRUE(recorded.count(k)) << "cycle " << k << " not recorded";
+    const Eigen::Vector3d ahead = tr.at(std::max<std::int64_t>(0, k + kPreview - s));
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double p = axes[i].position();
+      worst = std::max(worst, std::abs(recorded[k][i] - p));
+      moved = std::max(moved, std::abs(p));
+      const double v = axes[i].velocityPerSample() / ts;  // as the HAL plant's velocity-fb
+      const double u = ctrl[i].step(ahead[static_cast<Eigen::Index>(i)], p, v * ts) / ts;
+      axes[i].apply(u * ts);
+    }
+    ++compared;
+  }
+  std::printf(
+      "hal: %ld cycles of the line through HAL against the core simulation: largest "
+      "position difference %.3g m (the axes moved %.1f mm); contour max %.2f um, "
+      "tracking RMS %.2f um\n",
+      static_cast<long>(compared), worst, moved * 1e3, report.contour_max * 1e6,
+      report.tracking_rms * 1e6);
+  EXPECT_GT(moved, 0.008) << "the line moved the axes (10 mm at 0.5 rad: 8.8 mm in X)";
+  EXPECT_LT(worst, 1e-9) << "the HAL loop is not the simulated loop";
+}
+
+TEST_F(HalCell, ADriveFaultPinFaultsTheStackNamingTheAxis) {
+  ASSERT_TRUE(running());
+  ASSERT_EQ(halcmd("sets x-drive-fault 1"), "");
+  ASSERT_TRUE(test::spinUntil([&] { return status_.state == "faulted"; }, 10));
+  EXPECT_NE(status_.reason.find("axis x"), std::string::npos) << status_.reason;
+  EXPECT_NE(status_.reason.find("drive fault"), std::string::npos) << status_.reason;
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.fault-reason"), "2");
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.axis.0.enable"), "FALSE");
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.axis.1.velocity-cmd"), "0");
+  std::string why;
+  EXPECT_FALSE(trigger("/cell/recover", &why)) << "recovered with the drive-fault pin up";
+  EXPECT_NE(why.find("axis x"), std::string::npos) << why;
+  ASSERT_EQ(halcmd("sets x-drive-fault 0"), "");
+  EXPECT_TRUE(trigger("/cell/recover", &why)) << why;
+  ASSERT_TRUE(test::spinUntil([&] { return status_.state == "running"; }, 10)) << status_.reason;
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.fault"), "FALSE");
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.axis.0.enable"), "TRUE");
+}
+
+TEST_F(HalCell, TheWatchdogStopsTheAxesWhenTheRosSideStopsAndARestartRecovers) {
+  ASSERT_TRUE(running());
+  const pmfbc_hal_exchange* x = exchange();
+  ASSERT_NE(x, nullptr);
+  const RunContour r = line(0.05, 0.02);
+  ASSERT_TRUE(test::spinUntil([&] { return status_.cycle > r.response.start_cycle + 50; }, 30));
+  nodelet::NodeletUnload unload;
+  unload.request.name = "/cell/bridge";
+  ASSERT_TRUE(ros::service::call("/cell/manager/unload_nodelet", unload));
+  ASSERT_TRUE(unload.response.success);
+  // 20 periods of 10 ms, and some.
+  ASSERT_TRUE(test::spinUntil([&] { return x->fault_code == PMFBC_HAL_WATCHDOG; }, 5))
+      << "the watchdog did not trip: fault " << x->fault_code;
+  EXPECT_EQ(x->fault_cycle - x->applied_cycle, static_cast<unsigned long long>(watchdog_ + 1))
+      << "the watchdog trips the period after watchdog-periods periods without a command";
+  test::spinUntil([] { return false; }, 0.3);
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.fault"), "TRUE");
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.fault-reason"), "1");
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.watchdog-ok"), "FALSE");
+  for (const char* a : {"0", "1"}) {
+    EXPECT_EQ(halcmd(std::string("getp pmfbc-bridge.0.axis.") + a + ".velocity-cmd"), "0");
+    EXPECT_EQ(halcmd(std::string("getp pmfbc-bridge.0.axis.") + a + ".enable"), "FALSE");
+  }
+
+  nodelet::NodeletLoad load;
+  load.request.name = "/cell/bridge";
+  load.request.type = "pmfbc_motion/DriveBridgeNodelet";
+  ASSERT_TRUE(ros::service::call("/cell/manager/load_nodelet", load));
+  ASSERT_TRUE(load.response.success);
+  ASSERT_TRUE(
+      test::spinUntil([&] { return status_.state == "faulted" && status_.cycle < 1000; }, 30))
+      << status_.state << " " << status_.reason;
+  EXPECT_NE(status_.reason.find("watchdog"), std::string::npos) << status_.reason;
+  std::string why;
+  EXPECT_TRUE(trigger("/cell/recover", &why)) << why;
+  ASSERT_TRUE(test::spinUntil([&] { return status_.state == "running"; }, 10)) << status_.reason;
+  EXPECT_EQ(x->fault_code, static_cast<unsigned>(PMFBC_HAL_OK));
+  ASSERT_TRUE(running());
+  const RunContour again = line(0.01, 0.05);
+  ASSERT_TRUE(test::spinUntil([&] { return reports_.count(again.response.contour_id) > 0; }, 120));
+  EXPECT_EQ(reports_[again.response.contour_id].status, "complete");
+  EXPECT_LT(reports_[again.response.contour_id].contour_max, 20e-6) << "runs normally again";
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_hal_cell");
+  return RUN_ALL_TESTS();
+}
