@@ -47,6 +47,10 @@
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="manager_priority" value="$(eval 70 if mode == 'realtime' or backend == 'hal' else 0)"/>
+    <!-- Lockstep runs ~5,000 cycles/s: the designer (a node of its own, seeing the cycle over TCP)
+         may lag the bridge by tens of ms on a busy machine; 1000 cycles keep every switch ahead of
+         the running cycle, so all blocks switch together (a late switch lands mid-contour). -->
+    <arg name="switch_lead" value="$(eval 1000 if mode == 'lockstep' and backend != 'hal' else 100)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/bridge.launch">
     <arg name="backend" value="$(arg backend)"/>

@@ -163,8 +163,13 @@ inline YAML::Node parseYamlText(const std::string& text, const std::string& sour
   std::string path = base_key.Scalar();
   const std::size_t slash = source.rfind('/');
   if (path.front() != '/' && slash != std::string::npos) path = source.substr(0, slash + 1) + path;
-  if (!std::filesystem::is_regular_file(path))
-    throw ConfigError(source + ": base: '" + path + "' is not a file");
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".yaml" && ext != ".yml")
+    throw ConfigError(source + ": base: '" + path + "' is not a .yaml file");
+  std::error_code error;  // the throwing overload throws for e.g. a name too long
+  if (!std::filesystem::is_regular_file(path, error))
+    throw ConfigError(source + ": base: '" + path + "' is not a file" +
+                      (error ? " (" + error.message() + ")" : std::string()));
   YAML::Node merged = YAML::Clone(parseYamlText(readTextFile(path), path, depth + 1));
   if (!merged.IsMap())
     throw ConfigError(path + ": (top level): expected a map (base of " + source + ")");

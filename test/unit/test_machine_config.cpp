@@ -118,7 +118,10 @@ TEST(MachineConfig, BaseErrorsNameTheFile) {
   refused("base: missing.yaml\n",
           "base: '" + test::sourcePath("config/missing.yaml") + "' is not a file");
   refused("base: [1, 2]\n", "base: expected a file name");
-  refused("base: /dev/zero\n", "is not a file");
+  refused("base: /dev/zero\n", "is not a .yaml file");
+  refused("base: ../config\n", "is not a .yaml file");
+  // Found by the config fuzzer: a name too long made std::filesystem throw its own error.
+  refused("base: " + std::string(5000, 'a') + ".yaml\n", "is not a file");
   // A derived key replaces the base's: a bad sample time in the derived file is its own error.
   refused("base: dyna1007.yaml\nsample_time: -1\n", "sample_time");
 }
