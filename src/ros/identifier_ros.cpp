@@ -39,13 +39,6 @@ IdentifierRos::IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
   pnh.param<std::string>("plot_script", plot_script_, "");
   cfg_ = loadMachineConfig(config_path_);
   limits_ = loadSimulationConfig(config_path_).limits;
-  for (std::size_t i = 0; i < machine_.axis_names.size(); ++i)
-    subs_.push_back(nh_.subscribe<AxisFeedback>(
-        machine_.axis_names[i] + "/feedback", 100000, [this, i](const AxisFeedback::ConstPtr& m) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (recording_ == static_cast<int>(i))
-            record_[m->cycle] = Sample{m->velocity, m->applied_command};
-        }));
   subs_.push_back(
       nh_.subscribe<BridgeStatus>("bridge_status", 10, [this](const BridgeStatus::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -182,6 +175,20 @@ IdentifiedAxis IdentifierRos::identifyOne(std::size_t axis, const Excitation& e,
     std::lock_guard<std::mutex> lock(mutex_);
     record_.clear();
     recording_ = static_cast<int>(axis);
+  }
+  // The axis's feedback only while it is recorded: a subscriber per cycle costs every cycle two
+  // thread hand-offs in the manager. It is connected once a sample has come.
+  ros::Subscriber feedback = nh_.subscribe<AxisFeedback>(
+      name + "/feedback", 100000, [this, axis](const AxisFeedback::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (recording_ == static_cast<int>(axis))
+          record_[m->cycle] = Sample{m->velocity, m->applied_command};
+        changed_.notify_all();
+      });
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!changed_.wait_for(lock, std::chrono::seconds(10), [&] { return !record_.empty(); }))
+      throw IdentifyError("axis " + name + ": no feedback on " + feedback.getTopic());
   }
   Excite ex;
   ex.request.axis = name;

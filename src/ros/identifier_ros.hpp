@@ -11,8 +11,9 @@
 //
 //   services    identify (Identify)
 //   calls       excite (Excite), recover (std_srvs/Trigger)
-//   subscribes  <axis>/feedback (AxisFeedback), bridge_status (BridgeStatus), trajectory/events
-//               (TrajectoryEvent: no identification while a contour runs)
+//   subscribes  <axis>/feedback (AxisFeedback, while the axis is recorded), bridge_status
+//               (BridgeStatus), trajectory/events (TrajectoryEvent: no identification while a
+//               contour runs)
 //   parameters  ~config (string, required: axes, sample time, nominal models, bridge limits),
 //               ~plot_script (string, "": scripts/identify_plot.py, run with /usr/bin/python3 to
 //               draw <file>.png beside the plants file; cell.launch sets it)
