@@ -59,7 +59,6 @@ FUNCTION(update) {
   unsigned long long s1, s2, cycle_in;
   double cmd[PMFBC_HAL_MAX_AXES];
   unsigned int enable_in, reset_in;
-  int fresh = 0;
   if (!x) return;
   if (k == 1) x->period = period * 1e-9;
   x->watchdog = watchdog_periods;
@@ -73,7 +72,6 @@ FUNCTION(update) {
     __atomic_thread_fence(__ATOMIC_ACQUIRE);
     s2 = __atomic_load_n(&x->command_seq, __ATOMIC_RELAXED);
     if (s1 == s2 && (!have_command || cycle_in > last_command) && cycle_in < k) {
-      fresh = 1;
       last_command = cycle_in;
       have_command = 1;
       held_enable = enable_in;
@@ -125,7 +123,6 @@ FUNCTION(update) {
   ros_connected = have_command;
   late_commands = (unsigned int)x->late_count;
   cycle = (unsigned int)k;
-  (void)fresh;
 
   /* This period's feedback, under the sequence lock. */
   s1 = x->feedback_seq;

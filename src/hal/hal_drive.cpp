@@ -2,6 +2,7 @@
 
 #include <sys/ipc.h>
 #include <sys/shm.h>
+#include <time.h>
 
 #include <cerrno>
 #include <chrono>
