@@ -1,7 +1,7 @@
 // rostest: the whole ROS stack closed through LinuxCNC HAL (hal.test). (1) A line through the HAL
 // loop: the positions the bridge recorded equal, sample for sample, the core library's simulation
 // of the same loop (case vi designed on z^-1·V, the HAL plant's V, the transport delay of one
-// sample), for a line during which the ROS side met every deadline (asserted; up to six lines).
+// sample), for a line during which the ROS side met every deadline (asserted; up to ten lines).
 // (2) A drive-fault pin raised in HAL faults the stack with the axis named; recover is refused
 // while it is up, and works once it is down. (3) The ROS side stopped mid-contour (the bridge
 // nodelet unloaded): the component's watchdog zeroes every command, drops enable and raises its
@@ -37,7 +37,7 @@ namespace pmfbc_motion {
 namespace {
 
 constexpr std::size_t kPreview = 8;
-constexpr int kAttempts = 6;  // lines tried for one during which every deadline was met
+constexpr int kAttempts = 10;  // lines tried for one during which every deadline was met
 
 // halcmd's answer (as root, HAL's uspace user and home, as scripts/hal_machine runs it).
 std::string halcmd(const std::string& args) {
@@ -125,7 +125,7 @@ std::map<std::int64_t, std::array<double, 2>> readRecord(const std::string& file
 
 // The comparison holds only for a line during which the ROS side met every deadline: this VM
 // sometimes stalls a process for more than the 8 ms deadline, and a held command is another loop.
-// Such a line is run again (back and forth), up to kAttempts times in all: about one line in three
+// Such a line is run again (back and forth), up to kAttempts times in all: about one line in two
 // saw a stall here.
 TEST_F(HalCell, TheLoopThroughHalIsTheCoreSimulationSampleForSample) {
   ASSERT_TRUE(running()) << "the cell did not run through HAL: " << status_.state << " "
