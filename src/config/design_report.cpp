@@ -6,6 +6,7 @@
 
 #include "pmfbc_motion/design/baseline_designer.hpp"
 #include "pmfbc_motion/design/frequency_response.hpp"
+#include "pmfbc_motion/design/stability_margins.hpp"
 
 namespace pmfbc_motion {
 
@@ -38,7 +39,18 @@ void writeValue(std::ostream& out, Complex h) {
 
 }  // namespace
 
-void writeDesignYaml(std::ostream& out, const CellDesign& design, const std::string& description) {
+namespace {
+
+std::string yamlNumber(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  if (std::isnan(v)) return ".nan";
+  return formatNumber(v);
+}
+
+}  // namespace
+
+void writeDesignYaml(std::ostream& out, const CellDesign& design, const std::string& description,
+                     const MachineModel* machine) {
   out << "case: " << design.case_name << "\n";
   if (!description.empty()) out << "description: " << description << "\n";
   out << "sample_time: " << formatNumber(design.sample_time) << "\n";
@@ -56,6 +68,15 @@ void writeDesignYaml(std::ostream& out, const CellDesign& design, const std::str
       if (a.lemma31)
         out << ", lemma31_max_pole_radius: " << formatNumber(a.lemma31->max_pole_radius);
       out << "}\n";
+    }
+    if (machine != nullptr) {
+      const std::size_t i = static_cast<std::size_t>(&a - design.axes.data());
+      const StabilityMargins m = axisMargins(a, loopPlant(*machine, i));
+      out << "    margins: {gain_db: " << yamlNumber(m.gain_margin_db)
+          << ", phase_crossover_rad_s: " << yamlNumber(m.phase_crossover)
+          << ", phase_deg: " << yamlNumber(m.phase_margin_deg)
+          << ", gain_crossover_rad_s: " << yamlNumber(m.gain_crossover)
+          << ", modulus: " << yamlNumber(m.modulus_margin) << "}\n";
     }
     if (a.zpetc) {
       out << "    zpetc: {preview: " << a.zpetc->preview

@@ -45,6 +45,8 @@ constexpr const char* kUsage = R"(usage:
   --reduction-report   compare the config's nominal models with the balanced truncation of its
                        plants, plain and DC-matched
   --print-plants       print the (reduced) plants as a plants file
+Every axis's design comes with its stability margins on the plants (the config's true plants, or
+the --plants models): gain and phase margins, their frequencies, and min |1 + L|.
 Exit status: 0 ok, 1 bad config or design, 2 bad command line.
 )";
 
@@ -149,7 +151,7 @@ int runConfig(const Options& o) {
     const CellDesign d = designCell(cfg.machine, spec);
     if (!first) std::cout << "---\n";
     first = false;
-    writeDesignYaml(std::cout, d, "");
+    writeDesignYaml(std::cout, d, "", &cfg.machine);
     writeBode(o, d, cfg.machine);
   }
   return 0;
@@ -196,7 +198,7 @@ int runPlants(const Options& o) {
     spec.zpetc = z;
   }
   const CellDesign d = designCell(m, spec);
-  writeDesignYaml(std::cout, d, "");
+  writeDesignYaml(std::cout, d, "", &m);
   writeBode(o, d, m);
   return 0;
 }

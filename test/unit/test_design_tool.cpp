@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "pmfbc_motion/design/stability_margins.hpp"
 #include "test_support.hpp"
 
 namespace pmfbc_motion {
@@ -53,6 +54,13 @@ TEST(DesignTool, PrintsTheCaseAsYamlEqualToTheLibrary) {
     EXPECT_EQ(list(ax["zpetc"]["fir"]), a.zpetc->fir.coefficients());
     EXPECT_EQ(list(ax["zpetc"]["causal_num"]), a.zpetc->causal.num().coefficients());
     EXPECT_EQ(list(ax["zpetc"]["causal_den"]), a.zpetc->causal.den().coefficients());
+    // The margins on the config's true plants, as the library computes them.
+    const std::size_t i = static_cast<std::size_t>(&a - d.axes.data());
+    const StabilityMargins m = axisMargins(a, test::paperConfig().machine.plants[i]);
+    EXPECT_EQ(ax["margins"]["gain_db"].as<double>(), m.gain_margin_db);
+    EXPECT_EQ(ax["margins"]["phase_deg"].as<double>(), m.phase_margin_deg);
+    EXPECT_EQ(ax["margins"]["modulus"].as<double>(), m.modulus_margin);
+    EXPECT_GT(m.gain_margin_db, 3.0) << a.name;
   }
   EXPECT_EQ(list(y["closed_loop"]["den"]), d.axes[0].closed_loop.den().coefficients());
 }

@@ -16,7 +16,11 @@ namespace pmfbc_motion {
 std::string formatNumber(double v);
 std::string formatList(const std::vector<double>& v);
 
-void writeDesignYaml(std::ostream& out, const CellDesign& design, const std::string& description);
+// With `machine`, each axis also gets `margins` (design/stability_margins.hpp) of its loop on the
+// machine's plants (with its transport delay): gain [dB] and phase [deg] margins with their
+// frequencies [rad/s], and min |1 + L|; .inf where a curve never crosses.
+void writeDesignYaml(std::ostream& out, const CellDesign& design, const std::string& description,
+                     const MachineModel* machine = nullptr);
 
 // One row per frequency (log-spaced over [1, w_max] rad/s): for each axis the designed closed loop
 // T, the closed loop on the true plant, the plant and its nominal model, Q·N_n (DDOB) and F·T
