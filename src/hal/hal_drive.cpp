@@ -126,12 +126,11 @@ std::string HalDrive::componentFault() const {
   // The live values (a status text, not a cycle's sample): a fault cleared on recover shows at
   // once.
   const unsigned fault = __atomic_load_n(&x_->fault_code, __ATOMIC_ACQUIRE);
+  if (fault == PMFBC_HAL_OK) return "";  // the bridge asks every cycle: no strings built then
   const unsigned axis = x_->fault_on_axis;
   const std::string period = std::to_string(x_->fault_cycle);
   const std::string name = axis < axes_.size() ? axes_[axis] : std::string("?");
   switch (fault) {
-    case PMFBC_HAL_OK:
-      return "";
     case PMFBC_HAL_WATCHDOG:
       return "HAL pmfbc_bridge watchdog: no command for " + std::to_string(x_->watchdog) +
              " servo periods (period " + period + ")";

@@ -496,6 +496,23 @@ void DriveBridgeRos::enterRealtime() {
   }
 }
 
+void DriveBridgeRos::countOverrun(bool complete, int& consecutive, std::uint64_t cycle) {
+  if (complete) {
+    consecutive = 0;
+    return;
+  }
+  ++overruns_;
+  ++consecutive;
+  // During start-up the chain may still be connecting: hold, but do not fault.
+  if (consecutive > overrun_hold_ && safety_->running() && cycle >= startup_grace_) {
+    char buf[160];
+    std::snprintf(buf, sizeof(buf),
+                  "commands of %d consecutive cycles missed the deadline (cycle %llu)", consecutive,
+                  static_cast<unsigned long long>(cycle));
+    safety_->fault(buf);
+  }
+}
+
 void DriveBridgeRos::realtimeLoop() {
   enterRealtime();
   waitForControllers();
@@ -524,20 +541,7 @@ void DriveBridgeRos::realtimeLoop() {
         if (all && k > startup_grace_) latency_stats_.add(last - published_at);
         if (complete) held = pending_;
       }
-      if (complete) {
-        consecutive_overruns = 0;
-      } else {
-        ++overruns_;
-        ++consecutive_overruns;
-        // During start-up the chain may still be connecting: hold, but do not fault.
-        if (consecutive_overruns > overrun_hold_ && safety_->running() && k > startup_grace_) {
-          char buf[160];
-          std::snprintf(buf, sizeof(buf),
-                        "commands of %d consecutive cycles missed the deadline (cycle %llu)",
-                        consecutive_overruns, static_cast<unsigned long long>(k - 1));
-          safety_->fault(buf);
-        }
-      }
+      countOverrun(complete, consecutive_overruns, k - 1);
       commands_ = held;
       apply(k - 1);
       afterCycle(k - 1);
@@ -603,19 +607,7 @@ void DriveBridgeRos::halLoop() {
         latency_stats_.add(*std::max_element(arrival_.begin(), arrival_.end()) - published_at);
       if (complete) held = pending_;
     }
-    if (complete) {
-      consecutive_overruns = 0;
-    } else {
-      ++overruns_;
-      ++consecutive_overruns;
-      if (consecutive_overruns > overrun_hold_ && safety_->running() && k > startup_grace_) {
-        char buf[160];
-        std::snprintf(buf, sizeof(buf),
-                      "commands of %d consecutive cycles missed the deadline (cycle %llu)",
-                      consecutive_overruns, static_cast<unsigned long long>(k));
-        safety_->fault(buf);
-      }
-    }
+    countOverrun(complete, consecutive_overruns, k);
     commands_ = held;
     apply(k);  // writes the commands of this period for the component's next one
     afterCycle(k);

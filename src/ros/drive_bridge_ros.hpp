@@ -89,6 +89,9 @@ class DriveBridgeRos {
   void realtimeLoop();
   void halLoop();
   void enterRealtime();  // SCHED_FIFO ~priority and mlockall, where permitted
+  // The commands of `cycle` complete by the deadline or not: an overrun is counted, and
+  // ~overrun_hold of them in a row fault the bridge (not within the first ~startup_grace cycles).
+  void countOverrun(bool complete, int& consecutive, std::uint64_t cycle);
   // Publishes feedback(k) (and /clock in lockstep) from a fresh reading of the drives.
   void sampleAndPublish(std::uint64_t k);
   void publishFeedback(std::uint64_t k, bool record);

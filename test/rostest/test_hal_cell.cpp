@@ -81,11 +81,11 @@ class HalCell : public ::testing::Test {
         timeout);
   }
 
-  RunContour line(double length, double feed) {
+  RunContour line(double length, double feed, double angle = 0.5) {
     RunContour r;
     r.request.contour = "line";
     r.request.length = length;
-    r.request.angle = 0.5;
+    r.request.angle = angle;
     r.request.feed = feed;
     EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
     EXPECT_TRUE(r.response.success) << r.response.message;
@@ -140,12 +140,7 @@ TEST_F(HalCell, TheLoopThroughHalIsTheCoreSimulationSampleForSample) {
     const double angle = attempt % 2 == 0 ? 0.5 : 0.5 + M_PI;
     const std::string late_before = halcmd("getp pmfbc-bridge.0.late-commands");
     const std::uint64_t overruns_before = status_.overruns;
-    RunContour r;
-    r.request.contour = "line";
-    r.request.length = 0.01;
-    r.request.angle = angle;
-    r.request.feed = 0.05;
-    ASSERT_TRUE(ros::service::call("/cell/trajectory/run", r));
+    const RunContour r = line(0.01, 0.05, angle);
     ASSERT_TRUE(r.response.success) << r.response.message;
     const std::int64_t s = static_cast<std::int64_t>(r.response.start_cycle);
     const std::int64_t e = static_cast<std::int64_t>(r.response.end_cycle);

@@ -36,6 +36,19 @@
 namespace pmfbc_motion {
 namespace {
 
+// Runs the 30 mm circle at 5 m/min from where the axes are; `report` gets its report (`reports`
+// is filled by the caller's /cell/report subscription).
+void runCircle(std::map<std::uint32_t, ContourReport>& reports, ContourReport* report) {
+  RunContour c;
+  c.request.contour = "circle";
+  c.request.feed = 5.0 / 60.0;
+  c.request.radius = 0.03;
+  ASSERT_TRUE(ros::service::call("/cell/trajectory/run", c));
+  ASSERT_TRUE(c.response.success) << c.response.message;
+  ASSERT_TRUE(test::spinUntil([&] { return reports.count(c.response.contour_id) > 0; }, 60));
+  *report = reports[c.response.contour_id];
+}
+
 TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   ros::NodeHandle nh;
   BridgeStatus status;
@@ -142,15 +155,10 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   EXPECT_GT(static_cast<long>(image.tellg()), 10000L) << file << ".png";
 
   ASSERT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
-  RunContour c;
-  c.request.contour = "circle";
-  c.request.feed = 5.0 / 60.0;
-  c.request.radius = 0.03;
-  ASSERT_TRUE(ros::service::call("/cell/trajectory/run", c));
-  ASSERT_TRUE(c.response.success) << c.response.message;
-  ASSERT_TRUE(test::spinUntil([&] { return reports.count(c.response.contour_id) > 0; }, 60));
-  EXPECT_EQ(reports[c.response.contour_id].status, "complete");
-  EXPECT_LT(reports[c.response.contour_id].contour_max, 0.05e-3) << "the cell runs on normally";
+  ContourReport r;
+  ASSERT_NO_FATAL_FAILURE(runCircle(reports, &r));
+  EXPECT_EQ(r.status, "complete");
+  EXPECT_LT(r.contour_max, 0.05e-3) << "the cell runs on normally";
 }
 
 TEST(IdentifyCell, TheCellDesignedFromTheIdentifiedModelsWithinTwentyPercentOfTheTrueModels) {
@@ -222,14 +230,8 @@ TEST(IdentifyCell, TheCellDesignedFromTheIdentifiedModelsWithinTwentyPercentOfTh
     ContourReport mean;
     EXPECT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
     for (int n = 0; n < 3; ++n) {
-      RunContour c;
-      c.request.contour = "circle";
-      c.request.feed = 5.0 / 60.0;
-      c.request.radius = 0.03;
-      EXPECT_TRUE(ros::service::call("/cell/trajectory/run", c));
-      EXPECT_TRUE(c.response.success) << c.response.message;
-      EXPECT_TRUE(test::spinUntil([&] { return reports.count(c.response.contour_id) > 0; }, 60));
-      const ContourReport& r = reports[c.response.contour_id];
+      ContourReport r;
+      runCircle(reports, &r);
       EXPECT_EQ(r.status, "complete");
       std::printf("commissioning: %-24s circle %d: contour RMS %.2f um, tracking RMS %.2f um\n",
                   label, n + 1, r.contour_rms * 1e6, r.tracking_rms * 1e6);
