@@ -37,10 +37,6 @@ void writeValue(std::ostream& out, Complex h) {
   out << "," << formatNumber(magnitudeDb(h)) << "," << formatNumber(phaseDeg(h));
 }
 
-}  // namespace
-
-namespace {
-
 std::string yamlNumber(double v) {
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
   if (std::isnan(v)) return ".nan";

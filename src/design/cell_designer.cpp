@@ -14,10 +14,6 @@ namespace {
   throw DesignError(msg.str());
 }
 
-}  // namespace
-
-namespace {
-
 TransferFunction delayed(const TransferFunction& v, std::size_t d) {
   return d == 0 ? v : TransferFunction(Polynomial::delay(d) * v.num(), v.den(), v.sampleTime());
 }

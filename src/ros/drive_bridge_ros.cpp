@@ -303,8 +303,8 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
       std::fwrite(&f->velocity, sizeof(double), 1, record_);
     }
   }
-  // A test and debugging aid: readable up to this cycle while the bridge runs (the hal test does).
-  if (record && record_ != nullptr && hal_ != nullptr) std::fflush(record_);
+  // A test and debugging aid: readable up to this cycle while the bridge runs (hal.test reads it).
+  if (record && record_ != nullptr) std::fflush(record_);
   // /clock after the feedback: it goes over TCP to every sim-time process.
   if (lockstep_) {
     auto clock = boost::make_shared<rosgraph_msgs::Clock>();

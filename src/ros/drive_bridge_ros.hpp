@@ -32,8 +32,9 @@
 //               ~priority (80), ~cycles (0 = for ever), ~min_feedback_subscribers (1: lockstep
 //               starts when every feedback topic has that many subscriber nodes), ~joint_state_rate
 //               (50 Hz), ~status_rate (10 Hz), ~blocks ([zpetc, pmfbc, ddob]), ~max_preview (8),
-//               ~record (file of the feedback stream, "" = none), ~inject/<axis>/drive_fault_at,
-//               ~inject/<axis>/freeze_encoder_at (cycles, for tests), ~machine_frame (machine),
+//               ~record (file of the feedback stream, flushed every cycle; "" = none),
+//               ~inject/<axis>/drive_fault_at, ~inject/<axis>/freeze_encoder_at (cycles, for
+//               tests), ~machine_frame (machine),
 //               ~tool_frame (tool), ~world_frame (world: a static identity world -> machine)
 #pragma once
 
