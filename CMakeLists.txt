@@ -73,6 +73,7 @@ set_target_properties(pmfbc_hal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The thin ROS layer: one ROS-facing class per block, shared by nodelets and nodes.
 add_library(${PROJECT_NAME}_ros
   src/ros/axis_block_ros.cpp
+  src/ros/axis_chain_ros.cpp
   src/ros/cell_designer_ros.cpp
   src/ros/contour_monitor_ros.cpp
   src/ros/ddob_ros.cpp
@@ -125,6 +126,8 @@ if(CATKIN_ENABLE_TESTING)
   endfunction()
   pmfbc_add_rostest_gtest(test_closed_loop_lockstep test/rostest/closed_loop_lockstep.test
     test/rostest/test_closed_loop_lockstep.cpp ${PROJECT_NAME}_ros)
+  add_rostest(test/rostest/closed_loop_lockstep.test ARGS fused:=true
+    DEPENDENCIES test_closed_loop_lockstep)
   pmfbc_add_rostest_gtest(test_trajectory_generator test/rostest/trajectory_generator.test
     test/rostest/test_trajectory_generator.cpp ${PROJECT_NAME}_ros)
   pmfbc_add_rostest_gtest(test_monitor test/rostest/monitor.test test/rostest/test_monitor.cpp
@@ -135,8 +138,10 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_ros)
   pmfbc_add_rostest_gtest(test_cell test/rostest/cell.test test/rostest/test_cell.cpp
     ${catkin_LIBRARIES})
+  add_rostest(test/rostest/cell.test ARGS fused:=true DEPENDENCIES test_cell)
   pmfbc_add_rostest_gtest(test_cell_faults test/rostest/cell_faults.test
     test/rostest/test_cell_faults.cpp ${catkin_LIBRARIES})
+  add_rostest(test/rostest/cell_faults.test ARGS fused:=true DEPENDENCIES test_cell_faults)
 
   add_executable(test_bridge_faults EXCLUDE_FROM_ALL test/rostest/test_bridge_faults.cpp)
   target_include_directories(test_bridge_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

@@ -8,6 +8,9 @@
   <class name="pmfbc_motion/DdobNodelet" type="pmfbc_motion::DdobNodelet" base_class_type="nodelet::Nodelet">
     <description>Digital disturbance observer of one axis: e(k) = u(k) - Q (D_n v - N_n e).</description>
   </class>
+  <class name="pmfbc_motion/AxisChainNodelet" type="pmfbc_motion::AxisChainNodelet" base_class_type="nodelet::Nodelet">
+    <description>One axis's ZPETC, PMFBC and DDOB fused in one callback (axis.launch fused:=true): the same loop, one hop from feedback to command.</description>
+  </class>
   <class name="pmfbc_motion/DriveBridgeNodelet" type="pmfbc_motion::DriveBridgeNodelet" base_class_type="nodelet::Nodelet">
     <description>The drive bridge: cycle master, simulated or real drives, safety.</description>
   </class>

@@ -1,5 +1,6 @@
 <!-- One axis's controller nodelets (ZPETC, PMFBC, DDOB) in namespace /cell/<axis>, loaded into a
-     running nodelet manager. -->
+     running nodelet manager; with fused:=true the three as one nodelet (AxisChainNodelet, "chain":
+     the same loop and topics, one hop from feedback to command instead of three). -->
 <launch>
   <arg name="axis"/>
   <arg name="manager" default="/cell/manager"/>
@@ -8,6 +9,7 @@
   <!-- true: each block a process of its own (nodelet standalone), talking TCPROS: what a plain ROS
        stack gets, for the pipeline-latency comparison -->
   <arg name="standalone" default="false"/>
+  <arg name="fused" default="false"/>
   <arg name="how" value="$(eval 'standalone' if standalone else 'load')"/>
   <!-- No bond between a loader process and the manager: on a busy machine the bond's heartbeat
        can miss its timeout and the manager then silently unloads a controller (seen in the
@@ -15,6 +17,13 @@
   <arg name="where" value="$(eval '' if standalone else manager + ' --no-bond')"/>
 
   <group ns="/cell/$(arg axis)">
+    <node if="$(arg fused)" pkg="nodelet" type="nodelet" name="chain" args="$(arg how) pmfbc_motion/AxisChainNodelet $(arg where)" output="screen">
+      <remap from="command" to="$(arg command_topic)"/>
+      <param name="axis" value="$(arg axis)"/>
+      <param name="state_rate" value="$(arg state_rate)"/>
+    </node>
+  </group>
+  <group unless="$(arg fused)" ns="/cell/$(arg axis)">
     <node pkg="nodelet" type="nodelet" name="zpetc" args="$(arg how) pmfbc_motion/ZpetcNodelet $(arg where)" output="screen">
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>

@@ -11,6 +11,8 @@
   <arg name="record" default=""/>             <!-- file for the feedback stream -->
   <arg name="command_timeout" default="2.0"/> <!-- [s] lockstep: wall time, long enough for a busy machine -->
   <arg name="min_feedback_subscribers" default="1"/>
+  <!-- the controller blocks of every axis whose design acknowledgements the bridge waits for -->
+  <arg name="blocks" default="[zpetc, pmfbc, ddob]"/>
 
   <group ns="/cell">
     <node pkg="nodelet" type="nodelet" name="bridge" args="load pmfbc_motion/DriveBridgeNodelet $(arg manager) --no-bond" output="screen">
@@ -21,6 +23,7 @@
       <param name="record" value="$(arg record)"/>
       <param name="command_timeout" value="$(arg command_timeout)"/>
       <param name="min_feedback_subscribers" value="$(arg min_feedback_subscribers)"/>
+      <rosparam param="blocks" subst_value="true">$(arg blocks)</rosparam>
     </node>
   </group>
 </launch>

@@ -33,6 +33,8 @@
   <arg name="max_preview" default="8"/>
   <arg name="cycles" default="0"/>              <!-- the bridge stops after this many; 0 = runs -->
   <arg name="standalone" default="false"/>      <!-- the blocks as processes of their own (TCPROS) -->
+  <arg name="fused" default="false"/>           <!-- each axis's ZPETC, PMFBC and DDOB as one
+       nodelet (AxisChainNodelet): the same loop, one hop per cycle instead of three -->
 
   <param name="/use_sim_time" value="$(eval mode == 'lockstep' and backend != 'hal')"/>
 
@@ -46,6 +48,7 @@
     <arg name="z" value="$(arg z)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="fused" value="$(arg fused)"/>
     <arg name="manager_priority" value="$(eval 70 if mode == 'realtime' or backend == 'hal' else 0)"/>
     <!-- Lockstep runs ~5,000 cycles/s: the designer (a node of its own, seeing the cycle over TCP)
          may lag the bridge by tens of ms on a busy machine; 1000 cycles keep every switch ahead of
@@ -58,6 +61,7 @@
     <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="cycles" value="$(arg cycles)"/>
+    <arg name="blocks" value="$(eval '[chain]' if fused else '[zpetc, pmfbc, ddob]')"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/trajectory.launch">
     <arg name="config" value="$(arg config)"/>

@@ -13,8 +13,9 @@
        realtime mode the controllers must not wait behind other work on a busy core -->
   <arg name="manager_priority" default="0"/>
   <arg name="manager" default="/cell/manager"/>
-  <arg name="x_command_topic" default="command"/>
-  <arg name="standalone" default="false"/>  <!-- each block its own process (TCPROS) -->  <!-- tests put a relay between x's DDOB and the bridge -->
+  <arg name="x_command_topic" default="command"/>  <!-- tests put a relay between x's DDOB and the bridge -->
+  <arg name="standalone" default="false"/>  <!-- each block its own process (TCPROS) -->
+  <arg name="fused" default="false"/>       <!-- each axis's three blocks as one nodelet -->
 
   <group ns="/cell">
     <!-- Required: the nodelets are loaded without bonds (axis.launch), so the launch ends when the
@@ -37,6 +38,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="fused" value="$(arg fused)"/>
     <arg name="command_topic" value="$(arg x_command_topic)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/axis.launch">
@@ -44,11 +46,13 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="fused" value="$(arg fused)"/>
   </include>
   <include if="$(arg z)" file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="z"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="fused" value="$(arg fused)"/>
   </include>
 </launch>

@@ -107,24 +107,14 @@ class AxisBlockRos {
   ros::WallTime first_input_time_;
 };
 
-// The part of a block that depends on its type: the input join, the block in force (cross-fading
-// into a new design), the prepared next one and the output topic. Derived classes say how a design
-// becomes a block.
-template <typename Block, std::size_t Inputs, typename Value, typename Output>
-class JoinedBlockRos : public AxisBlockRos {
+// The input join of a block (cycle k complete when every input of k is there) and its output
+// topic, with the start-up repeats and restarts of the cycle master handled alike for every block.
+template <std::size_t Inputs, typename Value, typename Output>
+class JoinedInputsRos : public AxisBlockRos {
  public:
   using AxisBlockRos::AxisBlockRos;
 
  protected:
-  // Off-cycle: the block for a design; throws DesignError to reject it.
-  virtual Block make(const AxisRuntimeDesign& design, std::size_t max_preview) const = 0;
-
-  void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override {
-    next_ = make(design, max_preview);
-  }
-  void adopt(std::size_t blend_cycles) noexcept override {
-    adoptInto(block_, *next_, blend_cycles);
-  }
   const JoinCounters& joinCounters() const override { return join_.counters(); }
 
   // Offers an input (join cycle numbering); true when its cycle is complete and to be computed.
@@ -156,11 +146,31 @@ class JoinedBlockRos : public AxisBlockRos {
 
   ros::Publisher output_pub_;
   CycleJoin<Inputs, Value> join_;
-  std::optional<Crossfade<Block>> block_;
-  std::optional<Block> next_;
 
  private:
   boost::shared_ptr<const Output> last_output_;
+};
+
+// One block of the chain on its inputs: the block in force (cross-fading into a new design) and the
+// prepared next one. Derived classes say how a design becomes a block.
+template <typename Block, std::size_t Inputs, typename Value, typename Output>
+class JoinedBlockRos : public JoinedInputsRos<Inputs, Value, Output> {
+ public:
+  using JoinedInputsRos<Inputs, Value, Output>::JoinedInputsRos;
+
+ protected:
+  // Off-cycle: the block for a design; throws DesignError to reject it.
+  virtual Block make(const AxisRuntimeDesign& design, std::size_t max_preview) const = 0;
+
+  void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override {
+    next_ = make(design, max_preview);
+  }
+  void adopt(std::size_t blend_cycles) noexcept override {
+    adoptInto(block_, *next_, blend_cycles);
+  }
+
+  std::optional<Crossfade<Block>> block_;
+  std::optional<Block> next_;
 };
 
 }  // namespace pmfbc_motion

@@ -157,9 +157,12 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   for (std::size_t i = 0; i < n; ++i) {
     feedback_pub_.push_back(nh_.advertise<AxisFeedback>(axes_[i] + "/feedback", kTopicQueue));
     applied_pub_.push_back(nh_.advertise<AxisCommand>(axes_[i] + "/applied_command", kTopicQueue));
-    subs_.push_back(nh_.subscribe<AxisCommand>(
-        axes_[i] + "/command", 100, [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); },
-        ros::VoidConstPtr(), hints));
+    ros::SubscribeOptions command_options;
+    command_options.initByFullCallbackType<const AxisCommand::ConstPtr&>(
+        axes_[i] + "/command", 100, [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); });
+    command_options.transport_hints = hints;
+    if (lockstep_) command_options.callback_queue = &command_queue_;
+    subs_.push_back(nh_.subscribe(command_options));
     subs_.push_back(nh_.subscribe<AxisReference>(
         axes_[i] + "/reference", 100,
         [this, i](const AxisReference::ConstPtr& m) {
@@ -416,6 +419,22 @@ void DriveBridgeRos::waitForControllers() {
   }
 }
 
+// Lockstep: runs the command callbacks (command_queue_) until `done` or `timeout` [s] has passed,
+// with `lock` (on mutex_) released meanwhile; in slices of 10 ms, so that stop_ is seen.
+template <typename Done>
+bool DriveBridgeRos::awaitCommands(std::unique_lock<std::mutex>& lock, double timeout, Done done) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  for (;;) {
+    if (done()) return true;
+    const double left =
+        std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+    lock.unlock();
+    command_queue_.callAvailable(ros::WallDuration(std::clamp(left, 0.0, 0.01)));
+    lock.lock();
+    if (left <= 0.0) return done();
+  }
+}
+
 void DriveBridgeRos::lockstepLoop() {
   waitForControllers();
   for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
@@ -446,14 +465,14 @@ void DriveBridgeRos::lockstepLoop() {
         const auto end =
             std::chrono::steady_clock::now() + std::chrono::duration<double>(startup_timeout_);
         while (!all_in() && std::chrono::steady_clock::now() < end) {
-          if (arrived_.wait_for(lock, std::chrono::milliseconds(100), all_in)) break;
+          if (awaitCommands(lock, 0.1, all_in)) break;
           lock.unlock();
           publishFeedback(k, false);
           lock.lock();
         }
         timeout = 0.0;
       }
-      complete = arrived_.wait_for(lock, std::chrono::duration<double>(timeout), all_in);
+      complete = awaitCommands(lock, timeout, all_in);
       if (complete && !stop_ && k > startup_grace_)
         latency_stats_.add(*std::max_element(arrival_.begin(), arrival_.end()) - published_at);
       last_missing_.clear();

@@ -44,6 +44,7 @@
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/DesignAck.h>
 #include <pmfbc_motion/Excite.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
@@ -101,6 +102,8 @@ class DriveBridgeRos {
   void afterCycle(std::uint64_t k);
   bool waitForDesignAcks(std::uint64_t k);
   void onCommand(std::size_t axis, const AxisCommand::ConstPtr& m);
+  template <typename Done>
+  bool awaitCommands(std::unique_lock<std::mutex>& lock, double timeout, Done done);
   void publishStatus(std::uint64_t k);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   std::string causePresent();
@@ -141,6 +144,10 @@ class DriveBridgeRos {
   double clock_offset_ = 0.0;  // [s] sim time at cycle 0 (the last clock of a bridge before)
   ros::Publisher joint_pub_;
   ros::Publisher status_pub_;
+  // Lockstep: the commands' callbacks run on the cycle thread itself (awaitCommands), so a command
+  // wakes that thread directly instead of a manager worker that then wakes it. Declared before the
+  // subscriptions, which must go first.
+  ros::CallbackQueue command_queue_;
   std::vector<ros::Subscriber> subs_;
   ros::ServiceServer halt_srv_;
   ros::ServiceServer recover_srv_;

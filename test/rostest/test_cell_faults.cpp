@@ -1,10 +1,11 @@
-// rostest: a controller nodelet (y's DDOB) unloaded mid-contour. The bridge must fault with the
-// missing axis named and zero every command, the trajectory generator abort the contour, and
-// /cell/recover be refused while the command is missing. With the nodelet loaded again (it takes
-// the latched design), recover works and the next contour runs to a complete report.
-// Then the bridge nodelet is unloaded and loaded again: its cycle numbering starts at 0 again and
-// every controller, the generator and the monitor follow it; the axes stay at rest (every command
-// of the new numbering's first cycles is exactly zero) and the same contour runs as before.
+// rostest: a controller nodelet (y's DDOB, or y's fused chain with fused:=true) unloaded
+// mid-contour. The bridge must fault with the missing axis named and zero every command, the
+// trajectory generator abort the contour, and /cell/recover be refused while the command is
+// missing. With the nodelet loaded again (it takes the latched design), recover works and the next
+// contour runs to a complete report. Then the bridge nodelet is unloaded and loaded again: its
+// cycle numbering starts at 0 again and every controller, the generator and the monitor follow it;
+// the axes stay at rest (every command of the new numbering's first cycles is exactly zero) and the
+// same contour runs as before.
 #include <gtest/gtest.h>
 #include <nodelet/NodeletLoad.h>
 #include <nodelet/NodeletUnload.h>
@@ -71,8 +72,14 @@ TEST(CellFaults, AControllerUnloadedMidContourHaltsSafelyAndTheCellRecoversWhenI
   ASSERT_TRUE(slow.response.success) << slow.response.message;
   ASSERT_TRUE(test::spinUntil([&] { return status.cycle > slow.response.start_cycle + 1000; }, 60));
 
+  // y's DDOB, or with the fused chain (cell_faults.test fused:=true) y's whole chain.
+  std::string controller;
+  std::string controller_type;
+  ros::NodeHandle("~").param<std::string>("controller", controller, "/cell/y/ddob");
+  ros::NodeHandle("~").param<std::string>("controller_type", controller_type,
+                                          "pmfbc_motion/DdobNodelet");
   nodelet::NodeletUnload unload;
-  unload.request.name = "/cell/y/ddob";
+  unload.request.name = controller;
   ASSERT_TRUE(ros::service::call("/cell/manager/unload_nodelet", unload));
   ASSERT_TRUE(unload.response.success);
   ASSERT_TRUE(test::spinUntil([&] { return !first_fault.state.empty(); }, 30)) << "no fault";
@@ -97,8 +104,8 @@ TEST(CellFaults, AControllerUnloadedMidContourHaltsSafelyAndTheCellRecoversWhenI
   EXPECT_FALSE(recover.response.success) << "recover while the command is missing";
 
   nodelet::NodeletLoad load;
-  load.request.name = "/cell/y/ddob";
-  load.request.type = "pmfbc_motion/DdobNodelet";
+  load.request.name = controller;
+  load.request.type = controller_type;
   ASSERT_TRUE(ros::service::call("/cell/manager/load_nodelet", load));
   ASSERT_TRUE(load.response.success);
   ASSERT_TRUE(test::spinUntil(

@@ -7,6 +7,8 @@
 //      switch cycle, the command stays continuous, and the samples still equal the simulation;
 //   3. selecting another case switches every block at one cycle;
 //   4. a design that fails (alpha so large the loop is unstable) is rejected and the old one runs.
+// With ~blocks: [chain] (closed_loop_lockstep_fused.test) the same for the fused chain nodelets,
+// which publish the same per-block state topics; their design answers come from chain/design_ack.
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <pmfbc_motion/AxisCommand.h>
@@ -75,8 +77,9 @@ class LockstepCell {
     subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
         "/cell/design", 10,
         [this](const CellDesignCoefficients::ConstPtr& m) { designs_[m->design_id] = *m; }));
+    ros::NodeHandle("~").param("blocks", ack_blocks_, {"zpetc", "pmfbc", "ddob"});
     for (const char* axis : kAxes) {
-      for (const char* block : kBlocks) {
+      for (const std::string& block : ack_blocks_) {
         subs_.push_back(
             nh_.subscribe<DesignAck>(std::string("/cell/") + axis + "/" + block + "/design_ack", 10,
                                      [this](const DesignAck::ConstPtr& m) {
@@ -115,7 +118,7 @@ class LockstepCell {
             if (feedback_pub_[i].getNumSubscribers() < 1 ||
                 reference_pub_[i].getNumSubscribers() < 1)
               return false;
-          return !designs_.empty() && acks_[designs_.rbegin()->first].size() == 6 &&
+          return !designs_.empty() && acks_[designs_.rbegin()->first].size() == acksExpected() &&
                  command_sub_connected();
         },
         30.0);
@@ -127,8 +130,10 @@ class LockstepCell {
     for (std::uint64_t end = cycle_ + n; cycle_ < end; ++cycle_) {
       // Hold a design's switch cycle until every block has it.
       for (const auto& [id, d] : designs_) {
-        if (d.switch_cycle <= cycle_ && !spinUntil([&] { return acks_[id].size() == 6; }, 5.0)) {
-          ADD_FAILURE() << "design " << id << " was not accepted by all six blocks";
+        if (d.switch_cycle <= cycle_ &&
+            !spinUntil([&] { return acks_[id].size() == acksExpected(); }, 5.0)) {
+          ADD_FAILURE() << "design " << id << " was not accepted by all " << acksExpected()
+                        << " blocks";
           return false;
         }
       }
@@ -185,6 +190,8 @@ class LockstepCell {
     return out;
   }
 
+  std::size_t acksExpected() const { return kAxes.size() * ack_blocks_.size(); }
+
   bool command_sub_connected() const {
     for (const ros::Subscriber& s : subs_)
       if (s.getTopic().find("/cell/design") == std::string::npos && s.getNumPublishers() < 1)
@@ -205,6 +212,7 @@ class LockstepCell {
   std::array<std::vector<double>, 2> positions_;
   std::map<std::uint32_t, CellDesignCoefficients> designs_;
   std::map<std::uint32_t, std::set<std::string>> acks_;
+  std::vector<std::string> ack_blocks_;  // the nodelets of an axis that answer designs
   std::array<std::array<std::map<std::uint64_t, std::uint32_t>, 3>, 2> state_ids_;
 };
 

@@ -195,6 +195,45 @@ TEST(AxisController, ClosedLoopOnTheNominalPlantIsFTimesT) {
   EXPECT_LT(err_ff, err_fb / 100.0);
 }
 
+// What the fused chain nodelet uses: the traced step is the three blocks in series, applied()
+// reaches the DDOB, and reset() + prime() is a controller as new.
+TEST(AxisController, TracedStepAppliedAndResetAreTheBlocks) {
+  const CellDesign d = test::paperCase("vi");
+  const AxisRuntimeDesign rd = runtimeDesign(d.axes[0]);
+  AxisController ctrl(rd, 8);
+  AxisBlocks blocks = makeAxisBlocks(rd, 8);
+  LinearAxis axis(test::paperConfig().machine.plants[0]);
+  ctrl.prime(0.0);
+  blocks.zpetc.prime(0.0);
+  for (std::size_t k = 0; k < 400; ++k) {
+    const double r = 0.01 * (1.0 - std::cos(1e-3 * 20.0 * static_cast<double>(k + 8)));
+    const double a = axis.position();
+    const double v = axis.velocityPerSample();
+    const AxisStep s = ctrl.stepTraced(r, a, v);
+    const double rf = blocks.zpetc.step(r);
+    const double u = blocks.feedback.step(rf, a);
+    ASSERT_EQ(s.reference_filtered, rf) << k;
+    ASSERT_EQ(s.control, u) << k;
+    ASSERT_EQ(s.command, blocks.ddob.step(u, v)) << k;
+    // The drive applied 90 % of it (a limit): the DDOB's N_n·e must see what was applied.
+    ctrl.applied(0.9 * s.command);
+    blocks.ddob.applied(0.9 * s.command);
+    axis.apply(0.9 * s.command);
+  }
+  EXPECT_GT(std::abs(ctrl.ddob().estimate()), 1e-9) << "the true plant and the limit disturb it";
+  EXPECT_NE(ctrl.feedback().error(), 0.0);
+
+  ctrl.reset();
+  ctrl.prime(0.02);
+  AxisController fresh(rd, 8);
+  fresh.prime(0.02);
+  EXPECT_EQ(ctrl.ddob().estimate(), 0.0);
+  for (std::size_t k = 0; k < 100; ++k) {
+    const double r = 0.02 + 1e-6 * static_cast<double>(k);
+    ASSERT_EQ(ctrl.step(r, 0.02, 0.0), fresh.step(r, 0.02, 0.0)) << k;
+  }
+}
+
 // Largest cycle-to-cycle command change around a switch of alpha at cycle 1000 while the axis
 // follows a sine, blending over `blend` cycles; `before` gets the largest change of normal cycles.
 double switchStep(const std::string& case_name, std::size_t blend, double* before) {

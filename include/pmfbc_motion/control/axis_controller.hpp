@@ -38,16 +38,40 @@ struct AxisBlocks {
 // DesignError (e.g. a preview above max_preview, a filter that is not stable).
 AxisBlocks makeAxisBlocks(const AxisRuntimeDesign& design, std::size_t max_preview);
 
+// What one step of an axis computed, per sample [m]: r_f(k), u(k) and the command e(k).
+struct AxisStep {
+  double reference_filtered = 0.0;
+  double control = 0.0;
+  double command = 0.0;
+};
+
 class AxisController {
  public:
   AxisController(const AxisRuntimeDesign& design, std::size_t max_preview);
+  // From blocks made off-cycle by makeAxisBlocks() (the fused chain nodelet's first design).
+  AxisController(AxisBlocks blocks, std::size_t max_preview);
 
   double step(double reference_ahead, double position, double velocity_per_sample) noexcept {
-    const double rf = zpetc_.step(reference_ahead);
-    const double u = feedback_.step(rf, position);
-    return ddob_.step(u, velocity_per_sample);
+    return stepTraced(reference_ahead, position, velocity_per_sample).command;
+  }
+  AxisStep stepTraced(double reference_ahead, double position,
+                      double velocity_per_sample) noexcept {
+    AxisStep s;
+    s.reference_filtered = zpetc_.step(reference_ahead);
+    s.control = feedback_.step(s.reference_filtered, position);
+    s.command = ddob_.step(s.control, velocity_per_sample);
+    return s;
   }
   void prime(double reference) noexcept { zpetc_.current().prime(reference); }
+  // The command the drive really applied last cycle (a halt, a saturation): the DDOB's N_n·e must
+  // see it (DdobBlock::applied).
+  void applied(double command) noexcept { ddob_.applied(command); }
+  // The cycle restarted: feedback and DDOB back to rest (no error history, no disturbance
+  // estimate); prime() the ZPETC at the new first reference.
+  void reset() noexcept {
+    feedback_.reset();
+    ddob_.reset();
+  }
   // Realtime: switches to blocks from makeAxisBlocks(), blending over `blend_cycles` (Crossfade);
   // `next` receives the retired blocks.
   void adopt(AxisBlocks& next, std::size_t blend_cycles) noexcept {
@@ -56,11 +80,11 @@ class AxisController {
     ddob_.adopt(next.ddob, blend_cycles);
   }
   std::size_t maxPreview() const noexcept { return max_preview_; }
+  const ZpetcBlock& zpetc() const noexcept { return zpetc_.current(); }
+  const FeedbackBlock& feedback() const noexcept { return feedback_.current(); }
   const DdobBlock& ddob() const noexcept { return ddob_.current(); }
 
  private:
-  AxisController(AxisBlocks blocks, std::size_t max_preview);
-
   std::size_t max_preview_;
   Crossfade<ZpetcBlock> zpetc_;
   Crossfade<FeedbackBlock> feedback_;

@@ -1,0 +1,140 @@
+#include "axis_chain_ros.hpp"
+
+#include <pmfbc_motion/DdobState.h>
+#include <pmfbc_motion/PmfbcState.h>
+#include <pmfbc_motion/ZpetcState.h>
+
+#include "pmfbc_motion/design/design_error.hpp"
+
+namespace pmfbc_motion {
+
+AxisChainRos::AxisChainRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : JoinedInputsRos(nh, pnh, "chain") {
+  output_pub_ = nh_.advertise<AxisCommand>("command", kObserverQueue);
+  reference_filtered_pub_ = nh_.advertise<AxisReference>("reference_filtered", kObserverQueue);
+  control_pub_ = nh_.advertise<AxisCommand>("control", kObserverQueue);
+  zpetc_state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
+  pmfbc_state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
+  ddob_state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  reference_sub_ = nh_.subscribe("reference", 100, &AxisChainRos::onReference, this, hints);
+  feedback_sub_ = nh_.subscribe("feedback", 100, &AxisChainRos::onFeedback, this, hints);
+  start();
+}
+
+void AxisChainRos::prepare(const AxisRuntimeDesign& design, std::size_t max_preview) {
+  // The chain's reference buffer is indexed by max_preview: it stays what the first design set.
+  if (controller_ && max_preview != controller_->maxPreview())
+    throw DesignError("max_preview " + std::to_string(max_preview) + " differs from the " +
+                      std::to_string(controller_->maxPreview()) + " in force");
+  next_ = makeAxisBlocks(design, max_preview);
+  next_max_preview_ = max_preview;
+}
+
+void AxisChainRos::adopt(std::size_t blend_cycles) noexcept {
+  if (!controller_) {
+    controller_.emplace(std::move(*next_), next_max_preview_);  // the first: nothing runs yet
+  } else {
+    controller_->adopt(*next_, blend_cycles);
+  }
+}
+
+void AxisChainRos::onReference(const AxisReference::ConstPtr& msg) {
+  if (!plausiblePosition(msg->position))
+    return rejectInput("reference", msg->cycle, "position is not finite or beyond 1000 m");
+  if (!controller_) {
+    beginCycle(msg->cycle);  // no design yet: counted and logged
+    return;
+  }
+  const std::size_t max_preview = controller_->maxPreview();
+  // Reference cycles start at max_preview (r(P) comes with feedback(0)).
+  if (msg->cycle < max_preview)
+    return rejectInput("reference", msg->cycle, "cycle is below max_preview");
+  offer(0, msg->cycle - max_preview, ChainInput{msg->position, 0.0, 0.0});
+}
+
+void AxisChainRos::onFeedback(const AxisFeedback::ConstPtr& msg) {
+  if (!plausiblePosition(msg->position))
+    return rejectInput("feedback", msg->cycle, "position is not finite or beyond 1000 m");
+  if (!plausibleVelocity(msg->velocity) || !plausibleVelocity(msg->applied_command))
+    return rejectInput("feedback", msg->cycle,
+                       "velocity or applied_command is not finite or beyond 1000 m/s");
+  if (!controller_) {
+    beginCycle(msg->cycle);
+    return;
+  }
+  offer(1, msg->cycle, ChainInput{msg->position, msg->velocity, msg->applied_command});
+}
+
+void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput& value) {
+  inputArrived(cycle);
+  if (!offerInput(slot, cycle, value)) return;
+  if (!beginCycle(cycle)) return join_.restart();
+  if (takeRestart()) {  // at rest at the new first reference: no history, no estimate
+    controller_->reset();
+    primed_ = false;
+  }
+  const ChainInput& r = join_.value(0);
+  const ChainInput& fb = join_.value(1);
+  if (!primed_) {
+    controller_->prime(r.position);
+    primed_ = true;
+  }
+  const double ts = sample_time_;
+  if (cycle > 0) controller_->applied(fb.applied_command * ts);  // e(k - 1) as applied
+  const AxisStep s = controller_->stepTraced(r.position, fb.position, fb.velocity * ts);
+  auto out = boost::make_shared<AxisCommand>();
+  out->cycle = cycle;
+  out->velocity = s.command / ts;
+  publishOutput(out);
+  cycleDone(cycle);
+  publishObservers(cycle, s, fb);
+}
+
+// The intermediate signals the block nodelets publish, for rostopic, rosbag and the tests: only
+// while somebody listens (each is an allocation and a dispatch per cycle), the states decimated.
+void AxisChainRos::publishObservers(std::uint64_t cycle, const AxisStep& s,
+                                    const ChainInput& feedback) {
+  const double ts = sample_time_;
+  if (reference_filtered_pub_.getNumSubscribers() > 0) {
+    auto m = boost::make_shared<AxisReference>();
+    m->cycle = cycle;
+    m->position = s.reference_filtered;
+    reference_filtered_pub_.publish(m);
+  }
+  if (control_pub_.getNumSubscribers() > 0) {
+    auto m = boost::make_shared<AxisCommand>();
+    m->cycle = cycle;
+    m->velocity = s.control / ts;
+    control_pub_.publish(m);
+  }
+  if (!stateDue(cycle)) return;
+  const ZpetcBlock& zpetc = controller_->zpetc();
+  auto z = boost::make_shared<ZpetcState>();
+  z->cycle = cycle;
+  z->design_id = design_id_;
+  z->enabled = zpetc.enabled();
+  z->preview = static_cast<std::uint32_t>(zpetc.preview());
+  z->max_preview = static_cast<std::uint32_t>(zpetc.maxPreview());
+  z->reference = zpetc.delayedReference();
+  z->reference_filtered = s.reference_filtered;
+  zpetc_state_pub_.publish(z);
+  auto p = boost::make_shared<PmfbcState>();
+  p->cycle = cycle;
+  p->design_id = design_id_;
+  p->reference_filtered = s.reference_filtered;
+  p->position = feedback.position;
+  p->error = controller_->feedback().error();
+  p->control = s.control / ts;
+  pmfbc_state_pub_.publish(p);
+  auto d = boost::make_shared<DdobState>();
+  d->cycle = cycle;
+  d->design_id = design_id_;
+  d->enabled = controller_->ddob().enabled();
+  d->control = s.control / ts;
+  d->command = s.command / ts;
+  d->disturbance_estimate = controller_->ddob().estimate() / ts;
+  ddob_state_pub_.publish(d);
+}
+
+}  // namespace pmfbc_motion

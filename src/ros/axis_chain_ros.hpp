@@ -1,0 +1,56 @@
+// One axis's whole controller on ROS in one callback, ZPETC -> PMFBC -> DDOB (the core's
+// AxisController): the fused alternative to the three block nodelets, for throughput and latency.
+// Cycle k is computed when the reference r(k + max_preview) and feedback(k) are both there; the
+// command goes out one hop after the feedback instead of three. Same arithmetic as the blocks (the
+// DDOB's N_n·e uses feedback.applied_command), same switch at the design's cycle, same state
+// topics.
+//   subscribes  reference (AxisReference, cycle k + max_preview), feedback (AxisFeedback)
+//   publishes   command (AxisCommand, e [m/s]); reference_filtered (AxisReference) and control
+//               (AxisCommand, u [m/s]) every cycle while somebody subscribes; zpetc/state,
+//               pmfbc/state, ddob/state at state_rate; chain/design_ack
+// Parameters: see AxisBlockRos.
+#pragma once
+
+#include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/AxisReference.h>
+
+#include <optional>
+
+#include "axis_block_ros.hpp"
+
+namespace pmfbc_motion {
+
+// What the chain joins per cycle: the reference on input 0 (in .position), the feedback on input 1.
+struct ChainInput {
+  double position = 0.0;         // r(k + max_preview) or a(k) [m]
+  double velocity = 0.0;         // v(k) [m/s]
+  double applied_command = 0.0;  // e(k - 1) as the drive applied it [m/s]
+};
+
+class AxisChainRos : public JoinedInputsRos<2, ChainInput, AxisCommand> {
+ public:
+  AxisChainRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override;
+  void adopt(std::size_t blend_cycles) noexcept override;
+  void onReference(const AxisReference::ConstPtr& msg);
+  void onFeedback(const AxisFeedback::ConstPtr& msg);
+  void offer(std::size_t slot, std::uint64_t cycle, const ChainInput& value);
+  void publishObservers(std::uint64_t cycle, const AxisStep& s, const ChainInput& feedback);
+
+  std::optional<AxisController> controller_;
+  std::optional<AxisBlocks> next_;
+  std::size_t next_max_preview_ = 0;
+  bool primed_ = false;
+  ros::Subscriber reference_sub_;
+  ros::Subscriber feedback_sub_;
+  ros::Publisher reference_filtered_pub_;
+  ros::Publisher control_pub_;
+  ros::Publisher zpetc_state_pub_;
+  ros::Publisher pmfbc_state_pub_;
+  ros::Publisher ddob_state_pub_;
+};
+
+}  // namespace pmfbc_motion
