@@ -4,7 +4,6 @@
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pthread.h>
-#include <rosgraph_msgs/Clock.h>
 #include <sched.h>
 #include <sensor_msgs/JointState.h>
 #include <sys/mman.h>
@@ -197,7 +196,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
         arrived_.notify_all();
       }));
   if (lockstep_) {
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    clock_ = std::make_unique<ClockThread>(nh_);
     // Loaded again into a manager that ran a bridge before, this one's cycles start at 0 again,
     // but sim time must not go back (bonds, timers and tf break on a jump back): it goes on from
     // the last /clock this process saw.
@@ -308,12 +307,9 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   }
   // A test and debugging aid: readable up to this cycle while the bridge runs (hal.test reads it).
   if (record && record_ != nullptr) std::fflush(record_);
-  // /clock after the feedback: it goes over TCP to every sim-time process.
-  if (lockstep_) {
-    auto clock = boost::make_shared<rosgraph_msgs::Clock>();
-    clock->clock = ros::Time(clock_offset_ + static_cast<double>(k) * ts_);
-    clock_pub_.publish(clock);
-  }
+  // /clock after the feedback: it goes over TCP to every sim-time process, from a thread of its
+  // own (ClockThread).
+  if (clock_) clock_->set(ros::Time(clock_offset_ + static_cast<double>(k) * ts_));
 }
 
 void DriveBridgeRos::apply(std::uint64_t k) {

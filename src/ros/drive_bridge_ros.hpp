@@ -60,6 +60,7 @@
 #include <set>
 #include <thread>
 
+#include "clock_thread.hpp"
 #include "pmfbc_motion/drive/cycle_statistics.hpp"
 #include "pmfbc_motion/drive/drive.hpp"
 #include "pmfbc_motion/drive/excitation_player.hpp"
@@ -140,7 +141,7 @@ class DriveBridgeRos {
 
   std::vector<ros::Publisher> feedback_pub_;
   std::vector<ros::Publisher> applied_pub_;
-  ros::Publisher clock_pub_;
+  std::unique_ptr<ClockThread> clock_;  // lockstep: /clock
   double clock_offset_ = 0.0;  // [s] sim time at cycle 0 (the last clock of a bridge before)
   ros::Publisher joint_pub_;
   ros::Publisher status_pub_;
