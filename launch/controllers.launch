@@ -16,13 +16,17 @@
   <arg name="x_command_topic" default="command"/>  <!-- tests put a relay between x's DDOB and the bridge -->
   <arg name="standalone" default="false"/>  <!-- each block its own process (TCPROS) -->
   <arg name="fused" default="false"/>       <!-- each axis's three blocks as one nodelet -->
+  <!-- The manager's worker threads. Fused, one: the feedback of every axis wakes one thread that
+       runs the chains back to back, instead of one wake-up per axis (scripts/lockstep_rate: about
+       a quarter more cycles/s here); the separate blocks keep two (x and y in parallel). -->
+  <arg name="workers" default="$(eval 1 if fused else 2)"/>
 
   <group ns="/cell">
     <!-- Required: the nodelets are loaded without bonds (axis.launch), so the launch ends when the
          manager dies. -->
     <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true"
           launch-prefix="$(eval '' if int(manager_priority) == 0 else find('pmfbc_motion') + '/scripts/rt_exec ' + str(manager_priority))">
-      <param name="num_worker_threads" value="2"/>
+      <param name="num_worker_threads" value="$(arg workers)"/>
     </node>
     <node pkg="pmfbc_motion" type="cell_designer" name="designer" output="screen" required="true">
       <param name="config" value="$(arg config)"/>
