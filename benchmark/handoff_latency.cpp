@@ -1,0 +1,105 @@
+// The floor under the ROS pipeline's latency on this machine: one thread waking another through a
+// condition variable, which is what every message between nodelets costs at least (a callback
+// queue's condition variable and a worker thread). Measured from notify to the woken thread
+// running, (paced) once per 1 ms period like the realtime cycle, the woken thread idle in between,
+// and (back to back) as fast as the two threads can ping-pong, as in lockstep.
+//   handoff_latency [CYCLES (100000)]
+// With permission, the notifier runs SCHED_FIFO 80 and the woken thread 70, like the realtime
+// bridge and the nodelet manager (cell.launch). Prints one markdown table row per mode.
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+#include "pmfbc_motion/drive/cycle_statistics.hpp"
+
+namespace {
+
+double monotonicNow() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+bool setFifo(int priority) {
+  sched_param sp{};
+  sp.sched_priority = priority;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+}
+
+struct Handoff {
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::condition_variable done;
+  std::uint64_t sent = 0;
+  std::uint64_t taken = 0;
+  double stamp = 0.0;
+  bool stop = false;
+};
+
+pmfbc_motion::CycleStatistics measure(std::uint64_t cycles, bool paced, bool* fifo) {
+  Handoff h;
+  pmfbc_motion::CycleStatistics stats;
+  std::thread woken([&] {
+    setFifo(70);
+    std::unique_lock<std::mutex> lock(h.mutex);
+    for (;;) {
+      h.wake.wait(lock, [&] { return h.sent != h.taken || h.stop; });
+      if (h.stop) return;
+      stats.add(monotonicNow() - h.stamp);
+      h.taken = h.sent;
+      h.done.notify_one();
+    }
+  });
+  *fifo = setFifo(80);
+  double next = monotonicNow() + 1e-3;
+  for (std::uint64_t k = 0; k < cycles; ++k) {
+    if (paced) {
+      timespec t{};
+      t.tv_sec = static_cast<time_t>(next);
+      t.tv_nsec = static_cast<long>((next - static_cast<double>(t.tv_sec)) * 1e9);
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) != 0) {
+      }
+      next += 1e-3;
+    }
+    std::unique_lock<std::mutex> lock(h.mutex);
+    h.stamp = monotonicNow();
+    ++h.sent;
+    h.wake.notify_one();
+    h.done.wait(lock, [&] { return h.taken == h.sent; });
+  }
+  {
+    std::lock_guard<std::mutex> lock(h.mutex);
+    h.stop = true;
+  }
+  h.wake.notify_one();
+  woken.join();
+  sched_param sp{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+  return stats;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::uint64_t cycles = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 100000;
+  if (cycles == 0) {
+    std::fprintf(stderr, "handoff_latency: CYCLES must be a positive integer, got '%s'\n", argv[1]);
+    return 2;
+  }
+  for (const bool paced : {true, false}) {
+    bool fifo = false;
+    const pmfbc_motion::CycleStatistics s = measure(cycles, paced, &fifo);
+    std::printf("| %s | %s | %llu | %.0f us | %.0f us | %.0f us | %.0f us |\n",
+                paced ? "paced, 1 kHz" : "back to back", fifo ? "SCHED_FIFO" : "normal",
+                static_cast<unsigned long long>(s.count()), s.quantile(0.5) * 1e6,
+                s.quantile(0.99) * 1e6, s.quantile(0.999) * 1e6, s.max() * 1e6);
+  }
+  return 0;
+}
