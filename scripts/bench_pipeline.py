@@ -1,13 +1,16 @@
 #!/usr/bin/python3
 """Pipeline latency and lockstep throughput of the ROS stack (issue: performance).
 
-usage: bench_pipeline.py CYCLES OUT_MARKDOWN
+usage: bench_pipeline.py CYCLES LOCKSTEP_RUNS OUT_MARKDOWN
 
-For 2 and 3 axes, (a) the stack as shipped (every block a nodelet in one manager) and (b) the same
-blocks as separate processes over TCPROS (nodelet standalone): starts cell.launch in realtime mode
-for CYCLES cycles at 1 kHz and reads the drive bridge's latched status at the end (pipeline latency
-from publishing feedback(k) to holding every command(k), wake-up jitter, overruns). Then the whole
-cell in lockstep for 30,000 cycles: cycles per wall-clock second. Writes a markdown table.
+For 2 and 3 axes, (a) the stack as shipped (every block a nodelet in one manager), (a') each axis's
+blocks fused into one nodelet (fused:=true) and (b) the blocks as separate processes over TCPROS
+(nodelet standalone): starts cell.launch in realtime mode for CYCLES cycles at 1 kHz and reads the
+drive bridge's latched status at the end (pipeline latency from publishing feedback(k) to holding
+every command(k), wake-up jitter, overruns). Then the whole cell in lockstep, LOCKSTEP_RUNS launches
+of 30,000 cycles each with the blocks and fused (cycles per wall-clock second: mean and range, this
+machine's run-to-run spread being wide), and the paper's experiment (6 cases x 4 contours, one
+launch each way): its wall time. Writes markdown.
 """
 import os
 import signal
@@ -19,6 +22,19 @@ import rospy
 from pmfbc_motion.msg import BridgeStatus
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def paper_experiment(args):
+    """Wall time [s] of the paper's 24 runs in one launch (scripts/paper_experiment's command)."""
+    start = time.time()
+    done = subprocess.run(["roslaunch", "pmfbc_motion", "cell.launch", "run:=true", "case:=i",
+                           "cases:=[i, ii, iii, iv, v, vi]",
+                           "contours:=[circle:5000, line:5000, circle:600, line:600]"] + args,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=600)
+    reports = sum(1 for line in done.stdout.decode(errors="replace").splitlines()
+                  if line.startswith("case "))
+    time.sleep(2.0)
+    return time.time() - start, reports
 
 
 def run(args, cycles, timeout):
@@ -50,7 +66,7 @@ def run(args, cycles, timeout):
 
 
 def main():
-    cycles, out = int(sys.argv[1]), sys.argv[2]
+    cycles, lockstep_runs, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
     # One master for this script's node and every launch (roslaunch uses a running one).
     master = subprocess.Popen(["roscore"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
@@ -60,13 +76,24 @@ def main():
     three = ["z:=true", "config:=%s/config/dyna1007_3axis.yaml" % ROOT]
     try:
         for axes, extra in ((2, []), (3, three)):
-            for name, standalone in (("(a) nodelets, one manager", []),
-                                     ("(b) separate processes, TCPROS", ["standalone:=true"])):
-                status = run(["mode:=realtime"] + extra + standalone, cycles,
+            for name, variant in (("(a) nodelets, one manager", []),
+                                  ("(a') fused chain nodelets, one manager", ["fused:=true"]),
+                                  ("(b) separate processes, TCPROS", ["standalone:=true"])):
+                status = run(["mode:=realtime"] + extra + variant, cycles,
                              timeout=cycles / 1000.0 * 3 + 120)
                 rows.append((axes, name, status))
                 print("%d axes, %s: %s" % (axes, name, summary(status)), flush=True)
-        lock = run(["mode:=lockstep"], 30000, timeout=300)
+        lock = {}
+        for name, variant in (("blocks", []), ("fused", ["fused:=true"])):
+            lock[name] = [run(["mode:=lockstep"] + variant, 30000, timeout=300)
+                          for _ in range(lockstep_runs)]
+            print("lockstep %s: %s cycles/s" % (
+                name, ", ".join("%.0f" % s.cycle_rate for s in lock[name] if s)), flush=True)
+        experiment = {}
+        for name, variant in (("blocks", []), ("fused", ["fused:=true"])):
+            experiment[name] = paper_experiment(variant)
+            print("paper experiment, %s: %.0f s, %d reports" % ((name,) + experiment[name]),
+                  flush=True)
     finally:
         os.killpg(master.pid, signal.SIGINT)
         master.wait()
@@ -80,12 +107,21 @@ def main():
             f.write("| %d | %s | %d | %.0f us | %.0f us | %.0f us | %.0f us | %d | %.0f us |\n" % (
                 axes, name, s.latency_cycles, s.latency_p50 * 1e6, s.latency_p99 * 1e6,
                 s.latency_p999 * 1e6, s.latency_max * 1e6, s.overruns, s.jitter_p999 * 1e6))
-        if lock:
-            f.write("\nLockstep, the whole cell (2 axes, idle), %d cycles: **%.0f cycles/s** "
-                    "(latency p50 %.0f us, p99.9 %.0f us).\n" % (
-                        lock.cycle, lock.cycle_rate, lock.latency_p50 * 1e6,
-                        lock.latency_p999 * 1e6))
-    print("lockstep: %.0f cycles/s" % (lock.cycle_rate if lock else 0.0))
+        f.write("\n## Lockstep throughput, the whole cell (2 axes, idle), 30000 cycles per run\n\n"
+                "| controllers | runs | mean | min | max | latency p50 (mean) |\n"
+                "|---|---|---|---|---|---|\n")
+        for name, runs in lock.items():
+            rates = [s.cycle_rate for s in runs if s]
+            if not rates:
+                f.write("| %s | 0 | no status |\n" % name)
+                continue
+            p50 = sum(s.latency_p50 for s in runs if s) / len(rates)
+            f.write("| %s | %d | **%.0f cycles/s** | %.0f | %.0f | %.0f us |\n" % (
+                name, len(rates), sum(rates) / len(rates), min(rates), max(rates), p50 * 1e6))
+        f.write("\n## The paper's experiment (6 cases x 4 contours, one lockstep launch)\n\n"
+                "| controllers | wall time | reports |\n|---|---|---|\n")
+        for name, (seconds, reports) in experiment.items():
+            f.write("| %s | **%.0f s** | %d of 24 |\n" % (name, seconds, reports))
 
 
 def summary(s):

@@ -160,7 +160,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     command_options.initByFullCallbackType<const AxisCommand::ConstPtr&>(
         axes_[i] + "/command", 100, [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); });
     command_options.transport_hints = hints;
-    if (lockstep_) command_options.callback_queue = &command_queue_;
+    command_options.callback_queue = &command_queue_;
     subs_.push_back(nh_.subscribe(command_options));
     subs_.push_back(nh_.subscribe<AxisReference>(
         axes_[i] + "/reference", 100,
@@ -216,6 +216,13 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (hal_ != nullptr)
     ROS_INFO("drive bridge: HAL servo period %g s, deadline %g s, component watchdog %u periods",
              period_, deadline_, hal_->watchdogPeriods());
+  // Lockstep: the cycle thread runs the command callbacks while it waits (awaitCommands); otherwise
+  // a thread of their own, which a command wakes directly (through the manager it would wake its
+  // dispatch thread and then a worker).
+  if (!lockstep_)
+    command_thread_ = std::thread([this] {
+      while (!stop_ && ros::ok()) command_queue_.callAvailable(ros::WallDuration(0.01));
+    });
   thread_ = std::thread([this] {
     if (hal_ != nullptr)
       halLoop();
@@ -230,6 +237,7 @@ DriveBridgeRos::~DriveBridgeRos() {
   stop_ = true;
   arrived_.notify_all();
   if (thread_.joinable()) thread_.join();
+  if (command_thread_.joinable()) command_thread_.join();
   if (record_ != nullptr) std::fclose(record_);
 }
 
