@@ -25,16 +25,24 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def paper_experiment(args):
-    """Wall time [s] of the paper's 24 runs in one launch (scripts/paper_experiment's command)."""
+    """Wall time [s] of the paper's 24 runs in one launch (scripts/paper_experiment's command) and
+    the number of reports cell_run wrote (a CSV row each)."""
+    csv = "/tmp/pmfbc_bench_experiment_%d.csv" % os.getpid()
+    if os.path.exists(csv):
+        os.remove(csv)
     start = time.time()
-    done = subprocess.run(["roslaunch", "pmfbc_motion", "cell.launch", "run:=true", "case:=i",
-                           "cases:=[i, ii, iii, iv, v, vi]",
-                           "contours:=[circle:5000, line:5000, circle:600, line:600]"] + args,
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=600)
-    reports = sum(1 for line in done.stdout.decode(errors="replace").splitlines()
-                  if line.startswith("case "))
+    subprocess.run(["roslaunch", "pmfbc_motion", "cell.launch", "run:=true", "case:=i",
+                    "cases:=[i, ii, iii, iv, v, vi]",
+                    "contours:=[circle:5000, line:5000, circle:600, line:600]", "csv:=" + csv]
+                   + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=600)
+    seconds = time.time() - start
+    reports = 0
+    if os.path.exists(csv):
+        with open(csv) as f:
+            reports = max(0, len(f.read().splitlines()) - 1)  # less the header
+        os.remove(csv)
     time.sleep(2.0)
-    return time.time() - start, reports
+    return seconds, reports
 
 
 def run(args, cycles, timeout):
