@@ -7,7 +7,8 @@
 // Scenario bad_inputs sends bad messages beside the good ones (a NaN, a repeated and an old
 // reference; an old, a NaN and an absurd feedback; a design for x alone): each is rejected and
 // counted in the blocks' diagnostics, the bridge never faults, and (scripts/test) the feedback
-// stream is byte-identical to scenario none's.
+// stream is byte-identical to scenario none's. With ~blocks: [chain] (bridge_faults.test
+// fused:=true) the same for the fused chain nodelets.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <nodelet/NodeletUnload.h>
@@ -42,6 +43,7 @@ double reference(std::size_t axis, std::uint64_t k) {
 class Observer {
  public:
   explicit Observer(std::string scenario) : scenario_(std::move(scenario)) {
+    ros::NodeHandle("~").param("blocks", blocks_, {"zpetc", "pmfbc", "ddob"});
     for (std::size_t i = 0; i < 2; ++i) {
       const std::string ns = std::string("/cell/") + (i == 0 ? "x" : "y");
       reference_pub_[i] = nh_.advertise<AxisReference>(ns + "/reference", 100);
@@ -78,7 +80,7 @@ class Observer {
             if (m->axes.size() == 2) design_ = *m;
           }));
       for (const char* axis : {"x", "y"})
-        for (const char* block : {"zpetc", "pmfbc", "ddob"})
+        for (const std::string& block : blocks_)
           subs_.push_back(nh_.subscribe<DesignAck>(
               std::string("/cell/") + axis + "/" + block + "/design_ack", 10,
               [this](const DesignAck::ConstPtr& m) { acks_[m->axis + " " + m->block] = *m; }));
@@ -177,6 +179,7 @@ class Observer {
 
   ros::NodeHandle nh_;
   std::string scenario_;
+  std::vector<std::string> blocks_;  // the controller nodelets of an axis that answer designs
   std::array<ros::Publisher, 2> reference_pub_;
   std::array<ros::Publisher, 2> command_pub_;
   ros::Publisher estop_pub_;
@@ -285,27 +288,28 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     ASSERT_TRUE(o.design_sent_) << "no design to copy";
     // Every bad message counted where it was refused (the diagnostics come once a second).
     const auto counted = [&] {
-      return counter(o, "zpetc x", "invalid") >= 1 && counter(o, "zpetc x", "stale") >= 2 &&
-             counter(o, "pmfbc x", "invalid") >= 2 && counter(o, "pmfbc x", "stale") >= 1 &&
-             counter(o, "ddob x", "invalid") >= 2 && counter(o, "ddob x", "stale") >= 1 &&
-             counter(o, "zpetc x", "rejected designs") >= 1 &&
-             counter(o, "pmfbc x", "rejected designs") >= 1 &&
-             counter(o, "ddob x", "rejected designs") >= 1 &&
-             counter(o, "zpetc y", "rejected designs") >= 1 &&
-             counter(o, "pmfbc y", "rejected designs") >= 1 &&
-             counter(o, "ddob y", "rejected designs") >= 1;
+      bool designs_refused = true;
+      for (const std::string& block : o.blocks_)
+        for (const char* axis : {" x", " y"})
+          designs_refused = designs_refused && counter(o, block + axis, "rejected designs") >= 1;
+      if (o.blocks_ == std::vector<std::string>{"chain"})  // every bad input reaches the chain
+        return designs_refused && counter(o, "chain x", "invalid") >= 3 &&
+               counter(o, "chain x", "stale") >= 2;
+      return designs_refused && counter(o, "zpetc x", "invalid") >= 1 &&
+             counter(o, "zpetc x", "stale") >= 2 && counter(o, "pmfbc x", "invalid") >= 2 &&
+             counter(o, "pmfbc x", "stale") >= 1 && counter(o, "ddob x", "invalid") >= 2 &&
+             counter(o, "ddob x", "stale") >= 1;
     };
-    EXPECT_TRUE(o.spinUntil(counted, 10.0))
-        << "zpetc x invalid " << counter(o, "zpetc x", "invalid") << " stale "
-        << counter(o, "zpetc x", "stale") << ", pmfbc x invalid "
-        << counter(o, "pmfbc x", "invalid") << " stale " << counter(o, "pmfbc x", "stale")
-        << ", ddob x invalid " << counter(o, "ddob x", "invalid") << " stale "
-        << counter(o, "ddob x", "stale");
+    std::string counts;
+    for (const std::string& block : o.blocks_)
+      counts += block + " x invalid " + std::to_string(counter(o, block + " x", "invalid")) +
+                " stale " + std::to_string(counter(o, block + " x", "stale")) + "; ";
+    EXPECT_TRUE(o.spinUntil(counted, 10.0)) << counts;
     // The design for x alone: refused by every block, so the one in force stays everywhere.
     for (const char* axis : {"x", "y"})
-      for (const char* block : {"zpetc", "pmfbc", "ddob"}) {
+      for (const std::string& block : o.blocks_) {
         const std::string b = std::string(axis) + " " + block;
-        EXPECT_EQ(counter(o, std::string(block) + " " + axis, "rejected designs"), 1) << b;
+        EXPECT_EQ(counter(o, block + " " + axis, "rejected designs"), 1) << b;
         ASSERT_TRUE(o.acks_.count(b)) << "no answer from " << b;
         EXPECT_FALSE(o.acks_[b].accepted) << b;
         EXPECT_NE(o.acks_[b].reason.find(axis[0] == 'x' ? "are not those of the design in force"
