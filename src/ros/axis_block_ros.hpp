@@ -54,7 +54,7 @@ class AxisBlockRos {
   void cycleDone(std::uint64_t cycle);
   // The cycle master restarted after `last_cycle`: counted and logged; a pending design switches
   // at the new numbering's first cycle; restartPending() is true until takeRestart().
-  void restartNumbering(std::uint64_t last_cycle);
+  virtual void restartNumbering(std::uint64_t last_cycle);
   bool takeRestart() {
     const bool r = restart_pending_;
     restart_pending_ = false;

@@ -39,6 +39,11 @@ void AxisChainRos::adopt(std::size_t blend_cycles) noexcept {
   }
 }
 
+void AxisChainRos::restartNumbering(std::uint64_t last_cycle) {
+  ahead_.fill(AheadReference{});  // references of the old numbering
+  JoinedInputsRos::restartNumbering(last_cycle);
+}
+
 void AxisChainRos::onReference(const AxisReference::ConstPtr& msg) {
   if (!plausiblePosition(msg->position))
     return rejectInput("reference", msg->cycle, "position is not finite or beyond 1000 m");
@@ -50,7 +55,13 @@ void AxisChainRos::onReference(const AxisReference::ConstPtr& msg) {
   // Reference cycles start at max_preview (r(P) comes with feedback(0)).
   if (msg->cycle < max_preview)
     return rejectInput("reference", msg->cycle, "cycle is below max_preview");
-  offer(0, msg->cycle - max_preview, ChainInput{msg->position, 0.0, 0.0});
+  const std::uint64_t k = msg->cycle - max_preview;
+  std::uint64_t held = 0;
+  if (join_.waiting(0, &held) && k > held && k < held + kAhead) {
+    ahead_[k % kAhead] = AheadReference{k, msg->position};
+    return;
+  }
+  offer(0, k, ChainInput{msg->position, 0.0, 0.0});
 }
 
 void AxisChainRos::onFeedback(const AxisFeedback::ConstPtr& msg) {
@@ -89,6 +100,12 @@ void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput
   publishOutput(out);
   cycleDone(cycle);
   publishObservers(cycle, s, fb);
+  AheadReference& next = ahead_[(cycle + 1) % kAhead];
+  if (next.cycle == cycle + 1) {
+    const double position = next.position;
+    next.cycle = UINT64_MAX;
+    offer(0, cycle + 1, ChainInput{position, 0.0, 0.0});
+  }
 }
 
 // The intermediate signals the block nodelets publish, for rostopic, rosbag and the tests: only

@@ -15,6 +15,8 @@
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 
+#include <array>
+#include <cstdint>
 #include <optional>
 
 #include "axis_block_ros.hpp"
@@ -35,10 +37,21 @@ class AxisChainRos : public JoinedInputsRos<2, ChainInput, AxisCommand> {
  private:
   void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override;
   void adopt(std::size_t blend_cycles) noexcept override;
+  void restartNumbering(std::uint64_t last_cycle) override;
   void onReference(const AxisReference::ConstPtr& msg);
   void onFeedback(const AxisFeedback::ConstPtr& msg);
   void offer(std::size_t slot, std::uint64_t cycle, const ChainInput& value);
   void publishObservers(std::uint64_t cycle, const AxisStep& s, const ChainInput& feedback);
+
+  // References run up to the generator's lead ahead of the feedback, and the join holds one input
+  // per slot: a reference beyond the cycle being waited for is kept here until that cycle is done
+  // (offered at once, it would displace the one still needed, and that cycle could never complete).
+  static constexpr std::size_t kAhead = 16;
+  struct AheadReference {
+    std::uint64_t cycle = UINT64_MAX;
+    double position = 0.0;
+  };
+  std::array<AheadReference, kAhead> ahead_{};
 
   std::optional<AxisController> controller_;
   std::optional<AxisBlocks> next_;

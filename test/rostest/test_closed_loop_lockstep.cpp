@@ -8,7 +8,9 @@
 //   3. selecting another case switches every block at one cycle;
 //   4. a design that fails (alpha so large the loop is unstable) is rejected and the old one runs.
 // With ~blocks: [chain] (closed_loop_lockstep_fused.test) the same for the fused chain nodelets,
-// which publish the same per-block state topics; their design answers come from chain/design_ack.
+// which publish the same per-block state topics; their design answers come from chain/design_ack;
+// the references then also run a cycle further ahead (~reference_lead 1), which the chain must hold
+// until their cycle comes (the trajectory generator's lead).
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <pmfbc_motion/AxisCommand.h>
@@ -78,6 +80,9 @@ class LockstepCell {
         "/cell/design", 10,
         [this](const CellDesignCoefficients::ConstPtr& m) { designs_[m->design_id] = *m; }));
     ros::NodeHandle("~").param("blocks", ack_blocks_, {"zpetc", "pmfbc", "ddob"});
+    int lead = 0;
+    ros::NodeHandle("~").param("reference_lead", lead, 0);
+    reference_lead_ = static_cast<std::uint64_t>(std::max(lead, 0));
     for (const char* axis : kAxes) {
       for (const std::string& block : ack_blocks_) {
         subs_.push_back(
@@ -139,10 +144,15 @@ class LockstepCell {
       }
       have_command_ = {false, false};
       for (std::size_t i = 0; i < kAxes.size(); ++i) {
-        auto r = boost::make_shared<AxisReference>();
-        r->cycle = cycle_ + preview;
-        r->position = reference(i, cycle_ + preview);
-        reference_pub_[i].publish(r);
+        // With ~reference_lead L the references run L cycles further ahead, as the trajectory
+        // generator's do (its ~lead): r(k + P + L) goes out with feedback(k), r(P) .. r(P + L) at
+        // 0.
+        for (std::uint64_t c = cycle_ == 0 ? 0 : reference_lead_; c <= reference_lead_; ++c) {
+          auto r = boost::make_shared<AxisReference>();
+          r->cycle = cycle_ + preview + c;
+          r->position = reference(i, cycle_ + preview + c);
+          reference_pub_[i].publish(r);
+        }
         auto f = boost::make_shared<AxisFeedback>();
         f->cycle = cycle_;
         f->position = plants_[i].position();
@@ -213,6 +223,7 @@ class LockstepCell {
   std::map<std::uint32_t, CellDesignCoefficients> designs_;
   std::map<std::uint32_t, std::set<std::string>> acks_;
   std::vector<std::string> ack_blocks_;  // the nodelets of an axis that answer designs
+  std::uint64_t reference_lead_ = 0;
   std::array<std::array<std::map<std::uint64_t, std::uint32_t>, 3>, 2> state_ids_;
 };
 

@@ -50,6 +50,19 @@ TEST(CycleJoin, AnInputBehindAnotherIsMissedNotKept) {
   EXPECT_EQ(j.offer(1, 20, 2.0), JoinResult::kComplete);
 }
 
+// What the fused chain reads to hold a reference that runs ahead: the cycle an input waits with.
+TEST(CycleJoin, TellsTheCycleAnInputWaitsWith) {
+  CycleJoin<2, double> j;
+  std::uint64_t cycle = 99;
+  EXPECT_FALSE(j.waiting(0, &cycle));
+  EXPECT_EQ(j.offer(0, 4, 1.0), JoinResult::kWaiting);
+  ASSERT_TRUE(j.waiting(0, &cycle));
+  EXPECT_EQ(cycle, 4u);
+  EXPECT_FALSE(j.waiting(1, &cycle));
+  EXPECT_EQ(j.offer(1, 4, 2.0), JoinResult::kComplete);
+  EXPECT_FALSE(j.waiting(0, &cycle)) << "a completed cycle holds nothing";
+}
+
 TEST(CycleJoin, RestartAcceptsANewNumbering) {
   CycleJoin<1, int> j;
   EXPECT_EQ(j.offer(0, 100, 1), JoinResult::kComplete);

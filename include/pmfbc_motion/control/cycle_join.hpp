@@ -73,6 +73,11 @@ class CycleJoin {
   }
 
   const Value& value(std::size_t slot) const noexcept { return slots_[slot].value; }
+  // The cycle input `slot` holds while it waits for the others (false: it holds none).
+  bool waiting(std::size_t slot, std::uint64_t* cycle) const noexcept {
+    *cycle = slots_[slot].cycle;
+    return slots_[slot].pending;
+  }
   std::uint64_t cycle() const noexcept { return last_done_; }
   const JoinCounters& counters() const noexcept { return counters_; }
   // Forgets the cycle numbering (a restarted cycle master), keeping the counters.
