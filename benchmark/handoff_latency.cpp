@@ -8,7 +8,6 @@
 // bridge and the nodelet manager (cell.launch). Prints one markdown table row per mode.
 #include <pthread.h>
 #include <sched.h>
-#include <time.h>
 
 #include <condition_variable>
 #include <cstdint>
@@ -18,14 +17,9 @@
 #include <thread>
 
 #include "pmfbc_motion/drive/cycle_statistics.hpp"
+#include "pmfbc_motion/drive/monotonic_clock.hpp"
 
 namespace {
-
-double monotonicNow() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 bool setFifo(int priority) {
   sched_param sp{};
@@ -52,24 +46,20 @@ pmfbc_motion::CycleStatistics measure(std::uint64_t cycles, bool paced, bool* fi
     for (;;) {
       h.wake.wait(lock, [&] { return h.sent != h.taken || h.stop; });
       if (h.stop) return;
-      stats.add(monotonicNow() - h.stamp);
+      stats.add(pmfbc_motion::monotonicNow() - h.stamp);
       h.taken = h.sent;
       h.done.notify_one();
     }
   });
   *fifo = setFifo(80);
-  double next = monotonicNow() + 1e-3;
+  double next = pmfbc_motion::monotonicNow() + 1e-3;
   for (std::uint64_t k = 0; k < cycles; ++k) {
     if (paced) {
-      timespec t{};
-      t.tv_sec = static_cast<time_t>(next);
-      t.tv_nsec = static_cast<long>((next - static_cast<double>(t.tv_sec)) * 1e9);
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) != 0) {
-      }
+      pmfbc_motion::sleepUntil(next);
       next += 1e-3;
     }
     std::unique_lock<std::mutex> lock(h.mutex);
-    h.stamp = monotonicNow();
+    h.stamp = pmfbc_motion::monotonicNow();
     ++h.sent;
     h.wake.notify_one();
     h.done.wait(lock, [&] { return h.taken == h.sent; });

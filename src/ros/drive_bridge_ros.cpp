@@ -7,7 +7,6 @@
 #include <sched.h>
 #include <sensor_msgs/JointState.h>
 #include <sys/mman.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -16,23 +15,11 @@
 #include <cstring>
 
 #include "pmfbc_motion/config/simulation_config.hpp"
+#include "pmfbc_motion/drive/monotonic_clock.hpp"
 #include "pmfbc_motion/drive/simulated_drive.hpp"
 
 namespace pmfbc_motion {
 namespace {
-
-double monotonicNow() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-timespec toTimespec(double seconds) {
-  timespec t{};
-  t.tv_sec = static_cast<time_t>(std::floor(seconds));
-  t.tv_nsec = static_cast<long>((seconds - std::floor(seconds)) * 1e9);
-  return t;
-}
 
 std::uint64_t every(double rate_hz, double ts, const std::string& name) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
@@ -545,9 +532,7 @@ void DriveBridgeRos::realtimeLoop() {
   int consecutive_overruns = 0;
   std::vector<double> held(axes_.size(), 0.0);
   for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
-    const timespec wake = toTimespec(next);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
-    }
+    sleepUntil(next);
     const double now = monotonicNow();
     jitter_stats_.add(now - next);
     if (k > 0) period_stats_.add(now - last_wake);
