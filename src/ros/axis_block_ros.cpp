@@ -136,6 +136,25 @@ void AxisBlockRos::rejectInput(const std::string& topic, std::uint64_t cycle, co
                      nh_.resolveName(topic).c_str(), static_cast<unsigned long>(cycle), why);
 }
 
+bool AxisBlockRos::acceptPosition(const std::string& topic, std::uint64_t cycle, double x) {
+  if (std::abs(x) <= kMaxPosition) return true;
+  rejectInput(topic, cycle, "position is not finite or beyond 1000 m");
+  return false;
+}
+
+bool AxisBlockRos::acceptVelocity(const std::string& topic, std::uint64_t cycle, double v) {
+  if (std::abs(v) <= kMaxVelocity) return true;
+  rejectInput(topic, cycle, "velocity is not finite or beyond 1000 m/s");
+  return false;
+}
+
+bool AxisBlockRos::acceptFeedbackVelocities(const std::string& topic, std::uint64_t cycle, double v,
+                                            double applied_command) {
+  if (std::abs(v) <= kMaxVelocity && std::abs(applied_command) <= kMaxVelocity) return true;
+  rejectInput(topic, cycle, "velocity or applied_command is not finite or beyond 1000 m/s");
+  return false;
+}
+
 void AxisBlockRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const JoinCounters& j = joinCounters();
   if (design_id_ == 0) {

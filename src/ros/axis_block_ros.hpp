@@ -64,10 +64,14 @@ class AxisBlockRos {
   // rejected like non-finite ones.
   static constexpr double kMaxPosition = 1e3;  // [m]
   static constexpr double kMaxVelocity = 1e3;  // [m/s]
-  static bool plausiblePosition(double x) { return std::abs(x) <= kMaxPosition; }
-  static bool plausibleVelocity(double v) { return std::abs(v) <= kMaxVelocity; }
   // Counts a message rejected for a non-finite value, with a throttled log line naming the topic.
   void rejectInput(const std::string& topic, std::uint64_t cycle, const char* why);
+  // True for a position / a velocity (and the command the drive applied) within the limits above;
+  // otherwise the message is rejected (rejectInput) and false.
+  bool acceptPosition(const std::string& topic, std::uint64_t cycle, double x);
+  bool acceptVelocity(const std::string& topic, std::uint64_t cycle, double v);
+  bool acceptFeedbackVelocities(const std::string& topic, std::uint64_t cycle, double v,
+                                double applied_command);
   bool stateDue(std::uint64_t cycle) const { return decimation_ <= 1 || cycle % decimation_ == 0; }
 
   ros::NodeHandle nh_;

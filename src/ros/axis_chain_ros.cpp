@@ -28,12 +28,12 @@ void AxisChainRos::prepare(const AxisRuntimeDesign& design, std::size_t max_prev
     throw DesignError("max_preview " + std::to_string(max_preview) + " differs from the " +
                       std::to_string(controller_->maxPreview()) + " in force");
   next_ = makeAxisBlocks(design, max_preview);
-  next_max_preview_ = max_preview;
 }
 
 void AxisChainRos::adopt(std::size_t blend_cycles) noexcept {
   if (!controller_) {
-    controller_.emplace(std::move(*next_), next_max_preview_);  // the first: nothing runs yet
+    const std::size_t max_preview = next_->zpetc.maxPreview();
+    controller_.emplace(std::move(*next_), max_preview);  // the first: nothing runs yet
   } else {
     controller_->adopt(*next_, blend_cycles);
   }
@@ -45,8 +45,7 @@ void AxisChainRos::restartNumbering(std::uint64_t last_cycle) {
 }
 
 void AxisChainRos::onReference(const AxisReference::ConstPtr& msg) {
-  if (!plausiblePosition(msg->position))
-    return rejectInput("reference", msg->cycle, "position is not finite or beyond 1000 m");
+  if (!acceptPosition("reference", msg->cycle, msg->position)) return;
   if (!controller_) {
     beginCycle(msg->cycle);  // no design yet: counted and logged
     return;
@@ -65,11 +64,9 @@ void AxisChainRos::onReference(const AxisReference::ConstPtr& msg) {
 }
 
 void AxisChainRos::onFeedback(const AxisFeedback::ConstPtr& msg) {
-  if (!plausiblePosition(msg->position))
-    return rejectInput("feedback", msg->cycle, "position is not finite or beyond 1000 m");
-  if (!plausibleVelocity(msg->velocity) || !plausibleVelocity(msg->applied_command))
-    return rejectInput("feedback", msg->cycle,
-                       "velocity or applied_command is not finite or beyond 1000 m/s");
+  if (!acceptPosition("feedback", msg->cycle, msg->position) ||
+      !acceptFeedbackVelocities("feedback", msg->cycle, msg->velocity, msg->applied_command))
+    return;
   if (!controller_) {
     beginCycle(msg->cycle);
     return;

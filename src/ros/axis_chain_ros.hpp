@@ -1,8 +1,9 @@
 // One axis's whole controller on ROS in one callback, ZPETC -> PMFBC -> DDOB (the core's
 // AxisController): the fused alternative to the three block nodelets, for throughput and latency.
 // Cycle k is computed when the reference r(k + max_preview) and feedback(k) are both there; the
-// command goes out one hop after the feedback instead of three. Same arithmetic as the blocks (the
-// DDOB's N_n·e uses feedback.applied_command), same switch at the design's cycle, same state
+// command goes out one hop after the feedback instead of three. The blocks' computation (the
+// DDOB's N_n·e uses feedback.applied_command) without their u/T·T round trip between nodelets, so
+// the commands agree with theirs up to the last bits; same switch at the design's cycle, same state
 // topics.
 //   subscribes  reference (AxisReference, cycle k + max_preview), feedback (AxisFeedback)
 //   publishes   command (AxisCommand, e [m/s]); reference_filtered (AxisReference) and control
@@ -55,7 +56,6 @@ class AxisChainRos : public JoinedInputsRos<2, ChainInput, AxisCommand> {
 
   std::optional<AxisController> controller_;
   std::optional<AxisBlocks> next_;
-  std::size_t next_max_preview_ = 0;
   bool primed_ = false;
   ros::Subscriber reference_sub_;
   ros::Subscriber feedback_sub_;

@@ -13,18 +13,15 @@ DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, p
   control_sub_ = nh_.subscribe<AxisCommand>(
       "control", 100,
       [this](const AxisCommand::ConstPtr& m) {
-        if (!plausibleVelocity(m->velocity))
-          return rejectInput("control", m->cycle, "velocity is not finite or beyond 1000 m/s");
-        offer(0, m->cycle, DdobInput{m->velocity, 0.0});
+        if (acceptVelocity("control", m->cycle, m->velocity))
+          offer(0, m->cycle, DdobInput{m->velocity, 0.0});
       },
       ros::VoidConstPtr(), hints);
   feedback_sub_ = nh_.subscribe<AxisFeedback>(
       "feedback", 100,
       [this](const AxisFeedback::ConstPtr& m) {
-        if (!plausibleVelocity(m->velocity) || !plausibleVelocity(m->applied_command))
-          return rejectInput("feedback", m->cycle,
-                             "velocity or applied_command is not finite or beyond 1000 m/s");
-        offer(1, m->cycle, DdobInput{m->velocity, m->applied_command});
+        if (acceptFeedbackVelocities("feedback", m->cycle, m->velocity, m->applied_command))
+          offer(1, m->cycle, DdobInput{m->velocity, m->applied_command});
       },
       ros::VoidConstPtr(), hints);
   start();

@@ -14,18 +14,14 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh,
   reference_sub_ = nh_.subscribe<AxisReference>(
       "reference_filtered", 100,
       [this](const AxisReference::ConstPtr& m) {
-        if (!plausiblePosition(m->position))
-          return rejectInput("reference_filtered", m->cycle,
-                             "position is not finite or beyond 1000 m");
-        offer(0, m->cycle, m->position);
+        if (acceptPosition("reference_filtered", m->cycle, m->position))
+          offer(0, m->cycle, m->position);
       },
       ros::VoidConstPtr(), hints);
   feedback_sub_ = nh_.subscribe<AxisFeedback>(
       "feedback", 100,
       [this](const AxisFeedback::ConstPtr& m) {
-        if (!plausiblePosition(m->position))
-          return rejectInput("feedback", m->cycle, "position is not finite or beyond 1000 m");
-        offer(1, m->cycle, m->position);
+        if (acceptPosition("feedback", m->cycle, m->position)) offer(1, m->cycle, m->position);
       },
       ros::VoidConstPtr(), hints);
   start();

@@ -28,8 +28,7 @@ ZpetcBlock ZpetcRos::make(const AxisRuntimeDesign& design, std::size_t max_previ
 }
 
 void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
-  if (!plausiblePosition(msg->position))
-    return rejectInput("reference", msg->cycle, "position is not finite or beyond 1000 m");
+  if (!acceptPosition("reference", msg->cycle, msg->position)) return;
   const std::size_t max_preview =
       block_ ? block_->current().maxPreview() : (next_ ? next_->maxPreview() : 0);
   // Reference cycles start at max_preview (r(P) comes with feedback(0)).
