@@ -132,10 +132,16 @@ TEST(CellFaults, ARestartedBridgeStartsANewCycleNumberingThatTheCellFollowsBumpl
   std::vector<ros::Subscriber> subs;
   std::uint64_t old_cycle = 0;
   bool renumbered = false;  // a status of the new numbering came
+  ros::WallTime loaded;     // when the new bridge was asked for
   subs.push_back(
       nh.subscribe<BridgeStatus>("/cell/bridge_status", 100, [&](const BridgeStatus::ConstPtr& m) {
         status = *m;
-        if (restarted && m->cycle < old_cycle) renumbered = true;
+        if (!restarted) return;
+        // The new numbering: a cycle below the old one's, or (when this node's link to the new
+        // publisher came late, past that cycle) a cycle 0 younger than the request to load.
+        const double since_cycle0 = m->cycle_rate > 0.0 ? m->cycle / m->cycle_rate : 1e9;
+        if (m->cycle < old_cycle || since_cycle0 <= (ros::WallTime::now() - loaded).toSec())
+          renumbered = true;
       }));
   subs.push_back(nh.subscribe<ContourReport>(
       "/cell/report", 10, [&](const ContourReport::ConstPtr& m) { reports[m->contour_id] = *m; }));
@@ -158,7 +164,9 @@ TEST(CellFaults, ARestartedBridgeStartsANewCycleNumberingThatTheCellFollowsBumpl
   unload.request.name = "/cell/bridge";
   ASSERT_TRUE(ros::service::call("/cell/manager/unload_nodelet", unload));
   ASSERT_TRUE(unload.response.success);
+  test::spinUntil([] { return false; }, 0.5);  // the old bridge's last messages, still in flight
   restarted = true;
+  loaded = ros::WallTime::now();
   nodelet::NodeletLoad load;
   load.request.name = "/cell/bridge";
   load.request.type = "pmfbc_motion/DriveBridgeNodelet";
@@ -166,7 +174,9 @@ TEST(CellFaults, ARestartedBridgeStartsANewCycleNumberingThatTheCellFollowsBumpl
   ASSERT_TRUE(load.response.success);
   ASSERT_TRUE(test::spinUntil([&] { return renumbered && command.count(1000); }, 60))
       << "the cell did not run on after the bridge restarted: cycle " << status.cycle << ", "
-      << status.state << " " << status.reason;
+      << status.state << " " << status.reason << "; old numbering ended at " << old_cycle
+      << ", a status of the new one seen: " << renumbered
+      << ", commands of the new one: " << command.size();
   EXPECT_EQ(status.state, "running") << status.reason;
   for (std::uint64_t k = 0; k <= 1000; ++k) {
     ASSERT_TRUE(command.count(k)) << "no command for cycle " << k << " of the new numbering";
