@@ -126,8 +126,11 @@ if(CATKIN_ENABLE_TESTING)
   endfunction()
   pmfbc_add_rostest_gtest(test_closed_loop_lockstep test/rostest/closed_loop_lockstep.test
     test/rostest/test_closed_loop_lockstep.cpp ${PROJECT_NAME}_ros)
-  add_rostest(test/rostest/closed_loop_lockstep.test ARGS fused:=true
-    DEPENDENCIES test_closed_loop_lockstep)
+  foreach(args "fused:=true" "dispatch:=manager" "fused:=true dispatch:=manager")
+    separate_arguments(args)
+    add_rostest(test/rostest/closed_loop_lockstep.test ARGS ${args}
+      DEPENDENCIES test_closed_loop_lockstep)
+  endforeach()
   pmfbc_add_rostest_gtest(test_trajectory_generator test/rostest/trajectory_generator.test
     test/rostest/test_trajectory_generator.cpp ${PROJECT_NAME}_ros)
   pmfbc_add_rostest_gtest(test_monitor test/rostest/monitor.test test/rostest/test_monitor.cpp
@@ -142,6 +145,11 @@ if(CATKIN_ENABLE_TESTING)
   pmfbc_add_rostest_gtest(test_cell_faults test/rostest/cell_faults.test
     test/rostest/test_cell_faults.cpp ${catkin_LIBRARIES})
   add_rostest(test/rostest/cell_faults.test ARGS fused:=true DEPENDENCIES test_cell_faults)
+
+  catkin_add_gtest(test_serial_inline_queue test/unit/test_serial_inline_queue.cpp)
+  target_include_directories(test_serial_inline_queue SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_serial_inline_queue ${catkin_LIBRARIES} GTest::gtest_main)
+  target_compile_options(test_serial_inline_queue PRIVATE ${PMFBC_WARNINGS})
 
   add_executable(test_bridge_faults EXCLUDE_FROM_ALL test/rostest/test_bridge_faults.cpp)
   target_include_directories(test_bridge_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

@@ -10,6 +10,9 @@
        stack gets, for the pipeline-latency comparison -->
   <arg name="standalone" default="false"/>
   <arg name="fused" default="false"/>
+  <!-- manager: the callbacks on the manager's worker threads; inline: on the thread that delivers
+       each message (the bridge's, for the feedback: no hand-off; AxisBlockRos) -->
+  <arg name="dispatch" default="inline"/>
   <arg name="how" value="$(eval 'standalone' if standalone else 'load')"/>
   <!-- No bond between a loader process and the manager: on a busy machine the bond's heartbeat
        can miss its timeout and the manager then silently unloads a controller (seen in the
@@ -21,21 +24,25 @@
       <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
+      <param name="dispatch" value="$(arg dispatch)"/>
     </node>
   </group>
   <group unless="$(arg fused)" ns="/cell/$(arg axis)">
     <node pkg="nodelet" type="nodelet" name="zpetc" args="$(arg how) pmfbc_motion/ZpetcNodelet $(arg where)" output="screen">
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
+      <param name="dispatch" value="$(arg dispatch)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="pmfbc" args="$(arg how) pmfbc_motion/PmfbcNodelet $(arg where)" output="screen">
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
+      <param name="dispatch" value="$(arg dispatch)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="ddob" args="$(arg how) pmfbc_motion/DdobNodelet $(arg where)" output="screen">
       <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
+      <param name="dispatch" value="$(arg dispatch)"/>
     </node>
   </group>
 </launch>

@@ -35,6 +35,13 @@
   <arg name="standalone" default="false"/>      <!-- the blocks as processes of their own (TCPROS) -->
   <arg name="fused" default="false"/>           <!-- each axis's ZPETC, PMFBC and DDOB as one
        nodelet (AxisChainNodelet): the same loop, one hop per cycle instead of three -->
+  <!-- The controllers' callbacks: inline (on the thread that delivers each message: the bridge's
+       feedback is computed on the bridge's thread, no hand-off) or manager (its worker threads) -->
+  <arg name="dispatch" default="inline"/>
+  <!-- [cycles] the generator's references run ahead of the next cycle's need: the fused chain holds
+       them, so the generator's thread is off the cycle's path; the separate blocks need 1 (their
+       PMFBC's join keeps one r_f per slot) -->
+  <arg name="lead" default="$(eval 4 if fused else 1)"/>
 
   <param name="/use_sim_time" value="$(eval mode == 'lockstep' and backend != 'hal')"/>
 
@@ -49,6 +56,7 @@
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="fused" value="$(arg fused)"/>
+    <arg name="dispatch" value="$(arg dispatch)"/>
     <arg name="manager_priority" value="$(eval 70 if mode == 'realtime' or backend == 'hal' else 0)"/>
     <!-- Lockstep runs ~5,000 cycles/s: the designer (a node of its own, seeing the cycle over TCP)
          may lag the bridge by tens of ms on a busy machine; 1000 cycles keep every switch ahead of
@@ -66,6 +74,7 @@
   <include file="$(find pmfbc_motion)/launch/trajectory.launch">
     <arg name="config" value="$(arg config)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
+    <arg name="lead" value="$(arg lead)"/>
   </include>
 
   <group ns="/cell">

@@ -16,6 +16,7 @@
   <arg name="x_command_topic" default="command"/>  <!-- tests put a relay between x's DDOB and the bridge -->
   <arg name="standalone" default="false"/>  <!-- each block its own process (TCPROS) -->
   <arg name="fused" default="false"/>       <!-- each axis's three blocks as one nodelet -->
+  <arg name="dispatch" default="inline"/>  <!-- inline or manager (axis.launch) -->
   <!-- The manager's worker threads. Fused, one: the feedback of every axis wakes one thread that
        runs the chains back to back, instead of one wake-up per axis (scripts/lockstep_rate: about
        a quarter more cycles/s here); the separate blocks keep two (x and y in parallel). -->
@@ -43,6 +44,7 @@
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="fused" value="$(arg fused)"/>
+    <arg name="dispatch" value="$(arg dispatch)"/>
     <arg name="command_topic" value="$(arg x_command_topic)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/axis.launch">
@@ -51,6 +53,7 @@
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="fused" value="$(arg fused)"/>
+    <arg name="dispatch" value="$(arg dispatch)"/>
   </include>
   <include if="$(arg z)" file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="z"/>
@@ -58,5 +61,6 @@
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="fused" value="$(arg fused)"/>
+    <arg name="dispatch" value="$(arg dispatch)"/>
   </include>
 </launch>

@@ -4,11 +4,13 @@
   <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>
   <arg name="manager" default="/cell/manager"/>
   <arg name="max_preview" default="8"/>  <!-- [samples] as the designer's -->
+  <arg name="lead" default="1"/>         <!-- [cycles] references sent ahead of max_preview -->
 
   <group ns="/cell">
     <node pkg="nodelet" type="nodelet" name="trajectory_generator" args="load pmfbc_motion/TrajectoryGeneratorNodelet $(arg manager) --no-bond" output="screen">
       <param name="config" value="$(arg config)"/>
       <param name="max_preview" value="$(arg max_preview)"/>
+      <param name="lead" value="$(arg lead)"/>
     </node>
   </group>
 </launch>

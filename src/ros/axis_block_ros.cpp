@@ -18,8 +18,38 @@ std::string join(const std::vector<std::string>& names) {
 
 }  // namespace
 
+BlockDispatch::BlockDispatch(const ros::NodeHandle& pnh) {
+  std::string dispatch;
+  pnh.param<std::string>("dispatch", dispatch, "manager");
+  if (dispatch != "manager" && dispatch != "inline")
+    throw std::invalid_argument(pnh.resolveName("dispatch") + ": must be manager or inline, got '" +
+                                dispatch + "'");
+  inline_ = dispatch == "inline";
+}
+
+ros::NodeHandle BlockDispatch::dispatched(ros::NodeHandle nh) {
+  if (inline_) nh.setCallbackQueue(&queue_);
+  return nh;
+}
+
+void BlockDispatch::post(std::function<void()> work) {
+  if (inline_)
+    queue_.post(std::move(work), kPosted);
+  else
+    work();  // the manager's queue runs the block's callbacks one at a time already
+}
+
+void BlockDispatch::stopPosted() {
+  queue_.removeByID(kPosted);
+}
+
 AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& block)
-    : nh_(nh), pnh_(pnh), block_(block), updater_(nh, pnh) {
+    : BlockDispatch(pnh),
+      nh_(dispatched(nh)),
+      pnh_(dispatched(pnh)),
+      block_(block),
+      timer_nh_(nh),
+      updater_(nh, pnh) {
   if (!pnh_.getParam("axis", axis_) || axis_.empty())
     throw std::invalid_argument(pnh_.resolveName("axis") + ": required (the axis name, e.g. x)");
   pnh_.param("state_rate", state_rate_, 50.0);
@@ -38,8 +68,14 @@ void AxisBlockRos::start() {
   // before the design subscription, whose callback answers on it.
   ack_pub_ = nh_.advertise<DesignAck>(block_ + "/design_ack", 20, true);
   design_sub_ = nh_.subscribe(topic, 2, &AxisBlockRos::onDesign, this);
-  diag_timer_ = nh_.createWallTimer(
-      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diag_timer_ = timer_nh_.createWallTimer(
+      ros::WallDuration(1.0),
+      [this](const ros::WallTimerEvent&) { post([this] { updater_.force_update(); }); });
+}
+
+AxisBlockRos::~AxisBlockRos() {
+  diag_timer_.stop();
+  stopPosted();
 }
 
 void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {

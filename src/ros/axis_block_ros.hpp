@@ -5,7 +5,10 @@
 // Publishes <block>/design_ack (DesignAck, latched): the answer to each design.
 // Parameters (private): axis (string, required); design_topic (string, "/cell/design");
 // state_rate (double [Hz], 50; 0 = every cycle); late_after (double [s], 0.0005: a cycle is late
-// when its inputs complete later than this after its first input arrived).
+// when its inputs complete later than this after its first input arrived); dispatch (string,
+// "manager": the callbacks run on the nodelet manager's worker threads, as nodelets' do; "inline":
+// on the thread that delivers each message, one at a time (SerialInlineQueue): a message from a
+// nodelet of the same manager is then computed on its publisher's thread, with no hand-off).
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -22,17 +25,36 @@
 #include "pmfbc_motion/control/axis_controller.hpp"
 #include "pmfbc_motion/control/crossfade.hpp"
 #include "pmfbc_motion/control/cycle_join.hpp"
+#include "serial_inline_queue.hpp"
 
 namespace pmfbc_motion {
 
-class AxisBlockRos {
+// Where a block's callbacks run (the `dispatch` parameter). The first base of AxisBlockRos, so
+// that its queue outlives every subscription and timer of the block.
+class BlockDispatch {
+ protected:
+  explicit BlockDispatch(const ros::NodeHandle& pnh);
+  // `nh` with the block's callback queue: the inline one, or the one it came with.
+  ros::NodeHandle dispatched(ros::NodeHandle nh);
+  // Runs `work` in the order of the block's callbacks (a timer's work: timers stay on the manager's
+  // queue, SerialInlineQueue); stopPosted() forgets what is not run yet and waits for what runs.
+  void post(std::function<void()> work);
+  void stopPosted();
+
+ private:
+  static constexpr std::uint64_t kPosted = 1;  // the owner id of post()'s work (not an address)
+  bool inline_ = false;
+  SerialInlineQueue queue_;
+};
+
+class AxisBlockRos : private BlockDispatch {
  public:
   // The outgoing queue of a per-cycle output topic: in lockstep a subscriber over TCP (rostopic,
   // rosbag, a test) must not lose cycles in bursts; intra-process delivery does not queue.
   static constexpr std::uint32_t kObserverQueue = 10000;
 
   AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& block);
-  virtual ~AxisBlockRos() = default;
+  virtual ~AxisBlockRos();
   AxisBlockRos(const AxisBlockRos&) = delete;
   AxisBlockRos& operator=(const AxisBlockRos&) = delete;
 
@@ -74,7 +96,7 @@ class AxisBlockRos {
                                 double applied_command);
   bool stateDue(std::uint64_t cycle) const { return decimation_ <= 1 || cycle % decimation_ == 0; }
 
-  ros::NodeHandle nh_;
+  ros::NodeHandle nh_;  // both with the block's callback queue (BlockDispatch)
   ros::NodeHandle pnh_;
   std::string block_;
   std::string axis_;
@@ -86,6 +108,7 @@ class AxisBlockRos {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void acknowledge(std::uint32_t design_id, bool accepted, const std::string& reason);
 
+  ros::NodeHandle timer_nh_;  // the manager's queue, for the diagnostics timer
   ros::Subscriber design_sub_;
   ros::Publisher ack_pub_;
   diagnostic_updater::Updater updater_;

@@ -1,13 +1,15 @@
-// Publishes /clock from a thread of its own. The lockstep bridge's cycle thread hands each cycle's
-// time over (set()) and goes on to wait for the commands, instead of sending /clock over TCP to
-// every sim-time process itself (one send per process and cycle, on the cycle's critical path).
-// Only the newest time goes out: one superseded before it was sent is skipped (sim time moves
-// forward only, and nothing in the cell waits for a particular tick).
+// Publishes /clock from a thread of its own, at most every kPeriod of wall-clock time. The lockstep
+// bridge's cycle thread leaves each cycle's time here (set(): no wake-up of another thread) and
+// goes on, instead of sending /clock over TCP to every sim-time process itself (one send per
+// process and cycle, on the cycle's critical path, and a wake-up of each of them). Only the newest
+// time goes out: sim time moves forward only, and nothing in the cell waits for a particular tick
+// (the controllers, the generator and the monitor count cycles, not sim time).
 #pragma once
 
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -30,20 +32,20 @@ class ClockThread {
   ClockThread& operator=(const ClockThread&) = delete;
 
   void set(ros::Time t) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      pending_ = t;
-      fresh_ = true;
-    }
-    wake_.notify_one();
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_ = t;
+    fresh_ = true;
   }
+
+  static constexpr std::chrono::milliseconds kPeriod{1};
 
  private:
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-      wake_.wait(lock, [this] { return fresh_ || stop_; });
+      wake_.wait_for(lock, kPeriod, [this] { return stop_; });
       if (stop_) return;
+      if (!fresh_) continue;
       auto clock = boost::make_shared<rosgraph_msgs::Clock>();
       clock->clock = pending_;
       fresh_ = false;

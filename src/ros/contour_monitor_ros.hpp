@@ -86,7 +86,9 @@ class ContourMonitorRos {
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
-  OwnCallbackQueue queue_{nh_, 10};  // off the cycle; before every subscription and timer
+  // Off the cycle, looked at every millisecond (no wake-up per feedback); before every subscription
+  // and timer.
+  OwnCallbackQueue queue_{nh_, 10, std::chrono::milliseconds(1)};
   std::vector<std::string> axes_;
   std::uint64_t settle_cycles_ = 300;
   std::string frame_id_;

@@ -203,13 +203,6 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (hal_ != nullptr)
     ROS_INFO("drive bridge: HAL servo period %g s, deadline %g s, component watchdog %u periods",
              period_, deadline_, hal_->watchdogPeriods());
-  // Lockstep: the cycle thread runs the command callbacks while it waits (awaitCommands); otherwise
-  // a thread of their own, which a command wakes directly (through the manager it would wake its
-  // dispatch thread and then a worker).
-  if (!lockstep_)
-    command_thread_ = std::thread([this] {
-      while (!stop_ && ros::ok()) command_queue_.callAvailable(ros::WallDuration(0.01));
-    });
   thread_ = std::thread([this] {
     if (hal_ != nullptr)
       halLoop();
@@ -224,7 +217,6 @@ DriveBridgeRos::~DriveBridgeRos() {
   stop_ = true;
   arrived_.notify_all();
   if (thread_.joinable()) thread_.join();
-  if (command_thread_.joinable()) command_thread_.join();
   if (record_ != nullptr) std::fclose(record_);
 }
 
@@ -410,7 +402,7 @@ void DriveBridgeRos::waitForControllers() {
   }
 }
 
-// Lockstep: runs the command callbacks (command_queue_) until `done` or `timeout` [s] has passed,
+// Runs the command callbacks (command_queue_) until `done` or `timeout` [s] has passed,
 // with `lock` (on mutex_) released meanwhile; in slices of 10 ms, so that stop_ is seen.
 template <typename Done>
 bool DriveBridgeRos::awaitCommands(std::unique_lock<std::mutex>& lock, double timeout, Done done) {
@@ -563,6 +555,11 @@ void DriveBridgeRos::realtimeLoop() {
     sampleAndPublish(k);
     next += period_;
     if (monotonicNow() > next) next = monotonicNow() + period_;  // fell behind: do not burst
+    // The commands of cycle k, until all are in or the next period begins.
+    std::unique_lock<std::mutex> lock(mutex_);
+    awaitCommands(lock, std::max(0.0, next - monotonicNow()), [this] {
+      return stop_ || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
+    });
   }
 }
 
@@ -609,8 +606,7 @@ void DriveBridgeRos::halLoop() {
       const auto all_in = [this] {
         return stop_ || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
       };
-      complete =
-          arrived_.wait_for(lock, std::chrono::duration<double>(deadline_), all_in) && !stop_;
+      complete = awaitCommands(lock, deadline_, all_in) && !stop_;
       if (complete && k > startup_grace_)
         latency_stats_.add(*std::max_element(arrival_.begin(), arrival_.end()) - published_at);
       if (complete) held = pending_;

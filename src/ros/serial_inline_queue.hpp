@@ -1,0 +1,109 @@
+// A callback queue that runs each callback at once on the thread that adds it (the publisher's,
+// for an intra-process message: no hand-off to another thread), one callback at a time and in
+// arrival order, like a nodelet's single-threaded queue.
+//
+// A thread never waits here for another one: a callback added while another thread is running
+// this queue's callbacks is left to that thread, which runs it before it leaves. (Waiting would
+// deadlock: roscpp holds its process-wide publication lock while it delivers an intra-process
+// message, so the bridge's thread arrives here holding it, while a callback started from a TCP
+// message on the poll thread needs that lock to publish its command.)
+//
+// What a callback costs is paid by the publisher's thread: meant for a few microseconds of work
+// per message (a controller's cycle), not for blocking calls.
+//
+// Not for timers: roscpp's timer thread adds a timer's callback holding the timer lock that the
+// callback takes again when it reschedules itself. A timer on another queue can post() its work.
+#pragma once
+
+#include <ros/callback_queue_interface.h>
+#include <ros/console.h>
+
+#include <boost/make_shared.hpp>
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+namespace pmfbc_motion {
+
+class SerialInlineQueue : public ros::CallbackQueueInterface {
+ public:
+  SerialInlineQueue() = default;
+  SerialInlineQueue(const SerialInlineQueue&) = delete;
+  SerialInlineQueue& operator=(const SerialInlineQueue&) = delete;
+
+  void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    pending_.push_back(Item{callback, owner_id});
+    if (running_) return;  // the running thread takes it (it empties pending_ before it leaves)
+    running_ = true;
+    runner_ = std::this_thread::get_id();
+    while (!pending_.empty()) {
+      Item item = std::move(pending_.front());
+      pending_.pop_front();
+      running_owner_ = item.owner_id;
+      lock.unlock();
+      ros::CallbackInterface::CallResult result = ros::CallbackInterface::Invalid;
+      try {
+        result = item.callback->call();
+      } catch (const std::exception& e) {
+        ROS_ERROR("serial inline queue: a callback threw: %s", e.what());
+      }
+      lock.lock();
+      running_owner_ = kNone;
+      idle_.notify_all();
+      if (result == ros::CallbackInterface::TryAgain) {
+        // Only a callback running elsewhere says so, which this queue's serial order rules out;
+        // kept for the next arrival rather than spun on.
+        pending_.push_front(std::move(item));
+        break;
+      }
+    }
+    running_ = false;
+  }
+
+  // Runs `work` in this queue's serial order (at once, or on the thread running the queue).
+  void post(std::function<void()> work, std::uint64_t owner_id) {
+    addCallback(boost::make_shared<Work>(std::move(work)), owner_id);
+  }
+
+  // Forgets the owner's callbacks not yet run and waits for one running on another thread (the
+  // subscription or timer is going away).
+  void removeByID(std::uint64_t owner_id) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (auto it = pending_.begin(); it != pending_.end();)
+      it = it->owner_id == owner_id ? pending_.erase(it) : std::next(it);
+    if (running_ && runner_ == std::this_thread::get_id()) return;  // from inside a callback
+    idle_.wait(lock, [&] { return running_owner_ != owner_id; });
+  }
+
+ private:
+  static constexpr std::uint64_t kNone = UINT64_MAX;
+  class Work : public ros::CallbackInterface {
+   public:
+    explicit Work(std::function<void()> work) : work_(std::move(work)) {}
+    CallResult call() override {
+      work_();
+      return Success;
+    }
+
+   private:
+    std::function<void()> work_;
+  };
+  struct Item {
+    ros::CallbackInterfacePtr callback;
+    std::uint64_t owner_id = 0;
+  };
+  std::mutex mutex_;
+  std::condition_variable idle_;
+  std::deque<Item> pending_;
+  bool running_ = false;
+  std::thread::id runner_;
+  std::uint64_t running_owner_ = kNone;
+};
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,171 @@
+// SerialInlineQueue (the controllers' inline dispatch): callbacks run at once on the adding thread,
+// one at a time in arrival order, and no thread ever waits for another one in addCallback (the
+// deadlock the queue exists to avoid: roscpp delivers intra-process messages holding its
+// publication lock, which a callback running elsewhere may need).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "../../src/ros/serial_inline_queue.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+using namespace std::chrono_literals;
+
+class FunctionCallback : public ros::CallbackInterface {
+ public:
+  explicit FunctionCallback(std::function<CallResult()> f) : f_(std::move(f)) {}
+  CallResult call() override { return f_(); }
+
+ private:
+  std::function<CallResult()> f_;
+};
+
+ros::CallbackInterfacePtr callback(std::function<void()> f) {
+  return boost::make_shared<FunctionCallback>([f] {
+    f();
+    return ros::CallbackInterface::Success;
+  });
+}
+
+TEST(SerialInlineQueue, RunsACallbackAtOnceOnTheThreadThatAddsIt) {
+  SerialInlineQueue q;
+  std::thread::id ran_on;
+  q.addCallback(callback([&] { ran_on = std::this_thread::get_id(); }), 1);
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
+}
+
+TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
+  SerialInlineQueue q;
+  std::mutex publication_lock;  // plays roscpp's: held by the adder, needed by the running callback
+  std::promise<void> first_started;
+  std::vector<int> order;
+  std::thread::id second_ran_on;
+  std::thread runner([&] {
+    q.addCallback(callback([&] {
+                    first_started.set_value();
+                    std::lock_guard<std::mutex> lock(publication_lock);  // publishes its output
+                    order.push_back(1);
+                  }),
+                  1);
+  });
+  std::unique_lock<std::mutex> held(publication_lock);
+  first_started.get_future().wait();
+  auto added = std::async(std::launch::async, [&] {
+    q.addCallback(callback([&] {
+                    second_ran_on = std::this_thread::get_id();
+                    order.push_back(2);
+                  }),
+                  2);
+  });
+  // A queue that waited for the running callback would deadlock here (it waits for our lock).
+  ASSERT_EQ(added.wait_for(5s), std::future_status::ready) << "addCallback waited for the runner";
+  EXPECT_TRUE(order.empty()) << "the second callback ran before the first finished";
+  held.unlock();
+  const std::thread::id runner_id = runner.get_id();
+  runner.join();
+  EXPECT_EQ(order, (std::vector<int>{1, 2}));
+  EXPECT_EQ(second_ran_on, runner_id) << "the running thread takes what arrived meanwhile";
+}
+
+TEST(SerialInlineQueue, RunsCallbacksOneAtATimeAndEachThreadsInItsOrder) {
+  SerialInlineQueue q;
+  constexpr int kThreads = 4;
+  constexpr int kEach = 5000;
+  std::atomic<int> inside{0};
+  std::atomic<int> most_inside{0};
+  std::vector<std::vector<int>> seen(kThreads);  // written only inside callbacks (serialised)
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < kEach; ++i)
+        q.addCallback(callback([&, t, i] {
+                        const int now = ++inside;
+                        int m = most_inside.load();
+                        while (now > m && !most_inside.compare_exchange_weak(m, now)) {
+                        }
+                        seen[t].push_back(i);
+                        --inside;
+                      }),
+                      static_cast<std::uint64_t>(t + 1));
+    });
+  for (std::thread& th : threads) th.join();
+  EXPECT_EQ(most_inside.load(), 1) << "two callbacks ran at once";
+  for (int t = 0; t < kThreads; ++t) {
+    ASSERT_EQ(seen[t].size(), static_cast<std::size_t>(kEach)) << "callbacks lost, thread " << t;
+    for (int i = 0; i < kEach; ++i) ASSERT_EQ(seen[t][i], i) << "out of order, thread " << t;
+  }
+}
+
+TEST(SerialInlineQueue, RemoveByIdForgetsWhatWaitsAndWaitsForWhatRuns) {
+  SerialInlineQueue q;
+  std::promise<void> started;
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::atomic<bool> first_done{false};
+  std::atomic<bool> forgotten_ran{false};
+  std::atomic<bool> kept_ran{false};
+  std::thread runner([&] {
+    q.addCallback(callback([&] {
+                    started.set_value();
+                    released.wait();
+                    first_done = true;
+                  }),
+                  7);
+  });
+  started.get_future().wait();
+  q.addCallback(callback([&] { forgotten_ran = true; }), 8);  // left to the runner: pending
+  q.addCallback(callback([&] { kept_ran = true; }), 9);
+  q.removeByID(8);
+  auto removed = std::async(std::launch::async, [&] { q.removeByID(7); });
+  EXPECT_EQ(removed.wait_for(100ms), std::future_status::timeout)
+      << "removeByID returned while its owner's callback still ran";
+  release.set_value();
+  ASSERT_EQ(removed.wait_for(5s), std::future_status::ready);
+  EXPECT_TRUE(first_done);
+  runner.join();
+  EXPECT_FALSE(forgotten_ran) << "a removed owner's pending callback ran";
+  EXPECT_TRUE(kept_ran);
+}
+
+TEST(SerialInlineQueue, ACallbackThatSaysTryAgainRunsAtTheNextArrival) {
+  SerialInlineQueue q;
+  int calls = 0;
+  q.addCallback(boost::make_shared<FunctionCallback>([&] {
+                  return ++calls == 1 ? ros::CallbackInterface::TryAgain
+                                      : ros::CallbackInterface::Success;
+                }),
+                1);
+  EXPECT_EQ(calls, 1);
+  bool next_ran = false;
+  q.addCallback(callback([&] { next_ran = true; }), 2);
+  EXPECT_EQ(calls, 2);
+  EXPECT_TRUE(next_ran);
+}
+
+TEST(SerialInlineQueue, ACallbackThatThrowsLeavesTheQueueUsable) {
+  SerialInlineQueue q;
+  q.addCallback(callback([] { throw std::runtime_error("boom"); }), 1);
+  bool ran = false;
+  q.addCallback(callback([&] { ran = true; }), 2);
+  EXPECT_TRUE(ran);
+}
+
+TEST(SerialInlineQueue, PostedWorkRunsInTheSameOrder) {
+  SerialInlineQueue q;
+  std::vector<int> order;
+  q.post([&] { order.push_back(1); }, 3);
+  q.addCallback(callback([&] { order.push_back(2); }), 4);
+  EXPECT_EQ(order, (std::vector<int>{1, 2}));
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
