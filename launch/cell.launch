@@ -38,10 +38,9 @@
   <!-- The controllers' callbacks: inline (on the thread that delivers each message: the bridge's
        feedback is computed on the bridge's thread, no hand-off) or manager (its worker threads) -->
   <arg name="dispatch" default="inline"/>
-  <!-- [cycles] the generator's references run ahead of the next cycle's need: the fused chain holds
-       them, so the generator's thread is off the cycle's path; the separate blocks need 1 (their
-       PMFBC's join keeps one r_f per slot) -->
-  <arg name="lead" default="$(eval 4 if fused else 1)"/>
+  <!-- [cycles] the generator's references run ahead of the next cycle's need (the chain and the
+       PMFBC block hold them until their cycle): its thread is then off the cycle's path -->
+  <arg name="lead" default="4"/>
 
   <param name="/use_sim_time" value="$(eval mode == 'lockstep' and backend != 'hal')"/>
 

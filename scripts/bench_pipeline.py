@@ -3,14 +3,15 @@
 
 usage: bench_pipeline.py CYCLES LOCKSTEP_RUNS OUT_MARKDOWN
 
-For 2 and 3 axes, (a) the stack as shipped (every block a nodelet in one manager), (a') each axis's
-blocks fused into one nodelet (fused:=true) and (b) the blocks as separate processes over TCPROS
+For 2 and 3 axes, (a) the stack as shipped (every block a nodelet in one manager, dispatched
+inline), (a') each axis's blocks fused into one nodelet (fused:=true), the same two on the manager's
+worker threads (dispatch:=manager, 2 axes) and (b) the blocks as separate processes over TCPROS
 (nodelet standalone): starts cell.launch in realtime mode for CYCLES cycles at 1 kHz and reads the
 drive bridge's latched status at the end (pipeline latency from publishing feedback(k) to holding
 every command(k), wake-up jitter, overruns). Then the whole cell in lockstep, LOCKSTEP_RUNS launches
-of 30,000 cycles each with the blocks and fused (cycles per wall-clock second: mean and range, this
-machine's run-to-run spread being wide), and the paper's experiment (6 cases x 4 contours, one
-launch each way): its wall time. Writes markdown.
+of 30,000 cycles each with the blocks and fused, inline and on the manager's workers (cycles per
+wall-clock second: mean and range, this machine's run-to-run spread being wide), and the paper's
+experiment (6 cases x 4 contours, one launch each way): its wall time. Writes markdown.
 """
 import os
 import signal
@@ -83,22 +84,30 @@ def main():
     rows = []
     three = ["z:=true", "config:=%s/config/dyna1007_3axis.yaml" % ROOT]
     try:
+        manager = ["dispatch:=manager"]
         for axes, extra in ((2, []), (3, three)):
-            for name, variant in (("(a) nodelets, one manager", []),
-                                  ("(a') fused chain nodelets, one manager", ["fused:=true"]),
-                                  ("(b) separate processes, TCPROS", ["standalone:=true"])):
+            variants = [("(a) nodelets, one manager, inline", []),
+                        ("(a') fused chain nodelets, one manager, inline", ["fused:=true"])]
+            if axes == 2:
+                variants += [("(a) nodelets, the manager's workers", manager),
+                             ("(a') fused, the manager's workers", ["fused:=true"] + manager)]
+            # A plain ROS stack's nodes: callbacks on their own spinner threads, not the poll thread.
+            variants += [("(b) separate processes, TCPROS", ["standalone:=true"] + manager)]
+            for name, variant in variants:
                 status = run(["mode:=realtime"] + extra + variant, cycles,
                              timeout=cycles / 1000.0 * 3 + 120)
                 rows.append((axes, name, status))
                 print("%d axes, %s: %s" % (axes, name, summary(status)), flush=True)
         lock = {}
-        for name, variant in (("blocks", []), ("fused", ["fused:=true"])):
+        for name, variant in (("blocks, inline", []), ("fused, inline", ["fused:=true"]),
+                              ("blocks, the manager's workers", manager),
+                              ("fused, the manager's workers", ["fused:=true"] + manager)):
             lock[name] = [run(["mode:=lockstep"] + variant, 30000, timeout=300)
                           for _ in range(lockstep_runs)]
             print("lockstep %s: %s cycles/s" % (
                 name, ", ".join("%.0f" % s.cycle_rate for s in lock[name] if s)), flush=True)
         experiment = {}
-        for name, variant in (("blocks", []), ("fused", ["fused:=true"])):
+        for name, variant in (("blocks, inline", []), ("fused, inline", ["fused:=true"])):
             experiment[name] = paper_experiment(variant)
             print("paper experiment, %s: %.0f s, %d reports" % ((name,) + experiment[name]),
                   flush=True)

@@ -40,7 +40,7 @@ void AxisChainRos::adopt(std::size_t blend_cycles) noexcept {
 }
 
 void AxisChainRos::restartNumbering(std::uint64_t last_cycle) {
-  ahead_.fill(AheadReference{});  // references of the old numbering
+  ahead_.clear();  // references of the old numbering
   JoinedInputsRos::restartNumbering(last_cycle);
 }
 
@@ -55,12 +55,8 @@ void AxisChainRos::onReference(const AxisReference::ConstPtr& msg) {
   if (msg->cycle < max_preview)
     return rejectInput("reference", msg->cycle, "cycle is below max_preview");
   const std::uint64_t k = msg->cycle - max_preview;
-  std::uint64_t held = 0;
-  if (join_.waiting(0, &held) && k > held && k < held + kAhead) {
-    ahead_[k % kAhead] = AheadReference{k, msg->position};
-    return;
-  }
-  offer(0, k, ChainInput{msg->position, 0.0, 0.0});
+  const ChainInput r{msg->position, 0.0, 0.0};
+  if (!ahead_.hold(join_, 0, k, r)) offer(0, k, r);
 }
 
 void AxisChainRos::onFeedback(const AxisFeedback::ConstPtr& msg) {
@@ -97,12 +93,8 @@ void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput
   publishOutput(out);
   cycleDone(cycle);
   publishObservers(cycle, s, fb);
-  AheadReference& next = ahead_[(cycle + 1) % kAhead];
-  if (next.cycle == cycle + 1) {
-    const double position = next.position;
-    next.cycle = UINT64_MAX;
-    offer(0, cycle + 1, ChainInput{position, 0.0, 0.0});
-  }
+  ChainInput next;
+  if (ahead_.take(cycle + 1, &next)) offer(0, cycle + 1, next);
 }
 
 // The intermediate signals the block nodelets publish, for rostopic, rosbag and the tests: only

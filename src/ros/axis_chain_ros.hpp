@@ -16,7 +16,6 @@
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 
-#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -44,15 +43,9 @@ class AxisChainRos : public JoinedInputsRos<2, ChainInput, AxisCommand> {
   void offer(std::size_t slot, std::uint64_t cycle, const ChainInput& value);
   void publishObservers(std::uint64_t cycle, const AxisStep& s, const ChainInput& feedback);
 
-  // References run up to the generator's lead ahead of the feedback, and the join holds one input
-  // per slot: a reference beyond the cycle being waited for is kept here until that cycle is done
-  // (offered at once, it would displace the one still needed, and that cycle could never complete).
-  static constexpr std::size_t kAhead = 16;
-  struct AheadReference {
-    std::uint64_t cycle = UINT64_MAX;
-    double position = 0.0;
-  };
-  std::array<AheadReference, kAhead> ahead_{};
+  // References run up to the generator's lead ahead of the feedback: one beyond the cycle being
+  // waited for is kept until that cycle is done.
+  HeldAhead<ChainInput> ahead_;
 
   std::optional<AxisController> controller_;
   std::optional<AxisBlocks> next_;

@@ -14,7 +14,8 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh,
   reference_sub_ = nh_.subscribe<AxisReference>(
       "reference_filtered", 100,
       [this](const AxisReference::ConstPtr& m) {
-        if (acceptPosition("reference_filtered", m->cycle, m->position))
+        if (acceptPosition("reference_filtered", m->cycle, m->position) &&
+            !ahead_.hold(join_, 0, m->cycle, m->position))
           offer(0, m->cycle, m->position);
       },
       ros::VoidConstPtr(), hints);
@@ -25,6 +26,11 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh,
       },
       ros::VoidConstPtr(), hints);
   start();
+}
+
+void PmfbcRos::restartNumbering(std::uint64_t last_cycle) {
+  ahead_.clear();  // of the old numbering
+  JoinedBlockRos::restartNumbering(last_cycle);
 }
 
 FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) const {
@@ -54,6 +60,8 @@ void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
     s->control = out->velocity;
     state_pub_.publish(s);
   }
+  double next = 0.0;
+  if (ahead_.take(cycle + 1, &next)) offer(0, cycle + 1, next);
 }
 
 }  // namespace pmfbc_motion

@@ -1,5 +1,7 @@
 // Feedback block (PMFBC K_pi, or a proportional gain) of one axis on ROS: u(k) = K (r_f(k) - a(k)),
-// computed when both inputs of cycle k are there.
+// computed when both inputs of cycle k are there. r_f may run ahead of the feedback (the
+// generator's lead through the ZPETC): one beyond the cycle being waited for is kept until that
+// cycle is done.
 //   subscribes  reference_filtered (AxisReference), feedback (AxisFeedback)
 //   publishes   control (AxisCommand, u [m/s]), pmfbc/state (PmfbcState, at state_rate)
 // Parameters: see AxisBlockRos.
@@ -20,7 +22,9 @@ class PmfbcRos : public JoinedBlockRos<FeedbackBlock, 2, double, AxisCommand> { 
  private:
   FeedbackBlock make(const AxisRuntimeDesign& design, std::size_t max_preview) const override;
   void offer(std::size_t slot, std::uint64_t cycle, double value);
+  void restartNumbering(std::uint64_t last_cycle) override;
 
+  HeldAhead<double> ahead_;
   ros::Subscriber reference_sub_;
   ros::Subscriber feedback_sub_;
   ros::Publisher state_pub_;

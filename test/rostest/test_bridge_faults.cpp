@@ -44,17 +44,28 @@ class Observer {
  public:
   explicit Observer(std::string scenario) : scenario_(std::move(scenario)) {
     ros::NodeHandle("~").param("blocks", blocks_, {"zpetc", "pmfbc", "ddob"});
+    std::vector<ros::Subscriber> applied;
     for (std::size_t i = 0; i < 2; ++i) {
       const std::string ns = std::string("/cell/") + (i == 0 ? "x" : "y");
       reference_pub_[i] = nh_.advertise<AxisReference>(ns + "/reference", 100);
       command_pub_[i] = nh_.advertise<AxisCommand>(ns + "/command", 100);
+      applied.push_back(nh_.subscribe<AxisCommand>(
+          ns + "/applied_command", 10000,
+          [this, i](const AxisCommand::ConstPtr& m) { applied_[i][m->cycle] = m->velocity; }));
+    }
+    // The applied commands connected before the feedback: this node is the reference source, so
+    // the cell moves only once it has the feedback, and by then every applied command reaches it
+    // (connected later, the first hundreds of cycles could have gone by at ~20,000 cycles/s).
+    spinUntil(
+        [&] { return applied[0].getNumPublishers() > 0 && applied[1].getNumPublishers() > 0; },
+        30.0);
+    subs_.insert(subs_.end(), applied.begin(), applied.end());
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string ns = std::string("/cell/") + (i == 0 ? "x" : "y");
       subs_.push_back(nh_.subscribe<AxisFeedback>(
           ns + "/feedback", 10000,
           [this, i](const AxisFeedback::ConstPtr& m) { onFeedback(i, *m); }, ros::VoidConstPtr(),
           ros::TransportHints().tcpNoDelay()));
-      subs_.push_back(nh_.subscribe<AxisCommand>(
-          ns + "/applied_command", 10000,
-          [this, i](const AxisCommand::ConstPtr& m) { applied_[i][m->cycle] = m->velocity; }));
     }
     if (scenario_ == "nan") {
       subs_.push_back(nh_.subscribe<AxisCommand>(

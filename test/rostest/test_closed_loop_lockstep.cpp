@@ -8,9 +8,9 @@
 //   3. selecting another case switches every block at one cycle;
 //   4. a design that fails (alpha so large the loop is unstable) is rejected and the old one runs.
 // With ~blocks: [chain] (closed_loop_lockstep_fused.test) the same for the fused chain nodelets,
-// which publish the same per-block state topics; their design answers come from chain/design_ack;
-// the references then also run a cycle further ahead (~reference_lead 1), which the chain must hold
-// until their cycle comes (the trajectory generator's lead).
+// which publish the same per-block state topics; their design answers come from chain/design_ack.
+// The references run cycles further ahead (~reference_lead, 4 in the .test), as the trajectory
+// generator's do: the chain, or the PMFBC block behind the ZPETC, must hold them until their cycle.
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <pmfbc_motion/AxisCommand.h>
@@ -24,6 +24,7 @@
 #include <pmfbc_motion/ZpetcState.h>
 #include <ros/ros.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -224,6 +225,10 @@ class LockstepCell {
   std::map<std::uint32_t, std::set<std::string>> acks_;
   std::vector<std::string> ack_blocks_;  // the nodelets of an axis that answer designs
   std::uint64_t reference_lead_ = 0;
+  // How far a separate ZPETC block computes ahead of the feedback (the chain waits for it).
+  std::uint64_t zpetcLead() const {
+    return std::count(ack_blocks_.begin(), ack_blocks_.end(), "zpetc") > 0 ? reference_lead_ : 0;
+  }
   std::array<std::array<std::map<std::uint64_t, std::uint32_t>, 3>, 2> state_ids_;
 };
 
@@ -270,8 +275,14 @@ TEST(ClosedLoopLockstep, NodeletsEqualTheCoreSimulationAndSwitchTogether) {
   expectSameAsSimulation(cell);
   for (std::size_t i = 0; i < 2; ++i) {
     for (std::size_t b = 0; b < 3; ++b) {
-      EXPECT_TRUE(cell.spinUntil([&] { return cell.state_ids_[i][b].size() >= 2500u; }, 5.0));
-      EXPECT_EQ(cell.state_ids_[i][b].size(), 2500u) << "every cycle computed once";
+      const auto& ids = cell.state_ids_[i][b];
+      EXPECT_TRUE(cell.spinUntil([&] { return ids.size() >= 2500u; }, 5.0));
+      EXPECT_EQ(std::distance(ids.begin(), ids.lower_bound(2500)), 2500)
+          << "every cycle 0 .. 2499 computed";
+      // The ZPETC block computes as the references come, up to their lead ahead; the others (and
+      // the chain) only the cycles whose feedback came.
+      const std::uint64_t ahead = b == 0 ? cell.zpetcLead() : 0;
+      EXPECT_LE(ids.rbegin()->first, 2499u + ahead) << "a cycle computed before its inputs came";
     }
   }
 

@@ -63,6 +63,34 @@ TEST(CycleJoin, TellsTheCycleAnInputWaitsWith) {
   EXPECT_FALSE(j.waiting(0, &cycle)) << "a completed cycle holds nothing";
 }
 
+TEST(HeldAhead, KeepsAnInputThatWouldDisplaceTheOneItsSlotWaitsWith) {
+  CycleJoin<2, double> j;
+  HeldAhead<double, 4> ahead;
+  EXPECT_FALSE(ahead.hold(j, 0, 5, 1.0)) << "nothing waits on the slot: for the join";
+  EXPECT_EQ(j.offer(0, 5, 1.0), JoinResult::kWaiting);
+  EXPECT_FALSE(ahead.hold(j, 0, 5, 1.0)) << "the same cycle: the join counts the duplicate";
+  EXPECT_TRUE(ahead.hold(j, 0, 6, 2.0));
+  EXPECT_TRUE(ahead.hold(j, 0, 8, 4.0));
+  EXPECT_FALSE(ahead.hold(j, 0, 9, 5.0)) << "beyond kCycles ahead: for the join";
+  EXPECT_FALSE(ahead.hold(j, 1, 6, 2.0)) << "the other slot waits with nothing";
+  EXPECT_EQ(j.offer(1, 5, 0.5), JoinResult::kComplete) << "cycle 5 was not displaced";
+  double v = 0.0;
+  EXPECT_FALSE(ahead.take(7, &v));
+  ASSERT_TRUE(ahead.take(6, &v));
+  EXPECT_EQ(v, 2.0);
+  EXPECT_FALSE(ahead.take(6, &v)) << "taken once";
+  ahead.clear();
+  EXPECT_FALSE(ahead.take(8, &v)) << "cleared";
+}
+
+TEST(HeldAhead, WithoutItTheCycleWaitedForIsMissed) {
+  CycleJoin<2, double> j;
+  EXPECT_EQ(j.offer(0, 5, 1.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.offer(0, 6, 2.0), JoinResult::kWaiting);  // displaces cycle 5's input
+  EXPECT_EQ(j.offer(1, 5, 0.5), JoinResult::kWaiting) << "cycle 5 can no longer complete";
+  EXPECT_EQ(j.counters().missed, 1u);
+}
+
 TEST(CycleJoin, RestartAcceptsANewNumbering) {
   CycleJoin<1, int> j;
   EXPECT_EQ(j.offer(0, 100, 1), JoinResult::kComplete);

@@ -98,4 +98,44 @@ class CycleJoin {
   JoinCounters counters_;
 };
 
+// An input that runs ahead of the others (references, sent `lead` cycles early) would displace the
+// one its slot still waits with: CycleJoin holds one input per slot, so that cycle could then never
+// complete. HeldAhead keeps such an input, up to kCycles cycles ahead, until the cycle before it is
+// done, for the block to offer then (take()).
+template <typename Value, std::size_t kCycles = 16>
+class HeldAhead {
+ public:
+  // True when `cycle` was kept: input `slot` of `join` waits with an earlier cycle, less than
+  // kCycles before it. Otherwise the input is for the join now.
+  template <std::size_t N>
+  bool hold(const CycleJoin<N, Value>& join, std::size_t slot, std::uint64_t cycle,
+            const Value& v) noexcept {
+    std::uint64_t waiting = 0;
+    if (!join.waiting(slot, &waiting) || cycle <= waiting || cycle >= waiting + kCycles)
+      return false;
+    slots_[cycle % kCycles] = Slot{true, cycle, v};
+    return true;
+  }
+  // The input kept for `cycle`, now to be offered (false: none).
+  bool take(std::uint64_t cycle, Value* v) noexcept {
+    Slot& s = slots_[cycle % kCycles];
+    if (!s.held || s.cycle != cycle) return false;
+    s.held = false;
+    *v = s.value;
+    return true;
+  }
+  // Forgets every kept input (a restarted cycle master: they are of the old numbering).
+  void clear() noexcept {
+    for (Slot& s : slots_) s.held = false;
+  }
+
+ private:
+  struct Slot {
+    bool held = false;
+    std::uint64_t cycle = 0;
+    Value value{};
+  };
+  std::array<Slot, kCycles> slots_{};
+};
+
 }  // namespace pmfbc_motion
