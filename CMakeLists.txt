@@ -74,6 +74,7 @@ set_target_properties(pmfbc_hal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(${PROJECT_NAME}_ros
   src/ros/axis_block_ros.cpp
   src/ros/axis_chain_ros.cpp
+  src/ros/block_states.cpp
   src/ros/cell_designer_ros.cpp
   src/ros/contour_monitor_ros.cpp
   src/ros/ddob_ros.cpp

@@ -26,16 +26,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def paper_experiment(args):
-    """Wall time [s] of the paper's 24 runs in one launch (scripts/paper_experiment's command) and
-    the number of reports cell_run wrote (a CSV row each)."""
+    """Wall time [s] of the paper's 24 runs in one launch (launch/paper_experiment.launch, as
+    scripts/paper_experiment runs it) and the number of reports cell_run wrote (a CSV row each)."""
     csv = "/tmp/pmfbc_bench_experiment_%d.csv" % os.getpid()
     if os.path.exists(csv):
         os.remove(csv)
     start = time.time()
-    subprocess.run(["roslaunch", "pmfbc_motion", "cell.launch", "run:=true", "case:=i",
-                    "cases:=[i, ii, iii, iv, v, vi]",
-                    "contours:=[circle:5000, line:5000, circle:600, line:600]", "csv:=" + csv]
-                   + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=600)
+    subprocess.run(["roslaunch", "pmfbc_motion", "paper_experiment.launch", "csv:=" + csv] + args,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=600)
     seconds = time.time() - start
     reports = 0
     if os.path.exists(csv):

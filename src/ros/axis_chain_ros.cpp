@@ -1,9 +1,6 @@
 #include "axis_chain_ros.hpp"
 
-#include <pmfbc_motion/DdobState.h>
-#include <pmfbc_motion/PmfbcState.h>
-#include <pmfbc_motion/ZpetcState.h>
-
+#include "block_states.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 
 namespace pmfbc_motion {
@@ -115,32 +112,12 @@ void AxisChainRos::publishObservers(std::uint64_t cycle, const AxisStep& s,
     control_pub_.publish(m);
   }
   if (!stateDue(cycle)) return;
-  const ZpetcBlock& zpetc = controller_->zpetc();
-  auto z = boost::make_shared<ZpetcState>();
-  z->cycle = cycle;
-  z->design_id = design_id_;
-  z->enabled = zpetc.enabled();
-  z->preview = static_cast<std::uint32_t>(zpetc.preview());
-  z->max_preview = static_cast<std::uint32_t>(zpetc.maxPreview());
-  z->reference = zpetc.delayedReference();
-  z->reference_filtered = s.reference_filtered;
-  zpetc_state_pub_.publish(z);
-  auto p = boost::make_shared<PmfbcState>();
-  p->cycle = cycle;
-  p->design_id = design_id_;
-  p->reference_filtered = s.reference_filtered;
-  p->position = feedback.position;
-  p->error = controller_->feedback().error();
-  p->control = s.control / ts;
-  pmfbc_state_pub_.publish(p);
-  auto d = boost::make_shared<DdobState>();
-  d->cycle = cycle;
-  d->design_id = design_id_;
-  d->enabled = controller_->ddob().enabled();
-  d->control = s.control / ts;
-  d->command = s.command / ts;
-  d->disturbance_estimate = controller_->ddob().estimate() / ts;
-  ddob_state_pub_.publish(d);
+  zpetc_state_pub_.publish(
+      zpetcState(cycle, design_id_, controller_->zpetc(), s.reference_filtered));
+  pmfbc_state_pub_.publish(pmfbcState(cycle, design_id_, controller_->feedback(),
+                                      s.reference_filtered, feedback.position, s.control / ts));
+  ddob_state_pub_.publish(
+      ddobState(cycle, design_id_, controller_->ddob(), s.control / ts, s.command / ts, ts));
 }
 
 }  // namespace pmfbc_motion

@@ -1,8 +1,8 @@
 #include "ddob_ros.hpp"
 
-#include <pmfbc_motion/DdobState.h>
-
 #include <cmath>
+
+#include "block_states.hpp"
 
 namespace pmfbc_motion {
 
@@ -45,16 +45,9 @@ void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& valu
   out->velocity = block_->step(u * sample_time_, fb.velocity * sample_time_) / sample_time_;
   publishOutput(out);
   cycleDone(cycle);
-  if (stateDue(cycle)) {
-    auto s = boost::make_shared<DdobState>();
-    s->cycle = cycle;
-    s->design_id = design_id_;
-    s->enabled = block_->current().enabled();
-    s->control = u;
-    s->command = out->velocity;
-    s->disturbance_estimate = block_->current().estimate() / sample_time_;
-    state_pub_.publish(s);
-  }
+  if (stateDue(cycle))
+    state_pub_.publish(
+        ddobState(cycle, design_id_, block_->current(), u, out->velocity, sample_time_));
 }
 
 }  // namespace pmfbc_motion

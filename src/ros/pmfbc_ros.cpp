@@ -1,9 +1,9 @@
 #include "pmfbc_ros.hpp"
 
 #include <pmfbc_motion/AxisCommand.h>
-#include <pmfbc_motion/PmfbcState.h>
-
 #include <cmath>
+
+#include "block_states.hpp"
 
 namespace pmfbc_motion {
 
@@ -50,16 +50,8 @@ void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
   out->velocity = block_->step(rf, a) / sample_time_;
   publishOutput(out);
   cycleDone(cycle);
-  if (stateDue(cycle)) {
-    auto s = boost::make_shared<PmfbcState>();
-    s->cycle = cycle;
-    s->design_id = design_id_;
-    s->reference_filtered = rf;
-    s->position = a;
-    s->error = block_->current().error();
-    s->control = out->velocity;
-    state_pub_.publish(s);
-  }
+  if (stateDue(cycle))
+    state_pub_.publish(pmfbcState(cycle, design_id_, block_->current(), rf, a, out->velocity));
   double next = 0.0;
   if (ahead_.take(cycle + 1, &next)) offer(0, cycle + 1, next);
 }

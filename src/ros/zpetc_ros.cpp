@@ -1,9 +1,8 @@
 #include "zpetc_ros.hpp"
 
-#include <pmfbc_motion/ZpetcState.h>
-
 #include <cmath>
 
+#include "block_states.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 
 namespace pmfbc_motion {
@@ -48,17 +47,7 @@ void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
   out->position = block_->step(msg->position);
   publishOutput(out);
   cycleDone(msg->cycle);
-  if (stateDue(k)) {
-    auto s = boost::make_shared<ZpetcState>();
-    s->cycle = k;
-    s->design_id = design_id_;
-    s->enabled = block_->current().enabled();
-    s->preview = static_cast<std::uint32_t>(block_->current().preview());
-    s->max_preview = static_cast<std::uint32_t>(block_->current().maxPreview());
-    s->reference = block_->current().delayedReference();
-    s->reference_filtered = out->position;
-    state_pub_.publish(s);
-  }
+  if (stateDue(k)) state_pub_.publish(zpetcState(k, design_id_, block_->current(), out->position));
 }
 
 }  // namespace pmfbc_motion
