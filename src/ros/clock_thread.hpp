@@ -37,7 +37,10 @@ class ClockThread {
     fresh_ = true;
   }
 
-  static constexpr std::chrono::milliseconds kPeriod{1};
+  // Each /clock wakes every sim-time process of the cell (9): at 1 ms the lockstep cell ran 18,400
+  // cycles/s, at 5 ms 22,700 (scripts/lockstep_rate, 4 runs each, the blocks). Sim time then moves
+  // in steps of about 100 cycles; nothing in the cell times itself by it.
+  static constexpr std::chrono::milliseconds kPeriod{5};
 
  private:
   void run() {
