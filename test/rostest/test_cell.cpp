@@ -17,6 +17,7 @@
 #include <cmath>
 #include <map>
 
+#include "run_contour.hpp"
 #include "spin_until.hpp"
 
 namespace pmfbc_motion {
@@ -65,16 +66,10 @@ class Cell {
   }
 
   ContourReport circle(std::uint64_t* planned_samples) {
-    RunContour r;
-    r.request.contour = "circle";
-    r.request.feed = 5.0 / 60.0;
-    r.request.radius = 0.03;
-    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
-    EXPECT_TRUE(r.response.success) << r.response.message;
-    const std::uint32_t id = r.response.contour_id;
-    EXPECT_TRUE(spinUntil([&] { return reports_.count(id) > 0; }, 120.0)) << "no report";
+    RunContour r = test::circle(0.03);
+    const ContourReport report = test::runContour(r, reports_, 120.0);
     *planned_samples = r.response.end_cycle - r.response.start_cycle + 1 + 300;
-    return reports_[id];
+    return report;
   }
 
   ros::NodeHandle nh_;

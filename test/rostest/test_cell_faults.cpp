@@ -21,6 +21,7 @@
 #include <cmath>
 #include <map>
 
+#include "run_contour.hpp"
 #include "spin_until.hpp"
 
 namespace pmfbc_motion {
@@ -28,16 +29,8 @@ namespace {
 
 // Runs the 20 mm line at 5 m/min and `angle` [rad]; its report, or an empty one after a failure.
 ContourReport runLine(const std::map<std::uint32_t, ContourReport>& reports, double angle) {
-  RunContour line;
-  line.request.contour = "line";
-  line.request.feed = 5.0 / 60.0;
-  line.request.length = 0.02;
-  line.request.angle = angle;
-  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", line));
-  EXPECT_TRUE(line.response.success) << line.response.message;
-  const std::uint32_t id = line.response.contour_id;
-  EXPECT_TRUE(test::spinUntil([&] { return reports.count(id) > 0; }, 60)) << "no report";
-  return reports.count(id) ? reports.at(id) : ContourReport();
+  RunContour line = test::line(0.02, angle);
+  return test::runContour(line, reports, 60);
 }
 
 TEST(CellFaults, AControllerUnloadedMidContourHaltsSafelyAndTheCellRecoversWhenItIsBack) {

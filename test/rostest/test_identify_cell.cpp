@@ -31,22 +31,17 @@
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/identify/commissioning.hpp"
 #include "pmfbc_motion/identify/fit.hpp"
+#include "run_contour.hpp"
 #include "spin_until.hpp"
 
 namespace pmfbc_motion {
 namespace {
 
-// Runs the 30 mm circle at 5 m/min from where the axes are; `report` gets its report (`reports`
-// is filled by the caller's /cell/report subscription).
-void runCircle(std::map<std::uint32_t, ContourReport>& reports, ContourReport* report) {
-  RunContour c;
-  c.request.contour = "circle";
-  c.request.feed = 5.0 / 60.0;
-  c.request.radius = 0.03;
-  ASSERT_TRUE(ros::service::call("/cell/trajectory/run", c));
-  ASSERT_TRUE(c.response.success) << c.response.message;
-  ASSERT_TRUE(test::spinUntil([&] { return reports.count(c.response.contour_id) > 0; }, 60));
-  *report = reports[c.response.contour_id];
+// Runs the 30 mm circle at 5 m/min from where the axes are (`reports` is filled by the caller's
+// /cell/report subscription).
+ContourReport runCircle(const std::map<std::uint32_t, ContourReport>& reports) {
+  RunContour c = test::circle(0.03);
+  return test::runContour(c, reports, 60);
 }
 
 TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
@@ -155,8 +150,7 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   EXPECT_GT(static_cast<long>(image.tellg()), 10000L) << file << ".png";
 
   ASSERT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
-  ContourReport r;
-  ASSERT_NO_FATAL_FAILURE(runCircle(reports, &r));
+  const ContourReport r = runCircle(reports);
   EXPECT_EQ(r.status, "complete");
   EXPECT_LT(r.contour_max, 0.05e-3) << "the cell runs on normally";
 }
@@ -230,8 +224,7 @@ TEST(IdentifyCell, TheCellDesignedFromTheIdentifiedModelsWithinTwentyPercentOfTh
     ContourReport mean;
     EXPECT_TRUE(test::spinUntil([&] { return status.state == "running"; }, 10)) << status.reason;
     for (int n = 0; n < 3; ++n) {
-      ContourReport r;
-      runCircle(reports, &r);
+      const ContourReport r = runCircle(reports);
       EXPECT_EQ(r.status, "complete");
       std::printf("commissioning: %-24s circle %d: contour RMS %.2f um, tracking RMS %.2f um\n",
                   label, n + 1, r.contour_rms * 1e6, r.tracking_rms * 1e6);
