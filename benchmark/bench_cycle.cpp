@@ -1,7 +1,7 @@
 // Per-cycle cost of the runtime blocks (issue: performance): each block's step() on the paper's
 // designs (PMFBC of the full-order case iii, DDOB with case v's 7th-order Q, ZPETC of case vi with
-// its preview), one axis's whole chain (case vi), and the compute of a full 3-axis cycle (case vi of
-// config/dyna1007_3axis.yaml: three chains and the simulated axes' sampling left out). Target:
+// its preview), one axis's whole chain (case vi), and the compute of a full 3-axis cycle (case vi
+// of config/dyna1007_3axis.yaml: three chains and the simulated axes' sampling left out). Target:
 // the 3-axis cycle under 1 us. Inputs are a slow sine, so no value settles to a constant.
 #include <benchmark/benchmark.h>
 
@@ -21,7 +21,9 @@ AxisRuntimeDesign design(const std::string& config, const std::string& case_name
   return runtimeDesign(designCell(cfg.machine, cfg.caseSpec(case_name)).axes[i]);
 }
 
-double input(std::uint64_t k) { return 0.03 * std::sin(1e-3 * static_cast<double>(k)); }
+double input(std::uint64_t k) {
+  return 0.03 * std::sin(1e-3 * static_cast<double>(k));
+}
 
 void pmfbcFullOrder(benchmark::State& state) {
   FeedbackBlock b(design("dyna1007.yaml", "iii", 0).feedback);
@@ -78,5 +80,14 @@ void threeAxisCycleCaseVi(benchmark::State& state) {
 BENCHMARK(threeAxisCycleCaseVi);
 
 }  // namespace
+
+// Off the cycle, at a design switch: one axis's blocks made from a design (case vi), what a block
+// nodelet or the chain does when a design comes (with inline dispatch, maybe on the bridge's
+// thread).
+void axisBlocksFromDesignCaseVi(benchmark::State& state) {
+  const AxisRuntimeDesign d = design("dyna1007.yaml", "vi", 0);
+  for (auto _ : state) benchmark::DoNotOptimize(makeAxisBlocks(d, kMaxPreview));
+}
+BENCHMARK(axisBlocksFromDesignCaseVi);
 
 BENCHMARK_MAIN();
