@@ -180,7 +180,6 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
         std::lock_guard<std::mutex> lock(mutex_);
         estop_ = m->data;
         if (estop_) safety_->fault("e-stop pressed");
-        arrived_.notify_all();
       }));
   if (lockstep_) {
     clock_ = std::make_unique<ClockThread>(nh_);
@@ -233,7 +232,6 @@ void DriveBridgeRos::onCommand(std::size_t axis, const AxisCommand::ConstPtr& m)
   pending_[axis] = m->velocity;
   have_[axis] = true;
   arrival_[axis] = monotonicNow();
-  arrived_.notify_all();
 }
 
 bool DriveBridgeRos::waitForDesignAcks(std::uint64_t k) {

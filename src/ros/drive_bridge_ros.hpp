@@ -163,7 +163,7 @@ class DriveBridgeRos {
 
   // Shared with the subscription callbacks.
   std::mutex mutex_;
-  std::condition_variable arrived_;
+  std::condition_variable arrived_;  // a design ack (waitForDesignAcks); commands: awaitCommands
   std::uint64_t awaited_ = 0;    // the cycle whose commands are being collected
   std::vector<double> pending_;  // commands of awaited_
   std::vector<bool> have_;
