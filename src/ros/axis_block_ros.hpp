@@ -76,7 +76,7 @@ class AxisBlockRos : private BlockDispatch {
   void cycleDone(std::uint64_t cycle);
   // The cycle master restarted after `last_cycle`: counted and logged; a pending design switches
   // at the new numbering's first cycle; restartPending() is true until takeRestart().
-  virtual void restartNumbering(std::uint64_t last_cycle);
+  void restartNumbering(std::uint64_t last_cycle);
   bool takeRestart() {
     const bool r = restart_pending_;
     restart_pending_ = false;
@@ -160,12 +160,20 @@ class JoinedInputsRos : public AxisBlockRos {
         join_.cycle() > first_cycle + kRestartAfter) {
       restartNumbering(join_.cycle());
       join_.restart();
+      ahead_.clear();  // inputs held of the old numbering
       r = join_.offer(slot, cycle, value);
     }
     if (r == JoinResult::kStale && cycle == join_.cycle() && last_output_)
       output_pub_.publish(last_output_);
     return r == JoinResult::kComplete;
   }
+  // For the one input of a block that runs ahead of the others (the references, the generator's
+  // lead): true when it was kept, beyond the cycle its slot waits with (HeldAhead); after a cycle
+  // is done, takeHeld(cycle + 1, &v) gives the one to offer next.
+  bool holdAhead(std::size_t slot, std::uint64_t cycle, const Value& value) {
+    return ahead_.hold(join_, slot, cycle, value);
+  }
+  bool takeHeld(std::uint64_t cycle, Value* value) { return ahead_.take(cycle, value); }
   void publishOutput(const boost::shared_ptr<Output>& out) {
     last_output_ = out;
     output_pub_.publish(out);
@@ -175,6 +183,7 @@ class JoinedInputsRos : public AxisBlockRos {
   CycleJoin<Inputs, Value> join_;
 
  private:
+  HeldAhead<Value> ahead_;
   boost::shared_ptr<const Output> last_output_;
 };
 

@@ -36,11 +36,6 @@ void AxisChainRos::adopt(std::size_t blend_cycles) noexcept {
   }
 }
 
-void AxisChainRos::restartNumbering(std::uint64_t last_cycle) {
-  ahead_.clear();  // references of the old numbering
-  JoinedInputsRos::restartNumbering(last_cycle);
-}
-
 void AxisChainRos::onReference(const AxisReference::ConstPtr& msg) {
   if (!acceptPosition("reference", msg->cycle, msg->position)) return;
   if (!controller_) {
@@ -53,7 +48,7 @@ void AxisChainRos::onReference(const AxisReference::ConstPtr& msg) {
     return rejectInput("reference", msg->cycle, "cycle is below max_preview");
   const std::uint64_t k = msg->cycle - max_preview;
   const ChainInput r{msg->position, 0.0, 0.0};
-  if (!ahead_.hold(join_, 0, k, r)) offer(0, k, r);
+  if (!holdAhead(0, k, r)) offer(0, k, r);  // run up to the generator's lead ahead
 }
 
 void AxisChainRos::onFeedback(const AxisFeedback::ConstPtr& msg) {
@@ -91,7 +86,7 @@ void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput
   cycleDone(cycle);
   publishObservers(cycle, s, fb);
   ChainInput next;
-  if (ahead_.take(cycle + 1, &next)) offer(0, cycle + 1, next);
+  if (takeHeld(cycle + 1, &next)) offer(0, cycle + 1, next);
 }
 
 // The intermediate signals the block nodelets publish, for rostopic, rosbag and the tests: only

@@ -37,15 +37,10 @@ class AxisChainRos : public JoinedInputsRos<2, ChainInput, AxisCommand> {
  private:
   void prepare(const AxisRuntimeDesign& design, std::size_t max_preview) override;
   void adopt(std::size_t blend_cycles) noexcept override;
-  void restartNumbering(std::uint64_t last_cycle) override;
   void onReference(const AxisReference::ConstPtr& msg);
   void onFeedback(const AxisFeedback::ConstPtr& msg);
   void offer(std::size_t slot, std::uint64_t cycle, const ChainInput& value);
   void publishObservers(std::uint64_t cycle, const AxisStep& s, const ChainInput& feedback);
-
-  // References run up to the generator's lead ahead of the feedback: one beyond the cycle being
-  // waited for is kept until that cycle is done.
-  HeldAhead<ChainInput> ahead_;
 
   std::optional<AxisController> controller_;
   std::optional<AxisBlocks> next_;

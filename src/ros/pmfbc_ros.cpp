@@ -15,7 +15,7 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh,
       "reference_filtered", 100,
       [this](const AxisReference::ConstPtr& m) {
         if (acceptPosition("reference_filtered", m->cycle, m->position) &&
-            !ahead_.hold(join_, 0, m->cycle, m->position))
+            !holdAhead(0, m->cycle, m->position))
           offer(0, m->cycle, m->position);
       },
       ros::VoidConstPtr(), hints);
@@ -26,11 +26,6 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh,
       },
       ros::VoidConstPtr(), hints);
   start();
-}
-
-void PmfbcRos::restartNumbering(std::uint64_t last_cycle) {
-  ahead_.clear();  // of the old numbering
-  JoinedBlockRos::restartNumbering(last_cycle);
 }
 
 FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) const {
@@ -53,7 +48,7 @@ void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
   if (stateDue(cycle))
     state_pub_.publish(pmfbcState(cycle, design_id_, block_->current(), rf, a, out->velocity));
   double next = 0.0;
-  if (ahead_.take(cycle + 1, &next)) offer(0, cycle + 1, next);
+  if (takeHeld(cycle + 1, &next)) offer(0, cycle + 1, next);
 }
 
 }  // namespace pmfbc_motion

@@ -22,9 +22,7 @@ class PmfbcRos : public JoinedBlockRos<FeedbackBlock, 2, double, AxisCommand> { 
  private:
   FeedbackBlock make(const AxisRuntimeDesign& design, std::size_t max_preview) const override;
   void offer(std::size_t slot, std::uint64_t cycle, double value);
-  void restartNumbering(std::uint64_t last_cycle) override;
 
-  HeldAhead<double> ahead_;
   ros::Subscriber reference_sub_;
   ros::Subscriber feedback_sub_;
   ros::Publisher state_pub_;
