@@ -147,10 +147,13 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_cell_faults.cpp ${catkin_LIBRARIES})
   add_rostest(test/rostest/cell_faults.test ARGS fused:=true DEPENDENCIES test_cell_faults)
 
-  catkin_add_gtest(test_serial_inline_queue test/unit/test_serial_inline_queue.cpp)
-  target_include_directories(test_serial_inline_queue SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_serial_inline_queue ${catkin_LIBRARIES} GTest::gtest_main)
-  target_compile_options(test_serial_inline_queue PRIVATE ${PMFBC_WARNINGS})
+  # The ROS layer's threading pieces, on roscpp's callback interfaces.
+  foreach(name test_serial_inline_queue test_deferred_wakes)
+    catkin_add_gtest(${name} test/unit/${name}.cpp)
+    target_include_directories(${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(${name} ${catkin_LIBRARIES} GTest::gtest_main)
+    target_compile_options(${name} PRIVATE ${PMFBC_WARNINGS})
+  endforeach()
 
   add_executable(test_bridge_faults EXCLUDE_FROM_ALL test/rostest/test_bridge_faults.cpp)
   target_include_directories(test_bridge_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

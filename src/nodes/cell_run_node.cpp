@@ -11,7 +11,7 @@
 // feed_mm_min, contour_rms_mm, contour_max_mm, tracking_rms_mm, roundness_mm,
 // circular_deviation_mm, tracking_max_mm, samples, contour_id; a header first when the file is
 // new); ~timeout (double, 600 s wall per contour).
-#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/ContourReport.h>
@@ -89,8 +89,10 @@ class CellRun {
           designs_[m->design_id] = *m;
           in_force_ = m->design_id;
         }));
-    subs_.push_back(nh_.subscribe<AxisFeedback>(
-        "/cell/x/feedback", 100, [this](const AxisFeedback::ConstPtr& m) { cycle_ = m->cycle; }));
+    // The cycle from the applied commands, not the feedback (on the cycle's critical path).
+    subs_.push_back(
+        nh_.subscribe<AxisCommand>("/cell/x/applied_command", 100,
+                                   [this](const AxisCommand::ConstPtr& m) { cycle_ = m->cycle; }));
   }
 
   bool run() {

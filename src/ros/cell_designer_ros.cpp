@@ -35,18 +35,20 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   switch_lead_ = static_cast<std::uint64_t>(lead);
   std::string initial_case;
   pnh_.param<std::string>("case", initial_case, "vi");
+  // The commands the bridge applied (cycle k, published as cycle k + 1 begins): not its feedback,
+  // whose TCP send to this node would cost the bridge's cycle thread a wake-up of roscpp's poll
+  // thread before the controllers compute.
   std::string cycle_topic;
   pnh_.param<std::string>("cycle_topic", cycle_topic,
-                          "/cell/" + cfg_.machine.axis_names.front() + "/feedback");
+                          "/cell/" + cfg_.machine.axis_names.front() + "/applied_command");
   std::string design_topic;
   pnh_.param<std::string>("design_topic", design_topic, "/cell/design");
 
   design_pub_ = nh_.advertise<CellDesignCoefficients>(design_topic, 1, true);
-  cycle_sub_ =
-      nh_.subscribe<AxisFeedback>(cycle_topic, 10, [this](const AxisFeedback::ConstPtr& m) {
-        last_cycle_ = m->cycle;
-        seen_cycle_ = true;
-      });
+  cycle_sub_ = nh_.subscribe<AxisCommand>(cycle_topic, 10, [this](const AxisCommand::ConstPtr& m) {
+    last_cycle_ = m->cycle;
+    seen_cycle_ = true;
+  });
   updater_.setHardwareID("cell");
   updater_.add("cell designer", this, &CellDesignerRos::diagnose);
   diag_timer_ = nh_.createWallTimer(

@@ -3,8 +3,9 @@
 // a design id and the cycle at which all axes switch together.
 //
 //   publishes   /cell/design (CellDesignCoefficients, latched)
-//   subscribes  the cycle topic (AxisFeedback), to schedule switches ahead of the running cycle
-//   services    ~select_case (SelectCase), ~apply_models (ApplyModels: design on the velocity-loop
+//   subscribes  the cycle topic (AxisCommand: the applied commands), to schedule switches ahead of
+//   the running cycle services    ~select_case (SelectCase), ~apply_models (ApplyModels: design on
+//   the velocity-loop
 //               models of a plants file, e.g. from /cell/identify, instead of the config's)
 //   dynamic_reconfigure  case_name, alpha, unacceptable_zero_radius, ddob, lpf_order, lpf_cutoff,
 //                        zpetc, zpetc_terms, zpetc_band (cfg/CellDesigner.cfg)
@@ -23,7 +24,7 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <pmfbc_motion/ApplyModels.h>
-#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/CellDesignerConfig.h>
 #include <pmfbc_motion/SelectCase.h>
 #include <ros/ros.h>

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "deferred_wakes.hpp"
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
 #include "pmfbc_motion/drive/simulated_drive.hpp"
@@ -277,6 +278,10 @@ void DriveBridgeRos::sampleAndPublish(std::uint64_t k) {
 }
 
 void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
+  // The controllers compute their commands inline, in publish(); the observers with queues of
+  // their own (the generator) are woken only once those commands are taken, below: each wake-up
+  // costs this thread ~20 us here (deferred_wakes.hpp).
+  DeferWakes defer;
   for (std::size_t i = 0; i < axes_.size(); ++i) {
     auto f = boost::make_shared<AxisFeedback>();
     f->cycle = k;
@@ -295,6 +300,7 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   // /clock after the feedback: it goes over TCP to every sim-time process, from a thread of its
   // own (ClockThread).
   if (clock_) clock_->set(ros::Time(clock_offset_ + static_cast<double>(k) * ts_));
+  command_queue_.callAvailable(ros::WallDuration(0));  // what came in meanwhile (onCommand)
 }
 
 void DriveBridgeRos::apply(std::uint64_t k) {
@@ -332,6 +338,9 @@ void DriveBridgeRos::apply(std::uint64_t k) {
   }
   drive_->enable(safety_->running());
   drive_->write(commands_);
+}
+
+void DriveBridgeRos::publishApplied(std::uint64_t k) {
   for (std::size_t i = 0; i < axes_.size(); ++i) {
     auto a = boost::make_shared<AxisCommand>();
     a->cycle = k;
@@ -471,6 +480,7 @@ void DriveBridgeRos::lockstepLoop() {
       }
     }
     apply(k);
+    publishApplied(k);
     afterCycle(k);
   }
   if (!stop_)
@@ -551,6 +561,9 @@ void DriveBridgeRos::realtimeLoop() {
     }
     published_at = monotonicNow();
     sampleAndPublish(k);
+    // After the feedback: the applied commands go to processes of their own (the cell designer
+    // learns the cycle from them), a TCP send that wakes roscpp's poll thread.
+    if (k > 0) publishApplied(k - 1);
     next += period_;
     if (monotonicNow() > next) next = monotonicNow() + period_;  // fell behind: do not burst
     // The commands of cycle k, until all are in or the next period begins.
@@ -612,6 +625,7 @@ void DriveBridgeRos::halLoop() {
     countOverrun(complete, consecutive_overruns, k);
     commands_ = held;
     apply(k);  // writes the commands of this period for the component's next one
+    publishApplied(k);
     afterCycle(k);
   }
 }

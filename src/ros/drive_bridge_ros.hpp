@@ -100,6 +100,8 @@ class DriveBridgeRos {
   void publishFeedback(std::uint64_t k, bool record);
   // Checks and applies the commands of cycle k (held in commands_).
   void apply(std::uint64_t k);
+  // Publishes the commands apply(k) applied (commands_) on <axis>/applied_command.
+  void publishApplied(std::uint64_t k);
   void afterCycle(std::uint64_t k);
   bool waitForDesignAcks(std::uint64_t k);
   void onCommand(std::size_t axis, const AxisCommand::ConstPtr& m);
@@ -164,8 +166,8 @@ class DriveBridgeRos {
   // Shared with the subscription callbacks.
   std::mutex mutex_;
   std::condition_variable arrived_;  // a design ack (waitForDesignAcks); commands: awaitCommands
-  std::uint64_t awaited_ = 0;    // the cycle whose commands are being collected
-  std::vector<double> pending_;  // commands of awaited_
+  std::uint64_t awaited_ = 0;        // the cycle whose commands are being collected
+  std::vector<double> pending_;      // commands of awaited_
   std::vector<bool> have_;
   std::vector<double> arrival_;  // monotonic time each command arrived
   std::uint64_t stale_commands_ = 0;

@@ -13,7 +13,9 @@
 // With `poll` > 0 the thread does not sleep on the queue but looks at it every `poll`: a message
 // then wakes nobody (each wake-up costs its publisher, the bridge's cycle thread, a system call and
 // this VM an inter-processor interrupt), and what came meanwhile is run in one go. For observers
-// that may lag by `poll` (the contour monitor).
+// that may lag by `poll` (the contour monitor). Without `poll` the thread sleeps on a Doorbell that
+// each message rings: from within the bridge's DeferWakes scope (publishing feedback until the
+// commands are in), only at the scope's end, off the cycle's critical path (deferred_wakes.hpp).
 #pragma once
 
 #include <pthread.h>
@@ -21,18 +23,45 @@
 #include <ros/ros.h>
 #include <sched.h>
 
+#include <memory>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
 
+#include "deferred_wakes.hpp"
+
 namespace pmfbc_motion {
+
+// A ros::CallbackQueue whose consumer sleeps on a Doorbell, rung by each added callback, and takes
+// what is there without waiting (the queue's own condition has no waiter: notifying it is free).
+class DoorbellQueue : public ros::CallbackQueueInterface {
+ public:
+  void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
+    queue_.addCallback(callback, owner_id);
+    if (ring_) bell_->ring();
+  }
+  void removeByID(std::uint64_t owner_id) override { queue_.removeByID(owner_id); }
+  // Until a callback was added since the last call (true) or `timeout` has passed (false).
+  bool waitForRing(std::chrono::microseconds timeout) { return bell_->wait(timeout); }
+  // Runs the callbacks there are.
+  void callAvailable() { queue_.callAvailable(ros::WallDuration(0)); }
+  // false: a polling consumer, nobody to ring.
+  void setRing(bool ring) { ring_ = ring; }
+
+ private:
+  ros::CallbackQueue queue_;
+  std::shared_ptr<Doorbell> bell_ = std::make_shared<Doorbell>();
+  bool ring_ = true;
+};
 
 class OwnCallbackQueue {
  public:
   explicit OwnCallbackQueue(ros::NodeHandle& nh, int below = 0,
                             std::chrono::microseconds poll = std::chrono::microseconds(0)) {
     nh.setCallbackQueue(&queue_);
+    queue_.setRing(poll.count() == 0);
     thread_ = std::thread([this, below, poll] {
       int policy = SCHED_OTHER;
       sched_param sp{};
@@ -43,12 +72,15 @@ class OwnCallbackQueue {
       }
       if (poll.count() > 0) {
         while (running_ && ros::ok()) {
-          queue_.callAvailable(ros::WallDuration(0));
+          queue_.callAvailable();
           std::this_thread::sleep_for(poll);
         }
         return;
       }
-      while (running_ && ros::ok()) queue_.callAvailable(ros::WallDuration(0.01));
+      while (running_ && ros::ok()) {
+        queue_.waitForRing(std::chrono::milliseconds(10));
+        queue_.callAvailable();
+      }
     });
   }
   ~OwnCallbackQueue() {
@@ -59,7 +91,7 @@ class OwnCallbackQueue {
   OwnCallbackQueue& operator=(const OwnCallbackQueue&) = delete;
 
  private:
-  ros::CallbackQueue queue_;
+  DoorbellQueue queue_;
   std::atomic<bool> running_{true};
   std::thread thread_;
 };

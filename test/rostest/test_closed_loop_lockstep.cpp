@@ -60,6 +60,8 @@ class LockstepCell {
       plants_.emplace_back(machine_.plants[i]);
       feedback_pub_[i] = nh_.advertise<AxisFeedback>(ns + "/feedback", 100);
       reference_pub_[i] = nh_.advertise<AxisReference>(ns + "/reference", 100);
+      // As the bridge does: the cell designer learns the running cycle from these.
+      applied_pub_[i] = nh_.advertise<AxisCommand>(ns + "/applied_command", 100);
       subs_.push_back(nh_.subscribe<AxisCommand>(ns + "/command", 100,
                                                  [this, i](const AxisCommand::ConstPtr& m) {
                                                    if (m->cycle == cycle_) {
@@ -169,6 +171,10 @@ class LockstepCell {
       for (std::size_t i = 0; i < kAxes.size(); ++i) {
         commands_[i].push_back(command_[i]);
         plants_[i].apply(command_[i] * 1e-3);
+        auto a = boost::make_shared<AxisCommand>();
+        a->cycle = cycle_;
+        a->velocity = command_[i];
+        applied_pub_[i].publish(a);
       }
     }
     return true;
@@ -215,6 +221,7 @@ class LockstepCell {
   std::vector<LinearAxis> plants_;
   std::array<ros::Publisher, 2> feedback_pub_;
   std::array<ros::Publisher, 2> reference_pub_;
+  std::array<ros::Publisher, 2> applied_pub_;
   std::vector<ros::Subscriber> subs_;
   std::uint64_t cycle_ = 0;
   std::array<double, 2> command_{};
