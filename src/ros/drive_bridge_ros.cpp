@@ -150,13 +150,18 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     command_options.transport_hints = hints;
     command_options.callback_queue = &command_queue_;
     subs_.push_back(nh_.subscribe(command_options));
-    subs_.push_back(nh_.subscribe<AxisReference>(
-        axes_[i] + "/reference", 100,
-        [this, i](const AxisReference::ConstPtr& m) {
+    // The references on the commands' queue too: served by the cycle thread, which takes them
+    // while it takes the commands (on the manager's queue each would wake its dispatch thread
+    // and a worker, two wake-ups per axis and cycle).
+    ros::SubscribeOptions reference_options;
+    reference_options.initByFullCallbackType<const AxisReference::ConstPtr&>(
+        axes_[i] + "/reference", 100, [this, i](const AxisReference::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           references_[i][m->cycle % kReferenceSlots] = ReferenceSlot{m->cycle, m->position};
-        },
-        ros::VoidConstPtr(), hints));
+        });
+    reference_options.transport_hints = hints;
+    reference_options.callback_queue = &command_queue_;
+    subs_.push_back(nh_.subscribe(reference_options));
     for (const std::string& b : blocks_) {
       subs_.push_back(nh_.subscribe<DesignAck>(
           axes_[i] + "/" + b + "/design_ack", 10, [this](const DesignAck::ConstPtr& m) {

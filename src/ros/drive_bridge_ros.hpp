@@ -147,11 +147,11 @@ class DriveBridgeRos {
   double clock_offset_ = 0.0;  // [s] sim time at cycle 0 (the last clock of a bridge before)
   ros::Publisher joint_pub_;
   ros::Publisher status_pub_;
-  // The commands' callbacks, off the manager's workers: the cycle thread runs them itself while it
-  // waits for them (awaitCommands). A command computed on that thread (an inline-dispatched
-  // controller, axis_block_ros.hpp) is then taken at once; one from another thread wakes it
-  // directly, instead of the manager's dispatch thread and then a worker. Declared before the
-  // subscriptions, which must go first.
+  // The commands' and the references' callbacks, off the manager's workers: the cycle thread runs
+  // them itself while it waits for the commands (awaitCommands) and after publishing feedback. A
+  // command computed on that thread (an inline-dispatched controller, axis_block_ros.hpp) is then
+  // taken at once; one from another thread wakes it directly, instead of the manager's dispatch
+  // thread and then a worker. Declared before the subscriptions, which must go first.
   ros::CallbackQueue command_queue_;
   std::vector<ros::Subscriber> subs_;
   ros::ServiceServer halt_srv_;
