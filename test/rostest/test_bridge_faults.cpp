@@ -56,7 +56,7 @@ class Observer {
     // The applied commands connected before the feedback: this node is the reference source, so
     // the cell moves only once it has the feedback, and by then every applied command reaches it
     // (connected later, the first hundreds of cycles could have gone by at ~20,000 cycles/s).
-    spinUntil(
+    applied_linked_ = spinUntil(
         [&] { return applied[0].getNumPublishers() > 0 && applied[1].getNumPublishers() > 0; },
         30.0);
     subs_.insert(subs_.end(), applied.begin(), applied.end());
@@ -198,6 +198,7 @@ class Observer {
   std::array<std::map<std::uint64_t, double>, 2> positions_;
   std::array<std::map<std::uint64_t, double>, 2> velocities_;
   std::array<std::map<std::uint64_t, double>, 2> applied_;
+  bool applied_linked_ = false;  // both applied_command topics connected within 30 s
   std::uint64_t last_cycle_ = 0;
   std::uint64_t path_cycle_ = 0;  // advances only while the bridge runs
   std::string halt_answer_;
@@ -248,6 +249,8 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
   std::string scenario;
   ASSERT_TRUE(pnh.getParam("scenario", scenario));
   Observer o(scenario);
+  ASSERT_TRUE(o.applied_linked_) << "no publisher of /cell/x/applied_command and "
+                                    "/cell/y/applied_command within 30 s: the bridge is not up";
   if (scenario == "realtime") {
     // 10 s at 1 kHz: sane statistics only (the figures belong to the benchmark).
     ASSERT_TRUE(o.spinUntil([&] { return o.status_.cycle >= 10000; }, 30.0))
