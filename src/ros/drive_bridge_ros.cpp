@@ -282,6 +282,12 @@ void DriveBridgeRos::sampleAndPublish(std::uint64_t k) {
   publishFeedback(k, true);
 }
 
+void DriveBridgeRos::takeReferences() {
+  // The generator's references (and any stale command) that came since the commands were taken:
+  // before the feedback, so that the time from feedback to commands is the controllers' alone.
+  command_queue_.callAvailable(ros::WallDuration(0));
+}
+
 void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   // The controllers compute their commands inline, in publish(); the observers with queues of
   // their own (the generator) are woken only once those commands are taken, below: each wake-up
@@ -439,6 +445,7 @@ void DriveBridgeRos::lockstepLoop() {
       awaited_ = k;
       std::fill(have_.begin(), have_.end(), false);
     }
+    takeReferences();
     const double published_at = monotonicNow();
     sampleAndPublish(k);
     // Halted or faulted with commands already missing (a controller gone), do not crawl at one
@@ -564,6 +571,7 @@ void DriveBridgeRos::realtimeLoop() {
       awaited_ = k;
       std::fill(have_.begin(), have_.end(), false);
     }
+    takeReferences();
     published_at = monotonicNow();
     sampleAndPublish(k);
     // After the feedback: the applied commands go to processes of their own (the cell designer
@@ -613,6 +621,7 @@ void DriveBridgeRos::halLoop() {
       component_faulted = !why.empty();
     }
     commands_ = fb.applied;  // feedback(k).applied_command: what the drives got in period k - 1
+    takeReferences();
     const double published_at = monotonicNow();
     drive_->read(readings_);
     publishFeedback(k, true);

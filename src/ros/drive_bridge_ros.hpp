@@ -98,6 +98,8 @@ class DriveBridgeRos {
   // Publishes feedback(k) (and /clock in lockstep) from a fresh reading of the drives.
   void sampleAndPublish(std::uint64_t k);
   void publishFeedback(std::uint64_t k, bool record);
+  // Runs the callbacks waiting on command_queue_ (references, late commands) without waiting.
+  void takeReferences();
   // Checks and applies the commands of cycle k (held in commands_).
   void apply(std::uint64_t k);
   // Publishes the commands apply(k) applied (commands_) on <axis>/applied_command.
