@@ -23,11 +23,10 @@
 #include <ros/ros.h>
 #include <sched.h>
 
-#include <memory>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <thread>
 
 #include "deferred_wakes.hpp"
