@@ -260,9 +260,10 @@ TEST(TrajectoryGenerator, TheFeedOverrideStretchesTheContourAndBadValuesAreIgnor
 
 TEST(TrajectoryGenerator, AHaltAbortsTheContourRefusesNewOnesAndRecoverRunsTheNext) {
   Cell& c = *cell;
-  // The slow circle (19,000 cycles), so that it still runs when the halt lands however far this
-  // node lags behind the cell.
-  const RunContour r = c.run("circle", 0.6 / 60.0);
+  // A very slow circle (60 mm/min, 189,000 cycles: ~6 s of lockstep at ~30,000 cycles/s), so that
+  // it still runs when the halt lands however far this node lags behind the cell. (At 0.6 m/min,
+  // 19,000 cycles, a cell at 34,000 cycles/s had finished it before the halt came.)
+  const RunContour r = c.run("circle", 0.06 / 60.0);
   ASSERT_TRUE(r.response.success) << r.response.message;
   const RunContour again = c.run("line");
   EXPECT_FALSE(again.response.success);
