@@ -57,9 +57,11 @@ TEST(CellFaults, AControllerUnloadedMidContourHaltsSafelyAndTheCellRecoversWhenI
   ASSERT_TRUE(test::spinUntil([&] { return status.state == "running" && status.cycle > 100; }, 60))
       << "the cell did not start";
 
+  // 60 mm/min, 189,000 cycles: still running when the unload lands, however fast the cell runs
+  // (at 0.6 m/min a cell at ~34,000 cycles/s would be through it in 0.6 s).
   RunContour slow;
   slow.request.contour = "circle";
-  slow.request.feed = 0.6 / 60.0;
+  slow.request.feed = 0.06 / 60.0;
   slow.request.radius = 0.03;
   ASSERT_TRUE(ros::service::call("/cell/trajectory/run", slow));
   ASSERT_TRUE(slow.response.success) << slow.response.message;
