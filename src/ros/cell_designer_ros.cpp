@@ -35,7 +35,7 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   switch_lead_ = static_cast<std::uint64_t>(lead);
   std::string initial_case;
   pnh_.param<std::string>("case", initial_case, "vi");
-  // The commands the bridge applied (cycle k, published as cycle k + 1 begins): not its feedback,
+  // The commands the bridge applied (cycle k, sent once k is applied): not its feedback,
   // whose TCP send to this node would cost the bridge's cycle thread a wake-up of roscpp's poll
   // thread before the controllers compute.
   std::string cycle_topic;

@@ -3,9 +3,8 @@
 // a design id and the cycle at which all axes switch together.
 //
 //   publishes   /cell/design (CellDesignCoefficients, latched)
-//   subscribes  the cycle topic (AxisCommand: the applied commands), to schedule switches ahead of
-//   the running cycle services    ~select_case (SelectCase), ~apply_models (ApplyModels: design on
-//   the velocity-loop
+//   subscribes  the cycle topic (AxisCommand, the applied commands): switches ahead of the cycle
+//   services    ~select_case (SelectCase), ~apply_models (ApplyModels: design on the velocity-loop
 //               models of a plants file, e.g. from /cell/identify, instead of the config's)
 //   dynamic_reconfigure  case_name, alpha, unacceptable_zero_radius, ddob, lpf_order, lpf_cutoff,
 //                        zpetc, zpetc_terms, zpetc_band (cfg/CellDesigner.cfg)
@@ -13,7 +12,7 @@
 //               ~max_preview (int, 8 [samples], the trajectory generator's lead),
 //               ~switch_lead (int, 100 [cycles] after the last cycle seen),
 //               ~blend_cycles (int, 100 [cycles] over which the blocks blend into a new design),
-//               ~cycle_topic (string, "/cell/<first axis>/feedback"),
+//               ~cycle_topic (string, "/cell/<first axis>/applied_command"),
 //               ~design_topic (string, "/cell/design")
 // A design that fails (unstable loop, Lemma 3.1, preview above max_preview) is rejected with a log
 // line naming the reason; the design in force stays, and so do its parameters and models. Every
