@@ -18,8 +18,6 @@
 #include <ros/callback_queue_interface.h>
 #include <ros/console.h>
 
-#include <boost/make_shared.hpp>
-
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -27,6 +25,8 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+
+#include "function_callback.hpp"
 
 namespace pmfbc_motion {
 
@@ -68,7 +68,7 @@ class SerialInlineQueue : public ros::CallbackQueueInterface {
 
   // Runs `work` in this queue's serial order (at once, or on the thread running the queue).
   void post(std::function<void()> work, std::uint64_t owner_id) {
-    addCallback(boost::make_shared<Work>(std::move(work)), owner_id);
+    addCallback(FunctionCallback::of(std::move(work)), owner_id);
   }
 
   // Forgets the owner's callbacks not yet run and waits for one running on another thread (the
@@ -83,17 +83,6 @@ class SerialInlineQueue : public ros::CallbackQueueInterface {
 
  private:
   static constexpr std::uint64_t kNone = UINT64_MAX;
-  class Work : public ros::CallbackInterface {
-   public:
-    explicit Work(std::function<void()> work) : work_(std::move(work)) {}
-    CallResult call() override {
-      work_();
-      return Success;
-    }
-
-   private:
-    std::function<void()> work_;
-  };
   struct Item {
     ros::CallbackInterfacePtr callback;
     std::uint64_t owner_id = 0;

@@ -10,24 +10,13 @@
 #include <thread>
 
 #include "../../src/ros/deferred_wakes.hpp"
+#include "../../src/ros/function_callback.hpp"
 #include "../../src/ros/own_callback_queue.hpp"
 
 namespace pmfbc_motion {
 namespace {
 
 using namespace std::chrono_literals;
-
-class FunctionCallback : public ros::CallbackInterface {
- public:
-  explicit FunctionCallback(std::function<void()> f) : f_(std::move(f)) {}
-  CallResult call() override {
-    f_();
-    return Success;
-  }
-
- private:
-  std::function<void()> f_;
-};
 
 TEST(Doorbell, ARingOutsideAScopeWakesAWaiterAtOnce) {
   auto bell = std::make_shared<Doorbell>();
@@ -116,7 +105,7 @@ TEST(DoorbellQueue, ACallbackAddedInAScopeWakesTheConsumerOnlyAtTheScopesEnd) {
   std::atomic<int> ran{0};
   {
     DeferWakes defer;
-    q.addCallback(boost::make_shared<FunctionCallback>([&] { ++ran; }), 1);
+    q.addCallback(FunctionCallback::of([&] { ++ran; }), 1);
     EXPECT_FALSE(std::async(std::launch::async, [&] { return q.waitForRing(0us); }).get());
   }
   EXPECT_TRUE(std::async(std::launch::async, [&] { return q.waitForRing(10s); }).get());
@@ -128,7 +117,7 @@ TEST(DoorbellQueue, APollingConsumersQueueRingsNobodyAndStillRunsItsCallbacks) {
   DoorbellQueue q;
   q.setRing(false);
   int ran = 0;
-  q.addCallback(boost::make_shared<FunctionCallback>([&] { ++ran; }), 1);
+  q.addCallback(FunctionCallback::of([&] { ++ran; }), 1);
   EXPECT_FALSE(q.waitForRing(0us));
   q.callAvailable();
   EXPECT_EQ(ran, 1);
@@ -137,8 +126,8 @@ TEST(DoorbellQueue, APollingConsumersQueueRingsNobodyAndStillRunsItsCallbacks) {
 TEST(DoorbellQueue, RemoveByIdForgetsThatOwnersCallbacks) {
   DoorbellQueue q;
   int ran = 0;
-  q.addCallback(boost::make_shared<FunctionCallback>([&] { ran += 1; }), 1);
-  q.addCallback(boost::make_shared<FunctionCallback>([&] { ran += 10; }), 2);
+  q.addCallback(FunctionCallback::of([&] { ran += 1; }), 1);
+  q.addCallback(FunctionCallback::of([&] { ran += 10; }), 2);
   q.removeByID(1);
   q.callAvailable();
   EXPECT_EQ(ran, 10);

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "../../src/ros/function_callback.hpp"
 #include "../../src/ros/serial_inline_queue.hpp"
 
 namespace pmfbc_motion {
@@ -20,26 +21,10 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class FunctionCallback : public ros::CallbackInterface {
- public:
-  explicit FunctionCallback(std::function<CallResult()> f) : f_(std::move(f)) {}
-  CallResult call() override { return f_(); }
-
- private:
-  std::function<CallResult()> f_;
-};
-
-ros::CallbackInterfacePtr callback(std::function<void()> f) {
-  return boost::make_shared<FunctionCallback>([f] {
-    f();
-    return ros::CallbackInterface::Success;
-  });
-}
-
 TEST(SerialInlineQueue, RunsACallbackAtOnceOnTheThreadThatAddsIt) {
   SerialInlineQueue q;
   std::thread::id ran_on;
-  q.addCallback(callback([&] { ran_on = std::this_thread::get_id(); }), 1);
+  q.addCallback(FunctionCallback::of([&] { ran_on = std::this_thread::get_id(); }), 1);
   EXPECT_EQ(ran_on, std::this_thread::get_id());
 }
 
@@ -50,7 +35,7 @@ TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
   std::vector<int> order;
   std::thread::id second_ran_on;
   std::thread runner([&] {
-    q.addCallback(callback([&] {
+    q.addCallback(FunctionCallback::of([&] {
                     first_started.set_value();
                     std::lock_guard<std::mutex> lock(publication_lock);  // publishes its output
                     order.push_back(1);
@@ -60,7 +45,7 @@ TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
   std::unique_lock<std::mutex> held(publication_lock);
   first_started.get_future().wait();
   auto added = std::async(std::launch::async, [&] {
-    q.addCallback(callback([&] {
+    q.addCallback(FunctionCallback::of([&] {
                     second_ran_on = std::this_thread::get_id();
                     order.push_back(2);
                   }),
@@ -87,7 +72,7 @@ TEST(SerialInlineQueue, RunsCallbacksOneAtATimeAndEachThreadsInItsOrder) {
   for (int t = 0; t < kThreads; ++t)
     threads.emplace_back([&, t] {
       for (int i = 0; i < kEach; ++i)
-        q.addCallback(callback([&, t, i] {
+        q.addCallback(FunctionCallback::of([&, t, i] {
                         const int now = ++inside;
                         int m = most_inside.load();
                         while (now > m && !most_inside.compare_exchange_weak(m, now)) {
@@ -114,7 +99,7 @@ TEST(SerialInlineQueue, RemoveByIdForgetsWhatWaitsAndWaitsForWhatRuns) {
   std::atomic<bool> forgotten_ran{false};
   std::atomic<bool> kept_ran{false};
   std::thread runner([&] {
-    q.addCallback(callback([&] {
+    q.addCallback(FunctionCallback::of([&] {
                     started.set_value();
                     released.wait();
                     first_done = true;
@@ -122,8 +107,9 @@ TEST(SerialInlineQueue, RemoveByIdForgetsWhatWaitsAndWaitsForWhatRuns) {
                   7);
   });
   started.get_future().wait();
-  q.addCallback(callback([&] { forgotten_ran = true; }), 8);  // left to the runner: pending
-  q.addCallback(callback([&] { kept_ran = true; }), 9);
+  q.addCallback(FunctionCallback::of([&] { forgotten_ran = true; }),
+                8);  // left to the runner: pending
+  q.addCallback(FunctionCallback::of([&] { kept_ran = true; }), 9);
   q.removeByID(8);
   auto removed = std::async(std::launch::async, [&] { q.removeByID(7); });
   EXPECT_EQ(removed.wait_for(100ms), std::future_status::timeout)
@@ -146,16 +132,16 @@ TEST(SerialInlineQueue, ACallbackThatSaysTryAgainRunsAtTheNextArrival) {
                 1);
   EXPECT_EQ(calls, 1);
   bool next_ran = false;
-  q.addCallback(callback([&] { next_ran = true; }), 2);
+  q.addCallback(FunctionCallback::of([&] { next_ran = true; }), 2);
   EXPECT_EQ(calls, 2);
   EXPECT_TRUE(next_ran);
 }
 
 TEST(SerialInlineQueue, ACallbackThatThrowsLeavesTheQueueUsable) {
   SerialInlineQueue q;
-  q.addCallback(callback([] { throw std::runtime_error("boom"); }), 1);
+  q.addCallback(FunctionCallback::of([] { throw std::runtime_error("boom"); }), 1);
   bool ran = false;
-  q.addCallback(callback([&] { ran = true; }), 2);
+  q.addCallback(FunctionCallback::of([&] { ran = true; }), 2);
   EXPECT_TRUE(ran);
 }
 
@@ -163,7 +149,7 @@ TEST(SerialInlineQueue, PostedWorkRunsInTheSameOrder) {
   SerialInlineQueue q;
   std::vector<int> order;
   q.post([&] { order.push_back(1); }, 3);
-  q.addCallback(callback([&] { order.push_back(2); }), 4);
+  q.addCallback(FunctionCallback::of([&] { order.push_back(2); }), 4);
   EXPECT_EQ(order, (std::vector<int>{1, 2}));
 }
 
