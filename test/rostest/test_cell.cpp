@@ -141,7 +141,13 @@ TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
               i.contour_rms * 1e3, i.tracking_rms * 1e3, v.contour_rms * 1e3, v.tracking_rms * 1e3,
               vi.contour_rms * 1e3, vi.tracking_rms * 1e3);
   // Every measured cycle on contour_error (the first contour's first messages may go out before
-  // this node's subscription has connected).
+  // this node's subscription has connected). The report comes on a connection of its own, so the
+  // last contour's last errors may still be on their way when it is in: wait for them first.
+  c.spinUntil(
+      [&] {
+        return c.errors_[v.contour_id] >= v.samples && c.errors_[vi.contour_id] >= vi.samples;
+      },
+      10.0);
   for (const ContourReport* r : {&v, &vi})
     EXPECT_EQ(c.errors_[r->contour_id], r->samples) << "contour_error of contour " << r->contour_id;
   EXPECT_EQ(c.bad_errors_, 0u);
