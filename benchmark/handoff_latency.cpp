@@ -2,7 +2,9 @@
 // condition variable, which is what every message between nodelets costs at least (a callback
 // queue's condition variable and a worker thread). Measured from notify to the woken thread
 // running, (paced) once per 1 ms period like the realtime cycle, the woken thread idle in between,
-// and (back to back) as fast as the two threads can ping-pong, as in lockstep.
+// and (back to back) as fast as the two threads can ping-pong, as in lockstep. Also what the
+// notify itself costs the notifying thread (p50): the system call that wakes the other one, which
+// the bridge's cycle thread pays for every thread it wakes (src/ros/deferred_wakes.hpp).
 //   handoff_latency [CYCLES (100000)]
 // With permission, the notifier runs SCHED_FIFO 80 and the woken thread 70, like the realtime
 // bridge and the nodelet manager (cell.launch). Prints one markdown table row per mode.
@@ -37,7 +39,9 @@ struct Handoff {
   bool stop = false;
 };
 
-pmfbc_motion::CycleStatistics measure(std::uint64_t cycles, bool paced, bool* fifo) {
+// The woken thread's latency; `notify` gets the notifier's cost of each notify.
+pmfbc_motion::CycleStatistics measure(std::uint64_t cycles, bool paced, bool* fifo,
+                                      pmfbc_motion::CycleStatistics* notify) {
   Handoff h;
   pmfbc_motion::CycleStatistics stats;
   std::thread woken([&] {
@@ -62,6 +66,7 @@ pmfbc_motion::CycleStatistics measure(std::uint64_t cycles, bool paced, bool* fi
     h.stamp = pmfbc_motion::monotonicNow();
     ++h.sent;
     h.wake.notify_one();
+    notify->add(pmfbc_motion::monotonicNow() - h.stamp);
     h.done.wait(lock, [&] { return h.taken == h.sent; });
   }
   {
@@ -85,11 +90,13 @@ int main(int argc, char** argv) {
   }
   for (const bool paced : {true, false}) {
     bool fifo = false;
-    const pmfbc_motion::CycleStatistics s = measure(cycles, paced, &fifo);
-    std::printf("| %s | %s | %llu | %.0f us | %.0f us | %.0f us | %.0f us |\n",
+    pmfbc_motion::CycleStatistics notify;
+    const pmfbc_motion::CycleStatistics s = measure(cycles, paced, &fifo, &notify);
+    std::printf("| %s | %s | %llu | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us |\n",
                 paced ? "paced, 1 kHz" : "back to back", fifo ? "SCHED_FIFO" : "normal",
                 static_cast<unsigned long long>(s.count()), s.quantile(0.5) * 1e6,
-                s.quantile(0.99) * 1e6, s.quantile(0.999) * 1e6, s.max() * 1e6);
+                s.quantile(0.99) * 1e6, s.quantile(0.999) * 1e6, s.max() * 1e6,
+                notify.quantile(0.5) * 1e6);
   }
   return 0;
 }

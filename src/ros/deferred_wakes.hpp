@@ -1,12 +1,12 @@
 // Wake-ups of other threads held back while a thread computes the cycle's critical path.
 //
 // Waking a sleeping thread costs the waker a system call and, on this VM, an inter-processor
-// interrupt: ~7 us from a normal thread and ~20 us from a SCHED_FIFO one (the realtime bridge's
-// cycle thread). The bridge's feedback is delivered to every subscriber inside publish(): the
-// controllers (computed inline, no wake-up) and the observers with queues of their own, the
-// trajectory generator first (OwnCallbackQueue). Without this, the first feedback of every cycle
-// paid for waking the generator before the controllers could compute, and the woken generator then
-// contended roscpp's publication lock with the rest of the cycle.
+// interrupt: 13-16 us p50 from a SCHED_FIFO thread, the realtime bridge's cycle thread
+// (benchmark/handoff_latency, "the notify's own cost"). The bridge's feedback is delivered to every
+// subscriber inside publish(): the controllers (computed inline, no wake-up) and the observers with
+// queues of their own, the trajectory generator first (OwnCallbackQueue). Without this, the first
+// feedback of every cycle paid for waking the generator before the controllers could compute, and
+// the woken generator then contended roscpp's publication lock with the rest of the cycle.
 //
 // Within a DeferWakes scope on a thread, a Doorbell rung by that thread is only noted; the scope's
 // end (or flush()) rings the noted ones. The bridge opens one around publishing feedback(k) and

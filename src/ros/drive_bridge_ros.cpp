@@ -291,7 +291,7 @@ void DriveBridgeRos::takeReferences() {
 void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   // The controllers compute their commands inline, in publish(); the observers with queues of
   // their own (the generator) are woken only once those commands are taken, below: each wake-up
-  // costs this thread ~20 us here (deferred_wakes.hpp).
+  // costs this thread 13-16 us here (deferred_wakes.hpp).
   DeferWakes defer;
   for (std::size_t i = 0; i < axes_.size(); ++i) {
     auto f = boost::make_shared<AxisFeedback>();
