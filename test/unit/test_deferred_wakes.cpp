@@ -70,7 +70,7 @@ TEST(Doorbell, FlushRingsWhatWasNotedAndTheScopeGoesOnDeferring) {
   EXPECT_FALSE(a->wait(0ms)) << "flushed twice";
 }
 
-TEST(Doorbell, ADoorbellDestroyedWhileNotedIsNotRung) {
+TEST(Doorbell, ANotedDoorbellIsHeldWeaklySoADestroyedOneIsSkipped) {
   std::weak_ptr<Doorbell> gone;
   auto kept = std::make_shared<Doorbell>();
   {
@@ -81,7 +81,7 @@ TEST(Doorbell, ADoorbellDestroyedWhileNotedIsNotRung) {
     kept->ring();
     bell.reset();  // its queue destroyed (a nodelet unloaded) before the scope ends
   }
-  EXPECT_TRUE(gone.expired());
+  EXPECT_TRUE(gone.expired()) << "the scope kept the doorbell alive";
   EXPECT_TRUE(kept->wait(0ms)) << "the live doorbell noted with it was not rung";
 }
 
