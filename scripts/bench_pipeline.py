@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Pipeline latency and lockstep throughput of the ROS stack (issue: performance).
 
-usage: bench_pipeline.py CYCLES LOCKSTEP_RUNS OUT_MARKDOWN
+usage: bench_pipeline.py CYCLES LOCKSTEP_RUNS OUT_MARKDOWN PIPELINE_CORE
 
-For 2 and 3 axes, (a) the stack as shipped (every block a nodelet in one manager, dispatched
+For 2 and 3 axes, (c) the core library called directly in one thread, paced the same way
+(PIPELINE_CORE: benchmark/pipeline_core's binary, case vi), (a) the stack as shipped (every block a nodelet in one manager, dispatched
 inline), (a') each axis's blocks fused into one nodelet (fused:=true), the same two on the manager's
 worker threads (dispatch:=manager, 2 axes) and (b) the blocks as separate processes over TCPROS
 (nodelet standalone): starts cell.launch in realtime mode for CYCLES cycles at 1 kHz and reads the
@@ -44,6 +45,18 @@ def paper_experiment(args):
     return seconds, reports
 
 
+def core(binary, config, cycles):
+    """(c): the row benchmark/pipeline_core prints, as a dict of floats (seconds)."""
+    out = subprocess.run([binary, config, "vi", str(cycles)], check=True, capture_output=True,
+                         text=True, timeout=cycles / 1000.0 * 2 + 60).stdout
+    return {k: float(v) for k, v in (kv.split("=") for kv in out.split())}
+
+
+def us(seconds):
+    """Microseconds for the table: a decimal below 10 us ((c)'s exact percentiles)."""
+    return "%.1f us" % (seconds * 1e6) if seconds < 1e-5 else "%.0f us" % (seconds * 1e6)
+
+
 def run(args, cycles, timeout):
     env = dict(os.environ)
     launch = subprocess.Popen(["roslaunch", "pmfbc_motion", "cell.launch", "cycles:=%d" % cycles]
@@ -73,7 +86,11 @@ def run(args, cycles, timeout):
 
 
 def main():
-    cycles, lockstep_runs, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+    cycles, lockstep_runs, out, binary = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3], sys.argv[4]
+    limits = {}
+    for axes, config in ((2, "dyna1007.yaml"), (3, "dyna1007_3axis.yaml")):
+        limits[axes] = core(binary, "%s/config/%s" % (ROOT, config), cycles)
+        print("%d axes, (c) the core alone: %s" % (axes, limits[axes]), flush=True)
     # One master for this script's node and every launch (roslaunch uses a running one).
     master = subprocess.Popen(["roscore"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
@@ -115,6 +132,10 @@ def main():
     with open(out, "w") as f:
         f.write("| axes | blocks | cycles | latency p50 | p99 | p99.9 | max | overruns | "
                 "wake-up jitter p99.9 |\n|---|---|---|---|---|---|---|---|---|\n")
+        for axes, c in limits.items():
+            f.write("| %d | (c) the core library called directly, one thread | %d | %s | %s | %s | "
+                    "%s | - | %.0f us |\n" % (axes, c["cycles"], us(c["p50"]), us(c["p99"]),
+                                               us(c["p999"]), us(c["max"]), c["jitter_p999"] * 1e6))
         for axes, name, s in rows:
             if not s:
                 f.write("| %d | %s | no status |\n" % (axes, name))
@@ -122,6 +143,13 @@ def main():
             f.write("| %d | %s | %d | %.0f us | %.0f us | %.0f us | %.0f us | %d | %.0f us |\n" % (
                 axes, name, s.latency_cycles, s.latency_p50 * 1e6, s.latency_p99 * 1e6,
                 s.latency_p999 * 1e6, s.latency_max * 1e6, s.overruns, s.jitter_p999 * 1e6))
+        f.write("\nThe bridge's percentiles are the upper edges of 1 us bins; (c)'s are exact. "
+                "p50 as a multiple of (c)'s (target: (a) within 20 times):\n\n"
+                "| axes | blocks | p50 / (c) p50 |\n|---|---|---|\n")
+        for axes, name, s in rows:
+            if s:
+                f.write("| %d | %s | %.1f |\n" % (axes, name,
+                                                   s.latency_p50 / limits[axes]["p50"]))
         f.write("\n## Lockstep throughput, the whole cell (2 axes, idle), 30000 cycles per run\n\n"
                 "| controllers | runs | mean | min | max | latency p50 (mean) |\n"
                 "|---|---|---|---|---|---|\n")

@@ -59,3 +59,7 @@ add_executable(handoff_latency ${PMFBC_ROOT}/benchmark/handoff_latency.cpp)
 target_include_directories(handoff_latency PRIVATE ${PMFBC_ROOT}/include)
 target_link_libraries(handoff_latency PRIVATE Threads::Threads)
 target_compile_options(handoff_latency PRIVATE ${PMFBC_WARNINGS})
+# (c) of the pipeline latency: the core called directly in one thread, paced at 1 kHz (not a test).
+add_executable(pipeline_core ${PMFBC_ROOT}/benchmark/pipeline_core.cpp)
+target_link_libraries(pipeline_core PRIVATE pmfbc_config Threads::Threads)
+target_compile_options(pipeline_core PRIVATE ${PMFBC_WARNINGS})
