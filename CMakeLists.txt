@@ -81,6 +81,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/design_conversion.cpp
   src/ros/drive_bridge_ros.cpp
   src/ros/identifier_ros.cpp
+  src/ros/intra_topic.cpp
   src/ros/path_conversion.cpp
   src/ros/pmfbc_ros.cpp
   src/ros/trajectory_generator_ros.cpp
@@ -125,6 +126,8 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${target} PRIVATE PMFBC_SOURCE_DIR="${PMFBC_ROOT}")
     add_dependencies(${target} ${PROJECT_NAME}_generate_messages_cpp)
   endfunction()
+  pmfbc_add_rostest_gtest(test_intra_topic test/rostest/intra_topic.test
+    test/rostest/test_intra_topic.cpp ${PROJECT_NAME}_ros)
   pmfbc_add_rostest_gtest(test_closed_loop_lockstep test/rostest/closed_loop_lockstep.test
     test/rostest/test_closed_loop_lockstep.cpp ${PROJECT_NAME}_ros)
   foreach(args "fused:=true" "dispatch:=manager" "fused:=true dispatch:=manager")

@@ -8,7 +8,9 @@
 // when its inputs complete later than this after its first input arrived); dispatch (string,
 // "manager": the callbacks run on the nodelet manager's worker threads, as nodelets' do; "inline":
 // on the thread that delivers each message, one at a time (SerialInlineQueue): a message from a
-// nodelet of the same manager is then computed on its publisher's thread, with no hand-off).
+// nodelet of the same manager is then computed on its publisher's thread, with no hand-off, and
+// the per-cycle inputs (feedback, the other blocks' outputs) come from their publishers in this
+// process directly, not through roscpp: intra_topic.hpp).
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -22,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "intra_topic.hpp"
 #include "pmfbc_motion/control/axis_controller.hpp"
 #include "pmfbc_motion/control/crossfade.hpp"
 #include "pmfbc_motion/control/cycle_join.hpp"
@@ -40,6 +43,13 @@ class BlockDispatch {
   // queue, SerialInlineQueue); stopPosted() forgets what is not run yet and waits for what runs.
   void post(std::function<void()> work);
   void stopPosted();
+  // How the per-cycle inputs are subscribed (IntraSubscriber): inline, directly from publishers in
+  // this process too. (On the manager's queue a direct message would bypass roscpp's bounded
+  // subscription queue.)
+  template <typename M>
+  typename IntraSubscriber<M>::Links inputLinks() const {
+    return inline_ ? IntraSubscriber<M>::Links::kDirectAndRos : IntraSubscriber<M>::Links::kRos;
+  }
 
  private:
   static constexpr std::uint64_t kPosted = 1;  // the owner id of post()'s work (not an address)
@@ -95,6 +105,13 @@ class AxisBlockRos : private BlockDispatch {
   bool acceptFeedbackVelocities(const std::string& topic, std::uint64_t cycle, double v,
                                 double applied_command);
   bool stateDue(std::uint64_t cycle) const { return decimation_ <= 1 || cycle % decimation_ == 0; }
+  // Subscribes a per-cycle input (`topic` in nh_; inputLinks()).
+  template <typename M>
+  void subscribeInput(IntraSubscriber<M>& sub, const std::string& topic,
+                      typename IntraSubscriber<M>::Callback callback) {
+    sub.subscribe(nh_, topic, 100, std::move(callback), inputLinks<M>(),
+                  ros::TransportHints().tcpNoDelay());
+  }
 
   ros::NodeHandle nh_;  // both with the block's callback queue (BlockDispatch)
   ros::NodeHandle pnh_;
@@ -179,7 +196,7 @@ class JoinedInputsRos : public AxisBlockRos {
     output_pub_.publish(out);
   }
 
-  ros::Publisher output_pub_;
+  IntraPublisher<Output> output_pub_;  // directly to the next block (or the bridge) in-process
   CycleJoin<Inputs, Value> join_;
 
  private:

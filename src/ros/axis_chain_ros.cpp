@@ -7,7 +7,7 @@ namespace pmfbc_motion {
 
 AxisChainRos::AxisChainRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     : JoinedInputsRos(nh, pnh, "chain") {
-  output_pub_ = nh_.advertise<AxisCommand>("command", kObserverQueue);
+  output_pub_ = IntraPublisher<AxisCommand>(nh_, "command", kObserverQueue);
   reference_filtered_pub_ = nh_.advertise<AxisReference>("reference_filtered", kObserverQueue);
   control_pub_ = nh_.advertise<AxisCommand>("control", kObserverQueue);
   zpetc_state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
@@ -15,7 +15,8 @@ AxisChainRos::AxisChainRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   ddob_state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   reference_sub_ = nh_.subscribe("reference", 100, &AxisChainRos::onReference, this, hints);
-  feedback_sub_ = nh_.subscribe("feedback", 100, &AxisChainRos::onFeedback, this, hints);
+  subscribeInput<AxisFeedback>(feedback_sub_, "feedback",
+                               [this](const AxisFeedback::ConstPtr& m) { onFeedback(m); });
   start();
 }
 
@@ -89,30 +90,28 @@ void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput
   if (takeHeld(cycle + 1, &next)) offer(0, cycle + 1, next);
 }
 
-// The intermediate signals the block nodelets publish, for rostopic, rosbag and the tests: only
-// while somebody listens (each is an allocation and a dispatch per cycle), the states decimated.
+// The intermediate signals the block nodelets publish, for rostopic, rosbag and the tests, the
+// states decimated; after the cycle's commands are taken (publishObserved: roscpp returns at once
+// from a topic nobody listens to).
 void AxisChainRos::publishObservers(std::uint64_t cycle, const AxisStep& s,
                                     const ChainInput& feedback) {
   const double ts = sample_time_;
-  if (reference_filtered_pub_.getNumSubscribers() > 0) {
-    auto m = boost::make_shared<AxisReference>();
-    m->cycle = cycle;
-    m->position = s.reference_filtered;
-    reference_filtered_pub_.publish(m);
-  }
-  if (control_pub_.getNumSubscribers() > 0) {
-    auto m = boost::make_shared<AxisCommand>();
-    m->cycle = cycle;
-    m->velocity = s.control / ts;
-    control_pub_.publish(m);
-  }
+  auto rf = boost::make_shared<AxisReference>();
+  rf->cycle = cycle;
+  rf->position = s.reference_filtered;
+  publishObserved(reference_filtered_pub_, rf);
+  auto u = boost::make_shared<AxisCommand>();
+  u->cycle = cycle;
+  u->velocity = s.control / ts;
+  publishObserved(control_pub_, u);
   if (!stateDue(cycle)) return;
-  zpetc_state_pub_.publish(
-      zpetcState(cycle, design_id_, controller_->zpetc(), s.reference_filtered));
-  pmfbc_state_pub_.publish(pmfbcState(cycle, design_id_, controller_->feedback(),
-                                      s.reference_filtered, feedback.position, s.control / ts));
-  ddob_state_pub_.publish(
-      ddobState(cycle, design_id_, controller_->ddob(), s.control / ts, s.command / ts, ts));
+  publishObserved(zpetc_state_pub_,
+                  zpetcState(cycle, design_id_, controller_->zpetc(), s.reference_filtered));
+  publishObserved(pmfbc_state_pub_,
+                  pmfbcState(cycle, design_id_, controller_->feedback(), s.reference_filtered,
+                             feedback.position, s.control / ts));
+  publishObserved(ddob_state_pub_, ddobState(cycle, design_id_, controller_->ddob(), s.control / ts,
+                                             s.command / ts, ts));
 }
 
 }  // namespace pmfbc_motion

@@ -46,7 +46,7 @@ class AxisChainRos : public JoinedInputsRos<2, ChainInput, AxisCommand> {
   std::optional<AxisBlocks> next_;
   bool primed_ = false;
   ros::Subscriber reference_sub_;
-  ros::Subscriber feedback_sub_;
+  IntraSubscriber<AxisFeedback> feedback_sub_;
   ros::Publisher reference_filtered_pub_;
   ros::Publisher control_pub_;
   ros::Publisher zpetc_state_pub_;

@@ -7,23 +7,16 @@
 namespace pmfbc_motion {
 
 DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "ddob") {
-  output_pub_ = nh_.advertise<AxisCommand>("command", kObserverQueue);
+  output_pub_ = IntraPublisher<AxisCommand>(nh_, "command", kObserverQueue);
   state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
-  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  control_sub_ = nh_.subscribe<AxisCommand>(
-      "control", 100,
-      [this](const AxisCommand::ConstPtr& m) {
-        if (acceptVelocity("control", m->cycle, m->velocity))
-          offer(0, m->cycle, DdobInput{m->velocity, 0.0});
-      },
-      ros::VoidConstPtr(), hints);
-  feedback_sub_ = nh_.subscribe<AxisFeedback>(
-      "feedback", 100,
-      [this](const AxisFeedback::ConstPtr& m) {
-        if (acceptFeedbackVelocities("feedback", m->cycle, m->velocity, m->applied_command))
-          offer(1, m->cycle, DdobInput{m->velocity, m->applied_command});
-      },
-      ros::VoidConstPtr(), hints);
+  subscribeInput<AxisCommand>(control_sub_, "control", [this](const AxisCommand::ConstPtr& m) {
+    if (acceptVelocity("control", m->cycle, m->velocity))
+      offer(0, m->cycle, DdobInput{m->velocity, 0.0});
+  });
+  subscribeInput<AxisFeedback>(feedback_sub_, "feedback", [this](const AxisFeedback::ConstPtr& m) {
+    if (acceptFeedbackVelocities("feedback", m->cycle, m->velocity, m->applied_command))
+      offer(1, m->cycle, DdobInput{m->velocity, m->applied_command});
+  });
   start();
 }
 
@@ -46,8 +39,8 @@ void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& valu
   publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle))
-    state_pub_.publish(
-        ddobState(cycle, design_id_, block_->current(), u, out->velocity, sample_time_));
+    publishObserved(state_pub_, ddobState(cycle, design_id_, block_->current(), u, out->velocity,
+                                          sample_time_));
 }
 
 }  // namespace pmfbc_motion

@@ -29,8 +29,8 @@ class DdobRos
   DdobBlock make(const AxisRuntimeDesign& design, std::size_t max_preview) const override;
   void offer(std::size_t slot, std::uint64_t cycle, const DdobInput& value);
 
-  ros::Subscriber control_sub_;
-  ros::Subscriber feedback_sub_;
+  IntraSubscriber<AxisCommand> control_sub_;
+  IntraSubscriber<AxisFeedback> feedback_sub_;
   ros::Publisher state_pub_;
 };
 

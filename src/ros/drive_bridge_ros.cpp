@@ -142,14 +142,14 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   references_.resize(n);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   for (std::size_t i = 0; i < n; ++i) {
-    feedback_pub_.push_back(nh_.advertise<AxisFeedback>(axes_[i] + "/feedback", kTopicQueue));
+    feedback_pub_.emplace_back(nh_, axes_[i] + "/feedback", kTopicQueue);
     applied_pub_.push_back(nh_.advertise<AxisCommand>(axes_[i] + "/applied_command", kTopicQueue));
-    ros::SubscribeOptions command_options;
-    command_options.initByFullCallbackType<const AxisCommand::ConstPtr&>(
-        axes_[i] + "/command", 100, [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); });
-    command_options.transport_hints = hints;
-    command_options.callback_queue = &command_queue_;
-    subs_.push_back(nh_.subscribe(command_options));
+    // Directly from a controller in this manager (intra_topic.hpp), through ROS from elsewhere.
+    command_subs_.push_back(std::make_unique<IntraSubscriber<AxisCommand>>());
+    command_subs_.back()->subscribe(
+        nh_, axes_[i] + "/command", 100,
+        [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); },
+        IntraSubscriber<AxisCommand>::Links::kDirectAndRos, hints, &command_queue_);
     // The references on the commands' queue too: served by the cycle thread, which takes them
     // while it takes the commands (on the manager's queue each would wake its dispatch thread
     // and a worker, two wake-ups per axis and cycle).
@@ -293,6 +293,10 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   // their own (the generator) are woken only once those commands are taken, below: each wake-up
   // costs this thread 13-16 us here (deferred_wakes.hpp).
   DeferWakes defer;
+  // The controllers in this manager get each feedback directly, and their commands come back the
+  // same way; every ROS publish (the feedback to the observers, the controllers' outputs to
+  // theirs) waits until the commands are taken (intra_topic.hpp).
+  DeferObservers observers;
   for (std::size_t i = 0; i < axes_.size(); ++i) {
     auto f = boost::make_shared<AxisFeedback>();
     f->cycle = k;
@@ -408,9 +412,9 @@ void DriveBridgeRos::waitForControllers() {
              std::to_string(feedback_pub_[i].getNumSubscribers()) + " of " +
              std::to_string(min_feedback_subscribers_) + " subscribers)";
     }
-    for (const ros::Subscriber& s : subs_)
-      if (s.getTopic().find("/command") != std::string::npos && s.getNumPublishers() == 0)
-        m += " " + s.getTopic() + " (no publisher)";
+    for (std::size_t i = 0; i < axes_.size(); ++i)
+      if (command_subs_[i]->getNumPublishers() == 0)
+        m += " " + nh_.resolveName(axes_[i] + "/command") + " (no publisher)";
     return m;
   };
   for (std::string m = missing(); !stop_ && ros::ok() && !m.empty(); m = missing()) {

@@ -21,8 +21,10 @@
 //               what the drive got after the limits: zero when halted), /cell/joint_states,
 //               /cell/bridge_status (BridgeStatus, latched), tf machine -> tool, /clock (lockstep),
 //               /diagnostics
-//   subscribes  /cell/<axis>/command (AxisCommand), /cell/<axis>/reference (AxisReference, for the
-//               following error), /cell/estop (std_msgs/Bool), /cell/design and the blocks' acks
+//               (the feedback reaches controllers in this manager directly, intra_topic.hpp)
+//   subscribes  /cell/<axis>/command (AxisCommand; directly from a controller in this manager),
+//               /cell/<axis>/reference (AxisReference, for the following error), /cell/estop
+//               (std_msgs/Bool), /cell/design and the blocks' acks
 //   services    /cell/halt, /cell/recover (std_srvs/Trigger)
 //   parameters  ~config (string, required), ~backend (simulated | hal), ~hal_key (0x504d4642),
 //               ~mode (lockstep), ~command_timeout (2.0 s),
@@ -40,6 +42,7 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/DesignAck.h>
@@ -61,6 +64,7 @@
 #include <thread>
 
 #include "clock_thread.hpp"
+#include "intra_topic.hpp"
 #include "pmfbc_motion/drive/cycle_statistics.hpp"
 #include "pmfbc_motion/drive/drive.hpp"
 #include "pmfbc_motion/drive/excitation_player.hpp"
@@ -143,7 +147,7 @@ class DriveBridgeRos {
   std::string machine_frame_;
   std::string tool_frame_;
 
-  std::vector<ros::Publisher> feedback_pub_;
+  std::vector<IntraPublisher<AxisFeedback>> feedback_pub_;
   std::vector<ros::Publisher> applied_pub_;
   std::unique_ptr<ClockThread> clock_;  // lockstep: /clock
   double clock_offset_ = 0.0;  // [s] sim time at cycle 0 (the last clock of a bridge before)
@@ -155,6 +159,7 @@ class DriveBridgeRos {
   // taken at once; one from another thread wakes it directly, instead of the manager's dispatch
   // thread and then a worker. Declared before the subscriptions, which must go first.
   ros::CallbackQueue command_queue_;
+  std::vector<std::unique_ptr<IntraSubscriber<AxisCommand>>> command_subs_;
   std::vector<ros::Subscriber> subs_;
   ros::ServiceServer halt_srv_;
   ros::ServiceServer recover_srv_;

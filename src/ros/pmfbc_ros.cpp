@@ -8,23 +8,17 @@
 namespace pmfbc_motion {
 
 PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "pmfbc") {
-  output_pub_ = nh_.advertise<AxisCommand>("control", kObserverQueue);
+  output_pub_ = IntraPublisher<AxisCommand>(nh_, "control", kObserverQueue);
   state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
-  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  reference_sub_ = nh_.subscribe<AxisReference>(
-      "reference_filtered", 100,
-      [this](const AxisReference::ConstPtr& m) {
-        if (acceptPosition("reference_filtered", m->cycle, m->position) &&
-            !holdAhead(0, m->cycle, m->position))
-          offer(0, m->cycle, m->position);
-      },
-      ros::VoidConstPtr(), hints);
-  feedback_sub_ = nh_.subscribe<AxisFeedback>(
-      "feedback", 100,
-      [this](const AxisFeedback::ConstPtr& m) {
-        if (acceptPosition("feedback", m->cycle, m->position)) offer(1, m->cycle, m->position);
-      },
-      ros::VoidConstPtr(), hints);
+  subscribeInput<AxisReference>(reference_sub_, "reference_filtered",
+                                [this](const AxisReference::ConstPtr& m) {
+                                  if (acceptPosition("reference_filtered", m->cycle, m->position) &&
+                                      !holdAhead(0, m->cycle, m->position))
+                                    offer(0, m->cycle, m->position);
+                                });
+  subscribeInput<AxisFeedback>(feedback_sub_, "feedback", [this](const AxisFeedback::ConstPtr& m) {
+    if (acceptPosition("feedback", m->cycle, m->position)) offer(1, m->cycle, m->position);
+  });
   start();
 }
 
@@ -46,7 +40,8 @@ void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
   publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle))
-    state_pub_.publish(pmfbcState(cycle, design_id_, block_->current(), rf, a, out->velocity));
+    publishObserved(state_pub_,
+                    pmfbcState(cycle, design_id_, block_->current(), rf, a, out->velocity));
   double next = 0.0;
   if (takeHeld(cycle + 1, &next)) offer(0, cycle + 1, next);
 }

@@ -23,8 +23,8 @@ class PmfbcRos : public JoinedBlockRos<FeedbackBlock, 2, double, AxisCommand> { 
   FeedbackBlock make(const AxisRuntimeDesign& design, std::size_t max_preview) const override;
   void offer(std::size_t slot, std::uint64_t cycle, double value);
 
-  ros::Subscriber reference_sub_;
-  ros::Subscriber feedback_sub_;
+  IntraSubscriber<AxisReference> reference_sub_;
+  IntraSubscriber<AxisFeedback> feedback_sub_;
   ros::Publisher state_pub_;
 };
 

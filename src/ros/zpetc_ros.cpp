@@ -8,7 +8,7 @@
 namespace pmfbc_motion {
 
 ZpetcRos::ZpetcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "zpetc") {
-  output_pub_ = nh_.advertise<AxisReference>("reference_filtered", kObserverQueue);
+  output_pub_ = IntraPublisher<AxisReference>(nh_, "reference_filtered", kObserverQueue);
   state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
   reference_sub_ = nh_.subscribe("reference", 100, &ZpetcRos::onReference, this,
                                  ros::TransportHints().tcpNoDelay());
@@ -47,7 +47,8 @@ void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
   out->position = block_->step(msg->position);
   publishOutput(out);
   cycleDone(msg->cycle);
-  if (stateDue(k)) state_pub_.publish(zpetcState(k, design_id_, block_->current(), out->position));
+  if (stateDue(k))
+    publishObserved(state_pub_, zpetcState(k, design_id_, block_->current(), out->position));
 }
 
 }  // namespace pmfbc_motion

@@ -1,0 +1,284 @@
+// The per-cycle topics between nodelets of one process (feedback -> the controllers -> the
+// commands), delivered directly; everybody else gets them through ROS, after the cycle's critical
+// path.
+//
+// roscpp's delivery costs the publishing thread, per message: its process-wide publication lock,
+// the topic looked up by name, the subscriber links, and per subscriber a deserializer and a queue
+// item allocated. On the realtime bridge's thread, cold after each period's sleep, that was most of
+// the time from publishing feedback(k) to holding the commands (16 us for the first axis, 6 us for
+// the second, against ~1.5 us for the computation alone: benchmark/pipeline_core).
+//
+// An IntraPublisher hands each message first to the IntraSubscribers of its topic in this process
+// (a process-wide table by topic name and message type), into each one's callback queue: the same
+// message, no copy, no serialization. A block dispatched inline (SerialInlineQueue) computes it at
+// once on the publisher's thread; the bridge's command queue takes it when the cycle thread runs
+// it. Then it publishes the message on its ros::Publisher, for every other subscriber: the
+// observers in this process (contour monitor, trajectory generator), rostopic, rosbag, other
+// processes. Within a DeferObservers scope on the publishing thread that publish is held until
+// the scope ends (the bridge opens one around feedback(k) and taking the commands).
+//
+// An IntraSubscriber takes its topic through ROS as usual (kRos), or directly from the
+// IntraPublishers in this process and through ROS from everyone else (kDirectAndRos: a controller
+// dispatched inline, the drive bridge's commands). The copy roscpp then delivers of a message the
+// subscriber already had directly (the same message object) is dropped, so each message is taken
+// once, whoever publishes it (a relay, rostopic pub, a test, a process of its own). The ROS graph
+// is as without the direct links; what they cost is roscpp's delivery of that copy, after the
+// critical path.
+//
+// Lifetime: a subscriber's link is cut under its own mutex, which a delivery holds while it adds
+// to the subscriber's queue; then the queue forgets what is left (removeByID, which for
+// SerialInlineQueue also waits for a callback running elsewhere). So no callback of a subscriber
+// runs once shutdown() (or its destructor) has returned.
+#pragma once
+
+#include <ros/callback_queue.h>
+#include <ros/callback_queue_interface.h>
+#include <ros/ros.h>
+
+#include <boost/make_shared.hpp>
+#include <boost/shared_ptr.hpp>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace pmfbc_motion {
+
+// Holds the calling thread's observer publishes (IntraPublisher, publishObserved) until its end;
+// scopes nest, the outermost publishes, in order. Nothing is allocated per cycle once the thread's
+// list has grown to the cycle's size.
+class DeferObservers {
+ public:
+  DeferObservers() { ++state().depth; }
+  ~DeferObservers() {
+    if (--state().depth == 0) flush();
+  }
+  DeferObservers(const DeferObservers&) = delete;
+  DeferObservers& operator=(const DeferObservers&) = delete;
+
+  // Publishes `m` on `pub` now, or at the end of the calling thread's scope.
+  template <typename M>
+  static void publish(const ros::Publisher& pub, const boost::shared_ptr<const M>& m) {
+    State& s = state();
+    if (s.depth == 0) return pub.publish(m);
+    s.held.push_back(
+        Held{pub, m, [](const ros::Publisher& p, const boost::shared_ptr<const void>& v) {
+               p.publish(boost::static_pointer_cast<const M>(v));
+             }});
+  }
+  // Publishes what this thread holds (and what those publishes add meanwhile).
+  static void flush();
+
+ private:
+  struct Held {
+    ros::Publisher pub;
+    boost::shared_ptr<const void> message;
+    void (*publish)(const ros::Publisher&, const boost::shared_ptr<const void>&);
+  };
+  struct State {
+    int depth = 0;
+    bool flushing = false;
+    std::vector<Held> held;
+  };
+  static State& state();
+};
+
+// A publish for observers (a block's state, an intermediate signal): now, or at the end of the
+// calling thread's DeferObservers scope.
+template <typename M>
+void publishObserved(const ros::Publisher& pub, const boost::shared_ptr<M>& m) {
+  DeferObservers::publish<typename std::remove_const<M>::type>(pub, m);
+}
+
+// What the direct links of one topic share (keyed by its resolved name and message type).
+class IntraChannelBase {
+ public:
+  virtual ~IntraChannelBase() = default;
+
+ protected:
+  mutable std::mutex mutex_;
+};
+
+// The table of channels, process-wide (intra_topic.cpp): the channel of `key`, made by `make` when
+// there is none (a channel lives while a publisher or subscriber holds it).
+std::shared_ptr<IntraChannelBase> intraChannel(
+    const std::string& key, const std::function<std::shared_ptr<IntraChannelBase>()>& make);
+
+template <typename M>
+class IntraChannel : public IntraChannelBase {
+ public:
+  using Callback = std::function<void(const boost::shared_ptr<const M>&)>;
+  struct Link {
+    std::mutex mutex;  // held by a delivery while it adds to `queue`; shutdown takes it to cut
+    bool alive = true;
+    ros::CallbackQueueInterface* queue = nullptr;
+    Callback callback;
+  };
+  using Links = std::vector<std::shared_ptr<Link>>;
+
+  static std::shared_ptr<IntraChannel> of(const std::string& resolved_topic) {
+    const std::string key =
+        resolved_topic + " " + ros::message_traits::MD5Sum<M>::value();  // a type of its own
+    return std::static_pointer_cast<IntraChannel>(
+        intraChannel(key, [] { return std::make_shared<IntraChannel>(); }));
+  }
+
+  void link(const std::shared_ptr<Link>& l) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto next = std::make_shared<Links>(*links_);
+    next->push_back(l);
+    links_ = std::move(next);
+  }
+  void unlink(const std::shared_ptr<Link>& l) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto next = std::make_shared<Links>();
+      for (const auto& other : *links_)
+        if (other != l) next->push_back(other);
+      links_ = std::move(next);
+    }
+    std::lock_guard<std::mutex> lock(l->mutex);  // waits for a delivery adding to its queue
+    l->alive = false;
+  }
+
+  void deliver(const boost::shared_ptr<const M>& m) const {
+    std::shared_ptr<const Links> links;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      links = links_;
+    }
+    for (const auto& l : *links) {
+      std::lock_guard<std::mutex> lock(l->mutex);
+      if (l->alive)
+        l->queue->addCallback(boost::make_shared<Delivery>(l, m),
+                              reinterpret_cast<std::uint64_t>(l.get()));
+    }
+  }
+
+ private:
+  class Delivery : public ros::CallbackInterface {
+   public:
+    Delivery(std::shared_ptr<Link> link, boost::shared_ptr<const M> m)
+        : link_(std::move(link)), message_(std::move(m)) {}
+    CallResult call() override {
+      link_->callback(message_);
+      return Success;
+    }
+
+   private:
+    std::shared_ptr<Link> link_;
+    boost::shared_ptr<const M> message_;
+  };
+
+  std::shared_ptr<const Links> links_ = std::make_shared<Links>();
+};
+
+// A ros::Publisher that first delivers to the direct subscribers of its topic in this process.
+template <typename M>
+class IntraPublisher {
+ public:
+  IntraPublisher() = default;
+  IntraPublisher(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue_size)
+      : pub_(nh.advertise<M>(topic, queue_size)), channel_(IntraChannel<M>::of(pub_.getTopic())) {}
+
+  void publish(const boost::shared_ptr<const M>& m) const {
+    channel_->deliver(m);
+    DeferObservers::publish(pub_, m);
+  }
+  // Through ROS (every direct subscriber is one there too).
+  std::uint32_t getNumSubscribers() const { return pub_.getNumSubscribers(); }
+  std::string getTopic() const { return pub_.getTopic(); }
+
+ private:
+  ros::Publisher pub_;
+  std::shared_ptr<IntraChannel<M>> channel_;
+};
+
+// The subscriber side: direct, through ROS, or both (the file's header).
+template <typename M>
+class IntraSubscriber {
+ public:
+  enum class Links { kRos, kDirectAndRos };
+  using Callback = typename IntraChannel<M>::Callback;
+
+  IntraSubscriber() = default;
+  IntraSubscriber(const IntraSubscriber&) = delete;
+  IntraSubscriber& operator=(const IntraSubscriber&) = delete;
+  ~IntraSubscriber() { shutdown(); }
+
+  // Subscribes (once); the callbacks run on `queue` (nullptr: nh's). The topic is resolved in nh.
+  void subscribe(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue_size,
+                 Callback callback, Links links, const ros::TransportHints& hints,
+                 ros::CallbackQueueInterface* queue = nullptr) {
+    state_ = std::make_shared<State>();
+    state_->callback = std::move(callback);
+    if (queue == nullptr) queue = nh.getCallbackQueue();
+    if (queue == nullptr) queue = ros::getGlobalCallbackQueue();
+    const bool direct = links == Links::kDirectAndRos;
+    ros::SubscribeOptions o;
+    const std::shared_ptr<State> s = state_;
+    o.initByFullCallbackType<const boost::shared_ptr<const M>&>(
+        topic, queue_size, [s, direct](const boost::shared_ptr<const M>& m) {
+          if (!direct || !s->tookDirectly(m)) s->callback(m);
+        });
+    o.transport_hints = hints;
+    o.callback_queue = queue;
+    sub_ = nh.subscribe(o);
+    if (direct) {
+      channel_ = IntraChannel<M>::of(nh.resolveName(topic));
+      link_ = std::make_shared<typename IntraChannel<M>::Link>();
+      link_->queue = queue;
+      const std::shared_ptr<State> s = state_;
+      link_->callback = [s](const boost::shared_ptr<const M>& m) {
+        s->noteDirect(m);
+        s->callback(m);
+      };
+      channel_->link(link_);
+    }
+  }
+
+  // No callback runs after this returns.
+  void shutdown() {
+    if (link_) {
+      channel_->unlink(link_);
+      link_->queue->removeByID(reinterpret_cast<std::uint64_t>(link_.get()));
+      link_.reset();
+    }
+    sub_.shutdown();
+  }
+  // Publishers of the topic, through ROS (the direct ones too).
+  std::uint32_t getNumPublishers() const { return sub_.getNumPublishers(); }
+
+ private:
+  // The callback and the messages taken directly that roscpp may deliver again. Both deliveries
+  // run on the subscriber's queue, one at a time: no lock.
+  struct State {
+    static constexpr std::size_t kRecent = 16;
+    Callback callback;
+    std::array<boost::shared_ptr<const M>, kRecent> recent;
+    std::size_t next = 0;
+    void noteDirect(const boost::shared_ptr<const M>& m) {
+      recent[next] = m;
+      next = (next + 1) % kRecent;
+    }
+    bool tookDirectly(const boost::shared_ptr<const M>& m) {
+      for (auto& r : recent)
+        if (r == m) {
+          r.reset();
+          return true;
+        }
+      return false;
+    }
+  };
+  std::shared_ptr<State> state_;
+  std::shared_ptr<IntraChannel<M>> channel_;
+  std::shared_ptr<typename IntraChannel<M>::Link> link_;
+  ros::Subscriber sub_;
+};
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,215 @@
+// The direct links between nodelets of one process (src/ros/intra_topic.hpp), in one node with a
+// master: what an IntraPublisher hands an IntraSubscriber directly runs at once on the publishing
+// thread (inline queue) and is taken once although roscpp delivers it too; messages of a plain
+// publisher come through ROS; observers' publishes wait for a DeferObservers scope's end; no
+// callback runs after shutdown(), which waits for one running on another thread.
+#include <gtest/gtest.h>
+#include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <ros/ros.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "../../src/ros/intra_topic.hpp"
+#include "../../src/ros/serial_inline_queue.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+using Command = AxisCommand;
+using Sub = IntraSubscriber<Command>;
+
+boost::shared_ptr<Command> command(std::uint64_t cycle) {
+  auto m = boost::make_shared<Command>();
+  m->cycle = cycle;
+  m->velocity = 1e-3 * static_cast<double>(cycle);
+  return m;
+}
+
+// Until `done` or 10 s (roscpp connects and delivers on its own threads).
+template <typename Done>
+bool waitFor(Done done) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!done() && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return done();
+}
+
+// What a subscriber took, under a lock (ROS delivers on the poll thread).
+struct Taken {
+  std::mutex mutex;
+  std::vector<std::uint64_t> cycles;
+  std::vector<const Command*> messages;
+  std::thread::id thread;
+  void add(const Command::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    cycles.push_back(m->cycle);
+    messages.push_back(m.get());
+    thread = std::this_thread::get_id();
+  }
+  std::size_t size() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return cycles.size();
+  }
+};
+
+class IntraTopic : public ::testing::Test {
+ protected:
+  ros::NodeHandle nh_{"~"};
+  SerialInlineQueue queue_;
+};
+
+TEST_F(IntraTopic, ChannelsAreOnePerTopicAndType) {
+  EXPECT_EQ(IntraChannel<Command>::of("/intra/a"), IntraChannel<Command>::of("/intra/a"));
+  EXPECT_NE(IntraChannel<Command>::of("/intra/a"), IntraChannel<Command>::of("/intra/b"));
+  EXPECT_NE(static_cast<const void*>(IntraChannel<Command>::of("/intra/a").get()),
+            static_cast<const void*>(IntraChannel<AxisFeedback>::of("/intra/a").get()));
+}
+
+TEST_F(IntraTopic, ADirectMessageIsComputedOnThePublishersThreadBeforePublishReturns) {
+  IntraPublisher<Command> pub(nh_, "direct", 10);
+  Taken taken;
+  Sub sub;
+  sub.subscribe(
+      nh_, "direct", 10, [&](const Command::ConstPtr& m) { taken.add(m); },
+      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  const auto m = command(7);
+  pub.publish(m);
+  ASSERT_EQ(taken.size(), 1u);  // before publish() returned, with no ROS link needed
+  EXPECT_EQ(taken.messages[0], m.get());
+  EXPECT_EQ(taken.thread, std::this_thread::get_id());
+}
+
+TEST_F(IntraTopic, EachMessageIsTakenOnceThoughRosDeliversItToo) {
+  IntraPublisher<Command> pub(nh_, "once", 1000);
+  Taken taken;
+  Taken observed;  // a plain subscriber in this process: when it has all, ROS delivered all
+  Sub sub;
+  sub.subscribe(
+      nh_, "once", 1000, [&](const Command::ConstPtr& m) { taken.add(m); },
+      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  ros::SubscribeOptions o;
+  o.initByFullCallbackType<const Command::ConstPtr&>(
+      "once", 1000, [&](const Command::ConstPtr& m) { observed.add(m); });
+  o.callback_queue = &queue_;  // after the subscriber's own ROS copy, in the same order
+  ros::Subscriber observer = nh_.subscribe(o);
+  ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
+  for (std::uint64_t k = 0; k < 100; ++k) pub.publish(command(k));
+  ASSERT_TRUE(waitFor([&] { return observed.size() == 100; })) << observed.size();
+  std::lock_guard<std::mutex> lock(taken.mutex);
+  ASSERT_EQ(taken.cycles.size(), 100u);
+  for (std::uint64_t k = 0; k < 100; ++k) EXPECT_EQ(taken.cycles[k], k);
+}
+
+TEST_F(IntraTopic, APlainPublishersMessagesComeThroughRos) {
+  ros::Publisher plain = nh_.advertise<Command>("plain", 100);
+  Taken taken;
+  Sub sub;
+  sub.subscribe(
+      nh_, "plain", 100, [&](const Command::ConstPtr& m) { taken.add(m); },
+      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  ASSERT_TRUE(waitFor([&] { return plain.getNumSubscribers() > 0; })) << "no ROS link";
+  for (std::uint64_t k = 0; k < 10; ++k) plain.publish(command(k));
+  EXPECT_TRUE(waitFor([&] { return taken.size() == 10; })) << taken.size();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(taken.size(), 10u);  // no more either
+}
+
+TEST_F(IntraTopic, ObserversGetTheMessageAtTheScopesEnd) {
+  IntraPublisher<Command> pub(nh_, "deferred", 10);
+  Taken taken;
+  Taken observed;
+  Sub sub;
+  sub.subscribe(
+      nh_, "deferred", 10, [&](const Command::ConstPtr& m) { taken.add(m); },
+      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  SerialInlineQueue observer_queue;  // runs the observer inside roscpp's publish
+  ros::SubscribeOptions o;
+  o.initByFullCallbackType<const Command::ConstPtr&>(
+      "deferred", 10, [&](const Command::ConstPtr& m) { observed.add(m); });
+  o.callback_queue = &observer_queue;
+  ros::Subscriber observer = nh_.subscribe(o);
+  ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
+  {
+    DeferObservers scope;
+    pub.publish(command(1));
+    pub.publish(command(2));
+    EXPECT_EQ(taken.size(), 2u);
+    EXPECT_EQ(observed.size(), 0u);  // held
+  }
+  ASSERT_EQ(observed.size(), 2u);  // published in the scope's end, in order, on this thread
+  EXPECT_EQ(observed.cycles[0], 1u);
+  EXPECT_EQ(observed.cycles[1], 2u);
+  EXPECT_EQ(taken.size(), 2u);  // the ROS copies dropped
+}
+
+TEST_F(IntraTopic, NoCallbackAfterShutdown) {
+  IntraPublisher<Command> pub(nh_, "shutdown", 10);
+  Taken taken;
+  Sub sub;
+  sub.subscribe(
+      nh_, "shutdown", 10, [&](const Command::ConstPtr& m) { taken.add(m); },
+      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  pub.publish(command(1));
+  sub.shutdown();
+  pub.publish(command(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(taken.size(), 1u);
+  EXPECT_EQ(taken.cycles[0], 1u);
+}
+
+TEST_F(IntraTopic, ShutdownWaitsForACallbackRunningOnAnotherThread) {
+  IntraPublisher<Command> pub(nh_, "busy", 10);
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool running = false;
+  bool release = false;
+  Sub sub;
+  sub.subscribe(
+      nh_, "busy", 10,
+      [&](const Command::ConstPtr&) {
+        std::unique_lock<std::mutex> lock(mutex);
+        running = true;
+        cv.notify_all();
+        cv.wait(lock, [&] { return release; });
+      },
+      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  std::thread publisher([&] { pub.publish(command(1)); });
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    cv.wait(lock, [&] { return running; });
+  }
+  std::atomic<bool> shut{false};
+  std::thread closer([&] {
+    sub.shutdown();
+    shut = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(shut) << "shutdown() returned while the callback ran";
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    release = true;
+  }
+  cv.notify_all();
+  closer.join();
+  publisher.join();
+  EXPECT_TRUE(shut);
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_intra_topic");
+  ros::AsyncSpinner spinner(1);  // the global queue (nothing here uses it) and roscpp's own work
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  ros::shutdown();
+  return result;
+}
