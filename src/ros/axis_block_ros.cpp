@@ -20,7 +20,7 @@ std::string join(const std::vector<std::string>& names) {
 
 BlockDispatch::BlockDispatch(const ros::NodeHandle& pnh) {
   std::string dispatch;
-  pnh.param<std::string>("dispatch", dispatch, "manager");
+  pnh.param<std::string>("dispatch", dispatch, "inline");  // as the launch files
   if (dispatch != "manager" && dispatch != "inline")
     throw std::invalid_argument(pnh.resolveName("dispatch") + ": must be manager or inline, got '" +
                                 dispatch + "'");

@@ -6,11 +6,11 @@
 // Parameters (private): axis (string, required); design_topic (string, "/cell/design");
 // state_rate (double [Hz], 50; 0 = every cycle); late_after (double [s], 0.0005: a cycle is late
 // when its inputs complete later than this after its first input arrived); dispatch (string,
-// "manager": the callbacks run on the nodelet manager's worker threads, as nodelets' do; "inline":
-// on the thread that delivers each message, one at a time (SerialInlineQueue): a message from a
-// nodelet of the same manager is then computed on its publisher's thread, with no hand-off, and
-// the per-cycle inputs (feedback, the other blocks' outputs) come from their publishers in this
-// process directly, not through roscpp: intra_topic.hpp).
+// "inline": the callbacks run on the thread that delivers each message, one at a time
+// (SerialInlineQueue): a message from a nodelet of the same manager is then computed on its
+// publisher's thread, with no hand-off, and the per-cycle inputs (feedback, the other blocks'
+// outputs) come from their publishers in this process directly, not through roscpp:
+// intra_topic.hpp; "manager": on the nodelet manager's worker threads, as nodelets' do).
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>

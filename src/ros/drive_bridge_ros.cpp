@@ -293,10 +293,12 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   // their own (the generator) are woken only once those commands are taken, below: each wake-up
   // costs this thread 13-16 us here (deferred_wakes.hpp).
   DeferWakes defer;
-  // The controllers in this manager get each feedback directly, and their commands come back the
-  // same way; every ROS publish (the feedback to the observers, the controllers' outputs to
-  // theirs) waits until the commands are taken (intra_topic.hpp).
-  DeferObservers observers;
+  // Realtime and HAL: the controllers in this manager get each feedback directly, and their
+  // commands come back the same way; every ROS publish (the feedback to the observers, the
+  // controllers' outputs to theirs) waits until the commands are taken. Not in lockstep, where
+  // roscpp alone is cheaper per cycle (intra_topic.hpp).
+  std::optional<DeferObservers> observers;
+  if (!lockstep_) observers.emplace();
   for (std::size_t i = 0; i < axes_.size(); ++i) {
     auto f = boost::make_shared<AxisFeedback>();
     f->cycle = k;

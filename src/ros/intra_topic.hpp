@@ -8,14 +8,18 @@
 // the time from publishing feedback(k) to holding the commands (16 us for the first axis, 6 us for
 // the second, against ~1.5 us for the computation alone: benchmark/pipeline_core).
 //
-// An IntraPublisher hands each message first to the IntraSubscribers of its topic in this process
-// (a process-wide table by topic name and message type), into each one's callback queue: the same
-// message, no copy, no serialization. A block dispatched inline (SerialInlineQueue) computes it at
-// once on the publisher's thread; the bridge's command queue takes it when the cycle thread runs
-// it. Then it publishes the message on its ros::Publisher, for every other subscriber: the
-// observers in this process (contour monitor, trajectory generator), rostopic, rosbag, other
-// processes. Within a DeferObservers scope on the publishing thread that publish is held until
-// the scope ends (the bridge opens one around feedback(k) and taking the commands).
+// Within a DeferObservers scope on the publishing thread (the realtime and HAL bridge opens one
+// around publishing feedback(k) and taking the commands), an IntraPublisher hands each message
+// first to the IntraSubscribers of its topic in this process (a process-wide table by topic name
+// and message type), into each one's callback queue: the same message, no copy, no serialization.
+// A block dispatched inline (SerialInlineQueue) computes it at once on the publisher's thread; the
+// bridge's command queue takes it when the cycle thread runs it. The message's ROS publish, for
+// every other subscriber (the observers in this process: contour monitor, trajectory generator;
+// rostopic, rosbag, other processes), waits for the scope's end. Outside a scope an IntraPublisher
+// is a ros::Publisher: in lockstep, where the whole cycle is one thread's serial work and
+// throughput counts, the direct delivery plus roscpp's copy (below) cost more than roscpp alone
+// (lockstep 16,900 -> 13,800 cycles/s, three pairs, when the bridge opened the scope in lockstep
+// too).
 //
 // An IntraSubscriber takes its topic through ROS as usual (kRos), or directly from the
 // IntraPublishers in this process and through ROS from everyone else (kDirectAndRos: a controller
@@ -73,6 +77,8 @@ class DeferObservers {
   }
   // Publishes what this thread holds (and what those publishes add meanwhile).
   static void flush();
+  // The calling thread is in a scope (IntraPublisher delivers directly).
+  static bool active() { return state().depth > 0; }
 
  private:
   struct Held {
@@ -186,8 +192,10 @@ class IntraPublisher {
   IntraPublisher(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue_size)
       : pub_(nh.advertise<M>(topic, queue_size)), channel_(IntraChannel<M>::of(pub_.getTopic())) {}
 
+  // Within a DeferObservers scope: to the direct subscribers at once, through ROS at its end.
+  // Outside: through ROS only.
   void publish(const boost::shared_ptr<const M>& m) const {
-    channel_->deliver(m);
+    if (DeferObservers::active()) channel_->deliver(m);
     DeferObservers::publish(pub_, m);
   }
   // Through ROS (every direct subscriber is one there too).
@@ -253,6 +261,10 @@ class IntraSubscriber {
   }
   // Publishers of the topic, through ROS (the direct ones too).
   std::uint32_t getNumPublishers() const { return sub_.getNumPublishers(); }
+  // Messages taken directly, and the copies roscpp then delivered and this dropped (for tests and
+  // diagnostics; read from the subscriber's queue, or once it is quiet).
+  std::uint64_t takenDirectly() const { return state_ ? state_->direct : 0; }
+  std::uint64_t droppedCopies() const { return state_ ? state_->dropped : 0; }
 
  private:
   // The callback and the messages taken directly that roscpp may deliver again. Both deliveries
@@ -262,7 +274,10 @@ class IntraSubscriber {
     Callback callback;
     std::array<boost::shared_ptr<const M>, kRecent> recent;
     std::size_t next = 0;
+    std::uint64_t direct = 0;
+    std::uint64_t dropped = 0;
     void noteDirect(const boost::shared_ptr<const M>& m) {
+      ++direct;
       recent[next] = m;
       next = (next + 1) % kRecent;
     }
@@ -270,6 +285,7 @@ class IntraSubscriber {
       for (auto& r : recent)
         if (r == m) {
           r.reset();
+          ++dropped;
           return true;
         }
       return false;

@@ -1,8 +1,9 @@
 // The direct links between nodelets of one process (src/ros/intra_topic.hpp), in one node with a
-// master: what an IntraPublisher hands an IntraSubscriber directly runs at once on the publishing
-// thread (inline queue) and is taken once although roscpp delivers it too; messages of a plain
-// publisher come through ROS; observers' publishes wait for a DeferObservers scope's end; no
-// callback runs after shutdown(), which waits for one running on another thread.
+// master: what an IntraPublisher hands an IntraSubscriber directly (within a DeferObservers scope)
+// runs at once on the publishing thread (inline queue) and is taken once although roscpp delivers
+// it too; outside a scope and from a plain publisher messages come through ROS; observers'
+// publishes wait for the scope's end; no callback runs after shutdown(), which waits for one
+// running on another thread.
 #include <gtest/gtest.h>
 #include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/AxisFeedback.h>
@@ -79,10 +80,30 @@ TEST_F(IntraTopic, ADirectMessageIsComputedOnThePublishersThreadBeforePublishRet
       nh_, "direct", 10, [&](const Command::ConstPtr& m) { taken.add(m); },
       Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
   const auto m = command(7);
-  pub.publish(m);
-  ASSERT_EQ(taken.size(), 1u);  // before publish() returned, with no ROS link needed
+  {
+    DeferObservers scope;
+    pub.publish(m);
+    ASSERT_EQ(taken.size(), 1u);  // before publish() returned, with no ROS link needed
+  }
   EXPECT_EQ(taken.messages[0], m.get());
   EXPECT_EQ(taken.thread, std::this_thread::get_id());
+  EXPECT_EQ(sub.takenDirectly(), 1u);
+}
+
+TEST_F(IntraTopic, OutsideAScopeMessagesGoThroughRosOnly) {
+  IntraPublisher<Command> pub(nh_, "outside", 100);
+  Taken taken;
+  Sub sub;
+  sub.subscribe(
+      nh_, "outside", 100, [&](const Command::ConstPtr& m) { taken.add(m); },
+      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
+  for (std::uint64_t k = 0; k < 10; ++k) pub.publish(command(k));
+  EXPECT_TRUE(waitFor([&] { return taken.size() == 10; })) << taken.size();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(taken.size(), 10u);
+  EXPECT_EQ(sub.takenDirectly(), 0u);
+  EXPECT_EQ(sub.droppedCopies(), 0u);
 }
 
 TEST_F(IntraTopic, EachMessageIsTakenOnceThoughRosDeliversItToo) {
@@ -99,11 +120,16 @@ TEST_F(IntraTopic, EachMessageIsTakenOnceThoughRosDeliversItToo) {
   o.callback_queue = &queue_;  // after the subscriber's own ROS copy, in the same order
   ros::Subscriber observer = nh_.subscribe(o);
   ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
-  for (std::uint64_t k = 0; k < 100; ++k) pub.publish(command(k));
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    DeferObservers scope;
+    pub.publish(command(k));
+  }
   ASSERT_TRUE(waitFor([&] { return observed.size() == 100; })) << observed.size();
   std::lock_guard<std::mutex> lock(taken.mutex);
   ASSERT_EQ(taken.cycles.size(), 100u);
   for (std::uint64_t k = 0; k < 100; ++k) EXPECT_EQ(taken.cycles[k], k);
+  EXPECT_EQ(sub.takenDirectly(), 100u);
+  EXPECT_EQ(sub.droppedCopies(), 100u);
 }
 
 TEST_F(IntraTopic, APlainPublishersMessagesComeThroughRos) {
@@ -146,6 +172,7 @@ TEST_F(IntraTopic, ObserversGetTheMessageAtTheScopesEnd) {
   EXPECT_EQ(observed.cycles[0], 1u);
   EXPECT_EQ(observed.cycles[1], 2u);
   EXPECT_EQ(taken.size(), 2u);  // the ROS copies dropped
+  EXPECT_EQ(sub.droppedCopies(), 2u);
 }
 
 TEST_F(IntraTopic, NoCallbackAfterShutdown) {
@@ -155,6 +182,7 @@ TEST_F(IntraTopic, NoCallbackAfterShutdown) {
   sub.subscribe(
       nh_, "shutdown", 10, [&](const Command::ConstPtr& m) { taken.add(m); },
       Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  DeferObservers scope;
   pub.publish(command(1));
   sub.shutdown();
   pub.publish(command(2));
@@ -179,7 +207,10 @@ TEST_F(IntraTopic, ShutdownWaitsForACallbackRunningOnAnotherThread) {
         cv.wait(lock, [&] { return release; });
       },
       Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
-  std::thread publisher([&] { pub.publish(command(1)); });
+  std::thread publisher([&] {
+    DeferObservers scope;
+    pub.publish(command(1));
+  });
   {
     std::unique_lock<std::mutex> lock(mutex);
     cv.wait(lock, [&] { return running; });
