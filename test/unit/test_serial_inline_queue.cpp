@@ -34,6 +34,8 @@ TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
   std::promise<void> first_started;
   std::vector<int> order;
   std::thread::id second_ran_on;
+  // Held before the runner starts, so that its callback is still running when the second comes.
+  std::unique_lock<std::mutex> held(publication_lock);
   std::thread runner([&] {
     q.addCallback(FunctionCallback::of([&] {
                     first_started.set_value();
@@ -42,7 +44,6 @@ TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
                   }),
                   1);
   });
-  std::unique_lock<std::mutex> held(publication_lock);
   first_started.get_future().wait();
   auto added = std::async(std::launch::async, [&] {
     q.addCallback(FunctionCallback::of([&] {
