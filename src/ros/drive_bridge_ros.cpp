@@ -149,7 +149,8 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     command_subs_.back()->subscribe(
         nh_, axes_[i] + "/command", 100,
         [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); },
-        IntraSubscriber<AxisCommand>::Links::kDirectAndRos, hints, &command_queue_);
+        IntraSubscriber<AxisCommand>::Links::kDirectAndRos, hints, &command_queue_,
+        &direct_commands_);
     // The references on the commands' queue too: served by the cycle thread, which takes them
     // while it takes the commands (on the manager's queue each would wake its dispatch thread
     // and a worker, two wake-ups per axis and cycle).
@@ -209,6 +210,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     ROS_INFO("drive bridge: HAL servo period %g s, deadline %g s, component watchdog %u periods",
              period_, deadline_, hal_->watchdogPeriods());
   thread_ = std::thread([this] {
+    direct_commands_.setCycleThread();
     if (hal_ != nullptr)
       halLoop();
     else if (lockstep_)

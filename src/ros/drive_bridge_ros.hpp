@@ -65,6 +65,7 @@
 #include <thread>
 
 #include "clock_thread.hpp"
+#include "cycle_thread_queue.hpp"
 #include "intra_topic.hpp"
 #include "pmfbc_motion/drive/cycle_statistics.hpp"
 #include "pmfbc_motion/drive/drive.hpp"
@@ -160,6 +161,8 @@ class DriveBridgeRos {
   // taken at once; one from another thread wakes it directly, instead of the manager's dispatch
   // thread and then a worker. Declared before the subscriptions, which must go first.
   ros::CallbackQueue command_queue_;
+  // The commands that come directly: on the cycle thread taken at once (cycle_thread_queue.hpp).
+  CycleThreadQueue direct_commands_{command_queue_};
   std::vector<std::unique_ptr<IntraSubscriber<AxisCommand>>> command_subs_;
   std::vector<ros::Subscriber> subs_;
   ros::ServiceServer halt_srv_;

@@ -219,10 +219,13 @@ class IntraSubscriber {
   IntraSubscriber& operator=(const IntraSubscriber&) = delete;
   ~IntraSubscriber() { shutdown(); }
 
-  // Subscribes (once); the callbacks run on `queue` (nullptr: nh's). The topic is resolved in nh.
+  // Subscribes (once); the callbacks run on `queue` (nullptr: nh's), the direct ones on
+  // `direct_queue` (nullptr: `queue`; it must run them on the thread that runs `queue`, or at
+  // once: the two kinds share state unlocked). The topic is resolved in nh.
   void subscribe(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue_size,
                  Callback callback, Links links, const ros::TransportHints& hints,
-                 ros::CallbackQueueInterface* queue = nullptr) {
+                 ros::CallbackQueueInterface* queue = nullptr,
+                 ros::CallbackQueueInterface* direct_queue = nullptr) {
     state_ = std::make_shared<State>();
     state_->callback = std::move(callback);
     if (queue == nullptr) queue = nh.getCallbackQueue();
@@ -240,7 +243,7 @@ class IntraSubscriber {
     if (direct) {
       channel_ = IntraChannel<M>::of(nh.resolveName(topic));
       link_ = std::make_shared<typename IntraChannel<M>::Link>();
-      link_->queue = queue;
+      link_->queue = direct_queue != nullptr ? direct_queue : queue;
       const std::shared_ptr<State> s = state_;
       link_->callback = [s](const boost::shared_ptr<const M>& m) {
         s->noteDirect(m);

@@ -1,0 +1,39 @@
+// The drive bridge's queue for the commands that come to it directly (intra_topic.hpp). A command
+// delivered on the bridge's own cycle thread (a controller dispatched inline, computing inside the
+// feedback's publish) is taken at once, in the delivery; one delivered on another thread goes to
+// the bridge's command queue, which the cycle thread runs while it waits for the commands, and
+// which wakes it. Taking it at once spares the cycle thread a trip through a ros::CallbackQueue
+// (its removal-id table, deque and condition variable) for each axis, inside the window from
+// feedback to commands.
+#pragma once
+
+#include <ros/callback_queue_interface.h>
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+namespace pmfbc_motion {
+
+class CycleThreadQueue : public ros::CallbackQueueInterface {
+ public:
+  explicit CycleThreadQueue(ros::CallbackQueueInterface& others) : others_(others) {}
+  // Called by the cycle thread before its first cycle.
+  void setCycleThread() { cycle_thread_ = std::this_thread::get_id(); }
+
+  void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
+    if (std::this_thread::get_id() == cycle_thread_.load()) {
+      callback->call();
+      return;
+    }
+    others_.addCallback(callback, owner_id);
+  }
+  // A callback run at once has returned before a subscriber can be cut (IntraChannel::unlink).
+  void removeByID(std::uint64_t owner_id) override { others_.removeByID(owner_id); }
+
+ private:
+  ros::CallbackQueueInterface& others_;
+  std::atomic<std::thread::id> cycle_thread_{};
+};
+
+}  // namespace pmfbc_motion
