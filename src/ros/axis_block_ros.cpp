@@ -74,6 +74,10 @@ void AxisBlockRos::start() {
 }
 
 AxisBlockRos::~AxisBlockRos() {
+  stopDiagnostics();
+}
+
+void AxisBlockRos::stopDiagnostics() {
   diag_timer_.stop();
   stopPosted();
 }

@@ -78,6 +78,9 @@ class AxisBlockRos : private BlockDispatch {
 
   // Starts the subscriptions of the base; derived constructors call it last.
   void start();
+  // Stops the diagnostics timer and waits for its work running elsewhere: the first destructor
+  // that owns what diagnose() reads calls it (~AxisBlockRos too).
+  void stopDiagnostics();
   // To be called when every input of `cycle` is there, before computing it: adopts a pending
   // design whose switch cycle has come. False when no design is in force yet (cycle not computed).
   bool beginCycle(std::uint64_t cycle);
@@ -157,6 +160,8 @@ template <std::size_t Inputs, typename Value, typename Output>
 class JoinedInputsRos : public AxisBlockRos {
  public:
   using AxisBlockRos::AxisBlockRos;
+  // The diagnostics read join_ (joinCounters()): stopped before it goes.
+  ~JoinedInputsRos() override { stopDiagnostics(); }
 
  protected:
   const JoinCounters& joinCounters() const override { return join_.counters(); }
