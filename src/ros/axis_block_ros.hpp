@@ -46,10 +46,7 @@ class BlockDispatch {
   // How the per-cycle inputs are subscribed (IntraSubscriber): inline, directly from publishers in
   // this process too. (On the manager's queue a direct message would bypass roscpp's bounded
   // subscription queue.)
-  template <typename M>
-  typename IntraSubscriber<M>::Links inputLinks() const {
-    return inline_ ? IntraSubscriber<M>::Links::kDirectAndRos : IntraSubscriber<M>::Links::kRos;
-  }
+  IntraLinks inputLinks() const { return inline_ ? IntraLinks::kDirectAndRos : IntraLinks::kRos; }
 
  private:
   static constexpr std::uint64_t kPosted = 1;  // the owner id of post()'s work (not an address)
@@ -112,7 +109,7 @@ class AxisBlockRos : private BlockDispatch {
   template <typename M>
   void subscribeInput(IntraSubscriber<M>& sub, const std::string& topic,
                       typename IntraSubscriber<M>::Callback callback) {
-    sub.subscribe(nh_, topic, 100, std::move(callback), inputLinks<M>(),
+    sub.subscribe(nh_, topic, 100, std::move(callback), inputLinks(),
                   ros::TransportHints().tcpNoDelay());
   }
 

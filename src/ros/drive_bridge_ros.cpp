@@ -148,9 +148,8 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     command_subs_.push_back(std::make_unique<IntraSubscriber<AxisCommand>>());
     command_subs_.back()->subscribe(
         nh_, axes_[i] + "/command", 100,
-        [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); },
-        IntraSubscriber<AxisCommand>::Links::kDirectAndRos, hints, &command_queue_,
-        &direct_commands_);
+        [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); }, IntraLinks::kDirectAndRos,
+        hints, &command_queue_, &direct_commands_);
     // The references on the commands' queue too: served by the cycle thread, which takes them
     // while it takes the commands (on the manager's queue each would wake its dispatch thread
     // and a worker, two wake-ups per axis and cycle).

@@ -11,8 +11,6 @@ DeferObservers::State& DeferObservers::state() {
 
 void DeferObservers::flush() {
   State& s = state();
-  if (s.flushing) return;  // a publish below flushing again: the loop takes what it adds
-  s.flushing = true;
   ++s.depth;  // what the publishes below publish is appended, and taken by this loop
   for (std::size_t i = 0; i < s.held.size(); ++i) {
     Held h = std::move(s.held[i]);
@@ -20,7 +18,6 @@ void DeferObservers::flush() {
   }
   s.held.clear();  // keeps the capacity
   --s.depth;
-  s.flushing = false;
 }
 
 std::shared_ptr<IntraChannelBase> intraChannel(

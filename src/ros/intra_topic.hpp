@@ -21,7 +21,7 @@
 // (lockstep 16,900 -> 13,800 cycles/s, three pairs, when the bridge opened the scope in lockstep
 // too).
 //
-// An IntraSubscriber takes its topic through ROS as usual (kRos), or directly from the
+// An IntraSubscriber takes its topic through ROS as usual (IntraLinks::kRos), or directly from the
 // IntraPublishers in this process and through ROS from everyone else (kDirectAndRos: a controller
 // dispatched inline, the drive bridge's commands). The copy roscpp then delivers of a message the
 // subscriber already had directly (the same message object) is dropped, so each message is taken
@@ -75,12 +75,13 @@ class DeferObservers {
                p.publish(boost::static_pointer_cast<const M>(v));
              }});
   }
-  // Publishes what this thread holds (and what those publishes add meanwhile).
-  static void flush();
   // The calling thread is in a scope (IntraPublisher delivers directly).
   static bool active() { return state().depth > 0; }
 
  private:
+  // Publishes what this thread holds, and what those publishes add meanwhile (the depth is kept
+  // above 0 while it runs, so they are appended, not flushed again).
+  static void flush();
   struct Held {
     ros::Publisher pub;
     boost::shared_ptr<const void> message;
@@ -88,7 +89,6 @@ class DeferObservers {
   };
   struct State {
     int depth = 0;
-    bool flushing = false;
     std::vector<Held> held;
   };
   static State& state();
@@ -101,13 +101,10 @@ void publishObserved(const ros::Publisher& pub, const boost::shared_ptr<M>& m) {
   DeferObservers::publish<typename std::remove_const<M>::type>(pub, m);
 }
 
-// What the direct links of one topic share (keyed by its resolved name and message type).
+// What the table of channels holds: one per resolved topic name and message type.
 class IntraChannelBase {
  public:
   virtual ~IntraChannelBase() = default;
-
- protected:
-  mutable std::mutex mutex_;
 };
 
 // The table of channels, process-wide (intra_topic.cpp): the channel of `key`, made by `make` when
@@ -125,7 +122,7 @@ class IntraChannel : public IntraChannelBase {
     ros::CallbackQueueInterface* queue = nullptr;
     Callback callback;
   };
-  using Links = std::vector<std::shared_ptr<Link>>;
+  using LinkList = std::vector<std::shared_ptr<Link>>;
 
   static std::shared_ptr<IntraChannel> of(const std::string& resolved_topic) {
     const std::string key =
@@ -136,14 +133,14 @@ class IntraChannel : public IntraChannelBase {
 
   void link(const std::shared_ptr<Link>& l) {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto next = std::make_shared<Links>(*links_);
+    auto next = std::make_shared<LinkList>(*links_);
     next->push_back(l);
     links_ = std::move(next);
   }
   void unlink(const std::shared_ptr<Link>& l) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      auto next = std::make_shared<Links>();
+      auto next = std::make_shared<LinkList>();
       for (const auto& other : *links_)
         if (other != l) next->push_back(other);
       links_ = std::move(next);
@@ -153,7 +150,7 @@ class IntraChannel : public IntraChannelBase {
   }
 
   void deliver(const boost::shared_ptr<const M>& m) const {
-    std::shared_ptr<const Links> links;
+    std::shared_ptr<const LinkList> links;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       links = links_;
@@ -181,7 +178,8 @@ class IntraChannel : public IntraChannelBase {
     boost::shared_ptr<const M> message_;
   };
 
-  std::shared_ptr<const Links> links_ = std::make_shared<Links>();
+  mutable std::mutex mutex_;  // guards links_ (a copy on write: deliver() runs on a snapshot)
+  std::shared_ptr<const LinkList> links_ = std::make_shared<LinkList>();
 };
 
 // A ros::Publisher that first delivers to the direct subscribers of its topic in this process.
@@ -207,11 +205,13 @@ class IntraPublisher {
   std::shared_ptr<IntraChannel<M>> channel_;
 };
 
-// The subscriber side: direct, through ROS, or both (the file's header).
+// How an IntraSubscriber takes its topic (the file's header).
+enum class IntraLinks { kRos, kDirectAndRos };
+
+// The subscriber side: through ROS, or directly and through ROS (the file's header).
 template <typename M>
 class IntraSubscriber {
  public:
-  enum class Links { kRos, kDirectAndRos };
   using Callback = typename IntraChannel<M>::Callback;
 
   IntraSubscriber() = default;
@@ -223,14 +223,14 @@ class IntraSubscriber {
   // `direct_queue` (nullptr: `queue`; it must run them on the thread that runs `queue`, or at
   // once: the two kinds share state unlocked). The topic is resolved in nh.
   void subscribe(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue_size,
-                 Callback callback, Links links, const ros::TransportHints& hints,
+                 Callback callback, IntraLinks links, const ros::TransportHints& hints,
                  ros::CallbackQueueInterface* queue = nullptr,
                  ros::CallbackQueueInterface* direct_queue = nullptr) {
     state_ = std::make_shared<State>();
     state_->callback = std::move(callback);
     if (queue == nullptr) queue = nh.getCallbackQueue();
     if (queue == nullptr) queue = ros::getGlobalCallbackQueue();
-    const bool direct = links == Links::kDirectAndRos;
+    const bool direct = links == IntraLinks::kDirectAndRos;
     ros::SubscribeOptions o;
     const std::shared_ptr<State> s = state_;
     o.initByFullCallbackType<const boost::shared_ptr<const M>&>(
@@ -264,8 +264,8 @@ class IntraSubscriber {
   }
   // Publishers of the topic, through ROS (the direct ones too).
   std::uint32_t getNumPublishers() const { return sub_.getNumPublishers(); }
-  // Messages taken directly, and the copies roscpp then delivered and this dropped (for tests and
-  // diagnostics; read from the subscriber's queue, or once it is quiet).
+  // Messages taken directly, and the copies roscpp then delivered and this dropped (for the tests;
+  // read from the subscriber's queue, or once it is quiet).
   std::uint64_t takenDirectly() const { return state_ ? state_->direct : 0; }
   std::uint64_t droppedCopies() const { return state_ ? state_->dropped : 0; }
 

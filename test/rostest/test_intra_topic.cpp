@@ -13,6 +13,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -61,6 +62,22 @@ struct Taken {
 
 class IntraTopic : public ::testing::Test {
  protected:
+  // `sub` takes `topic` directly and through ROS into `taken`, on queue_.
+  void take(Sub& sub, const std::string& topic, std::uint32_t queue_size, Taken& taken) {
+    sub.subscribe(
+        nh_, topic, queue_size, [&taken](const Command::ConstPtr& m) { taken.add(m); },
+        IntraLinks::kDirectAndRos, ros::TransportHints(), &queue_);
+  }
+  // A plain subscriber of `topic` in this process, into `observed`, on `queue`.
+  ros::Subscriber observe(const std::string& topic, std::uint32_t queue_size, Taken& observed,
+                          ros::CallbackQueueInterface* queue) {
+    ros::SubscribeOptions o;
+    o.initByFullCallbackType<const Command::ConstPtr&>(
+        topic, queue_size, [&observed](const Command::ConstPtr& m) { observed.add(m); });
+    o.callback_queue = queue;
+    return nh_.subscribe(o);
+  }
+
   ros::NodeHandle nh_{"~"};
   SerialInlineQueue queue_;
 };
@@ -76,9 +93,7 @@ TEST_F(IntraTopic, ADirectMessageIsComputedOnThePublishersThreadBeforePublishRet
   IntraPublisher<Command> pub(nh_, "direct", 10);
   Taken taken;
   Sub sub;
-  sub.subscribe(
-      nh_, "direct", 10, [&](const Command::ConstPtr& m) { taken.add(m); },
-      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  take(sub, "direct", 10, taken);
   const auto m = command(7);
   {
     DeferObservers scope;
@@ -94,9 +109,7 @@ TEST_F(IntraTopic, OutsideAScopeMessagesGoThroughRosOnly) {
   IntraPublisher<Command> pub(nh_, "outside", 100);
   Taken taken;
   Sub sub;
-  sub.subscribe(
-      nh_, "outside", 100, [&](const Command::ConstPtr& m) { taken.add(m); },
-      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  take(sub, "outside", 100, taken);
   ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
   for (std::uint64_t k = 0; k < 10; ++k) pub.publish(command(k));
   EXPECT_TRUE(waitFor([&] { return taken.size() == 10; })) << taken.size();
@@ -111,14 +124,9 @@ TEST_F(IntraTopic, EachMessageIsTakenOnceThoughRosDeliversItToo) {
   Taken taken;
   Taken observed;  // a plain subscriber in this process: when it has all, ROS delivered all
   Sub sub;
-  sub.subscribe(
-      nh_, "once", 1000, [&](const Command::ConstPtr& m) { taken.add(m); },
-      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
-  ros::SubscribeOptions o;
-  o.initByFullCallbackType<const Command::ConstPtr&>(
-      "once", 1000, [&](const Command::ConstPtr& m) { observed.add(m); });
-  o.callback_queue = &queue_;  // after the subscriber's own ROS copy, in the same order
-  ros::Subscriber observer = nh_.subscribe(o);
+  take(sub, "once", 1000, taken);
+  // On queue_, after the subscriber's own ROS copy, in the same order.
+  ros::Subscriber observer = observe("once", 1000, observed, &queue_);
   ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
   for (std::uint64_t k = 0; k < 100; ++k) {
     DeferObservers scope;
@@ -136,9 +144,7 @@ TEST_F(IntraTopic, APlainPublishersMessagesComeThroughRos) {
   ros::Publisher plain = nh_.advertise<Command>("plain", 100);
   Taken taken;
   Sub sub;
-  sub.subscribe(
-      nh_, "plain", 100, [&](const Command::ConstPtr& m) { taken.add(m); },
-      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  take(sub, "plain", 100, taken);
   ASSERT_TRUE(waitFor([&] { return plain.getNumSubscribers() > 0; })) << "no ROS link";
   for (std::uint64_t k = 0; k < 10; ++k) plain.publish(command(k));
   EXPECT_TRUE(waitFor([&] { return taken.size() == 10; })) << taken.size();
@@ -151,15 +157,9 @@ TEST_F(IntraTopic, ObserversGetTheMessageAtTheScopesEnd) {
   Taken taken;
   Taken observed;
   Sub sub;
-  sub.subscribe(
-      nh_, "deferred", 10, [&](const Command::ConstPtr& m) { taken.add(m); },
-      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  take(sub, "deferred", 10, taken);
   SerialInlineQueue observer_queue;  // runs the observer inside roscpp's publish
-  ros::SubscribeOptions o;
-  o.initByFullCallbackType<const Command::ConstPtr&>(
-      "deferred", 10, [&](const Command::ConstPtr& m) { observed.add(m); });
-  o.callback_queue = &observer_queue;
-  ros::Subscriber observer = nh_.subscribe(o);
+  ros::Subscriber observer = observe("deferred", 10, observed, &observer_queue);
   ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
   {
     DeferObservers scope;
@@ -179,9 +179,7 @@ TEST_F(IntraTopic, NoCallbackAfterShutdown) {
   IntraPublisher<Command> pub(nh_, "shutdown", 10);
   Taken taken;
   Sub sub;
-  sub.subscribe(
-      nh_, "shutdown", 10, [&](const Command::ConstPtr& m) { taken.add(m); },
-      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+  take(sub, "shutdown", 10, taken);
   DeferObservers scope;
   pub.publish(command(1));
   sub.shutdown();
@@ -206,7 +204,7 @@ TEST_F(IntraTopic, ShutdownWaitsForACallbackRunningOnAnotherThread) {
         cv.notify_all();
         cv.wait(lock, [&] { return release; });
       },
-      Sub::Links::kDirectAndRos, ros::TransportHints(), &queue_);
+      IntraLinks::kDirectAndRos, ros::TransportHints(), &queue_);
   std::thread publisher([&] {
     DeferObservers scope;
     pub.publish(command(1));
