@@ -2,6 +2,8 @@
 
 #include "design_conversion.hpp"
 
+#include <ros/callback_queue.h>
+
 #include <cstdio>
 
 #include "pmfbc_motion/design/design_error.hpp"
@@ -35,20 +37,18 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   switch_lead_ = static_cast<std::uint64_t>(lead);
   std::string initial_case;
   pnh_.param<std::string>("case", initial_case, "vi");
-  // The commands the bridge applied (cycle k, sent once k is applied): not its feedback,
-  // whose TCP send to this node would cost the bridge's cycle thread a wake-up of roscpp's poll
-  // thread before the controllers compute.
-  std::string cycle_topic;
-  pnh_.param<std::string>("cycle_topic", cycle_topic,
+  // The commands the bridge applied (cycle k, sent once k is applied): not its feedback, whose
+  // TCP send to this node would cost the bridge's cycle thread before the controllers compute.
+  pnh_.param<std::string>("cycle_topic", cycle_topic_,
                           "/cell/" + cfg_.machine.axis_names.front() + "/applied_command");
+  pnh_.param("cycle_timeout", cycle_timeout_, 1.0);
+  if (!(cycle_timeout_ > 0.0 && cycle_timeout_ <= 60.0))
+    throw std::invalid_argument(pnh_.resolveName("cycle_timeout") + ": must be in (0, 60] s, got " +
+                                std::to_string(cycle_timeout_));
   std::string design_topic;
   pnh_.param<std::string>("design_topic", design_topic, "/cell/design");
 
   design_pub_ = nh_.advertise<CellDesignCoefficients>(design_topic, 1, true);
-  cycle_sub_ = nh_.subscribe<AxisCommand>(cycle_topic, 10, [this](const AxisCommand::ConstPtr& m) {
-    last_cycle_ = m->cycle;
-    seen_cycle_ = true;
-  });
   updater_.setHardwareID("cell");
   updater_.add("cell designer", this, &CellDesignerRos::diagnose);
   diag_timer_ = nh_.createWallTimer(
@@ -63,6 +63,19 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   apply_srv_ = pnh_.advertiseService("apply_models", &CellDesignerRos::onApplyModels, this);
   if (!have_in_force_)
     throw DesignError("the initial case '" + initial_case + "' cannot be designed: " + last_error_);
+}
+
+std::optional<std::uint64_t> CellDesignerRos::currentCycle() {
+  ros::CallbackQueue queue;
+  ros::NodeHandle nh(nh_);
+  nh.setCallbackQueue(&queue);
+  std::optional<std::uint64_t> cycle;
+  ros::Subscriber sub = nh.subscribe<AxisCommand>(
+      cycle_topic_, 1, [&cycle](const AxisCommand::ConstPtr& m) { cycle = m->cycle; });
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(cycle_timeout_);
+  while (!cycle && ros::ok() && ros::WallTime::now() < end)
+    queue.callAvailable(ros::WallDuration(0.01));
+  return cycle;  // sub goes first: no callback runs after this
 }
 
 CellDesignerConfig CellDesignerRos::configForCase(const std::string& name,
@@ -123,7 +136,18 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const Machin
                     margins.back().phase_margin_deg);
       margin_text += line;
     }
-    const std::uint64_t switch_cycle = seen_cycle_ ? last_cycle_ + switch_lead_ : 0;
+    // The first design is made before the cell runs (the blocks wait for it): it is in force at
+    // once.
+    std::optional<std::uint64_t> now;
+    if (have_in_force_) {
+      now = currentCycle();
+      if (!now)
+        ROS_WARN(
+            "cell designer: no cycle on %s within %g s (no bridge running?): design %u is "
+            "in force at once",
+            cycle_topic_.c_str(), cycle_timeout_, design_id_ + 1);
+    }
+    const std::uint64_t switch_cycle = now ? *now + switch_lead_ : 0;
     const std::string description = cfg_.caseSpec(c.case_name).feedback == FeedbackKind::kPmfbc
                                         ? "alpha " + std::to_string(c.alpha)
                                         : std::string("proportional");

@@ -3,16 +3,18 @@
 // a design id and the cycle at which all axes switch together.
 //
 //   publishes   /cell/design (CellDesignCoefficients, latched)
-//   subscribes  the cycle topic (AxisCommand, the applied commands): switches ahead of the cycle
+//   subscribes  the cycle topic (AxisCommand, the applied commands), only while a design is made:
+//               one message gives the cycle now, and all axes switch switch_lead cycles after it
 //   services    ~select_case (SelectCase), ~apply_models (ApplyModels: design on the velocity-loop
 //               models of a plants file, e.g. from /cell/identify, instead of the config's)
 //   dynamic_reconfigure  case_name, alpha, unacceptable_zero_radius, ddob, lpf_order, lpf_cutoff,
 //                        zpetc, zpetc_terms, zpetc_band (cfg/CellDesigner.cfg)
 //   parameters  ~config (string, required: machine config file), ~case (string, "vi"),
 //               ~max_preview (int, 8 [samples], the trajectory generator's lead),
-//               ~switch_lead (int, 100 [cycles] after the last cycle seen),
+//               ~switch_lead (int, 100 [cycles] after the cycle read for the design),
 //               ~blend_cycles (int, 100 [cycles] over which the blocks blend into a new design),
 //               ~cycle_topic (string, "/cell/<first axis>/applied_command"),
+//               ~cycle_timeout (double, 1.0 [s] of wall time to wait for it; none: switch at once),
 //               ~design_topic (string, "/cell/design")
 // A design that fails (unstable loop, Lemma 3.1, preview above max_preview) is rejected with a log
 // line naming the reason; the design in force stays, and so do its parameters and models. Every
@@ -52,6 +54,10 @@ class CellDesignerRos {
   // margins_ are the new design's. `source` names the models in the log line.
   bool designAndPublish(const CellDesignerConfig& config, const MachineModel& machine,
                         const std::string& source, std::string* why);
+  // The cycle the bridge is at: the first applied command on cycle_topic_, read through a
+  // subscription made for it; none within cycle_timeout_ (no bridge running). A subscription
+  // kept open would cost the bridge a TCP send, and this node a wake-up, every cycle.
+  std::optional<std::uint64_t> currentCycle();
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_;
@@ -64,14 +70,13 @@ class CellDesignerRos {
   std::uint64_t switch_lead_ = 100;
   std::size_t blend_cycles_ = 100;
   std::uint32_t design_id_ = 0;
-  std::uint64_t last_cycle_ = 0;
-  bool seen_cycle_ = false;
+  std::string cycle_topic_;
+  double cycle_timeout_ = 1.0;
   bool have_in_force_ = false;
   CellDesignerConfig in_force_;
   std::uint64_t rejected_ = 0;
   std::string last_error_;
   ros::Publisher design_pub_;
-  ros::Subscriber cycle_sub_;
   ros::ServiceServer select_srv_;
   ros::ServiceServer apply_srv_;
   boost::recursive_mutex mutex_;

@@ -60,8 +60,10 @@ class LockstepCell {
       plants_.emplace_back(machine_.plants[i]);
       feedback_pub_[i] = nh_.advertise<AxisFeedback>(ns + "/feedback", 100);
       reference_pub_[i] = nh_.advertise<AxisReference>(ns + "/reference", 100);
-      // As the bridge does: the cell designer learns the running cycle from these.
-      applied_pub_[i] = nh_.advertise<AxisCommand>(ns + "/applied_command", 100);
+      // As the bridge does: the cell designer reads the running cycle from these when it designs.
+      // Latched, because this cycle master stands still while it calls the designer's services:
+      // the designer then reads the last cycle run (from the bridge, which runs on, the next).
+      applied_pub_[i] = nh_.advertise<AxisCommand>(ns + "/applied_command", 100, true);
       subs_.push_back(nh_.subscribe<AxisCommand>(ns + "/command", 100,
                                                  [this, i](const AxisCommand::ConstPtr& m) {
                                                    if (m->cycle == cycle_) {
