@@ -11,7 +11,6 @@
 // feed_mm_min, contour_rms_mm, contour_max_mm, tracking_rms_mm, roundness_mm,
 // circular_deviation_mm, tracking_max_mm, samples, contour_id; a header first when the file is
 // new); ~timeout (double, 600 s wall per contour).
-#include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/ContourReport.h>
@@ -82,17 +81,19 @@ class CellRun {
     subs_.push_back(nh_.subscribe<ContourReport>(
         "/cell/report", 10,
         [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
-    subs_.push_back(nh_.subscribe<BridgeStatus>(
-        "/cell/bridge_status", 10, [this](const BridgeStatus::ConstPtr& m) { status_ = *m; }));
+    subs_.push_back(nh_.subscribe<BridgeStatus>("/cell/bridge_status", 10,
+                                                [this](const BridgeStatus::ConstPtr& m) {
+                                                  // The cycle from the status (every 100 cycles,
+                                                  // ~status_rate): a per-cycle topic would cost the
+                                                  // bridge a TCP send every cycle.
+                                                  status_ = *m;
+                                                  cycle_ = m->cycle;
+                                                }));
     subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
         "/cell/design", 10, [this](const CellDesignCoefficients::ConstPtr& m) {
           designs_[m->design_id] = *m;
           in_force_ = m->design_id;
         }));
-    // The cycle from the applied commands, not the feedback (on the cycle's critical path).
-    subs_.push_back(
-        nh_.subscribe<AxisCommand>("/cell/x/applied_command", 100,
-                                   [this](const AxisCommand::ConstPtr& m) { cycle_ = m->cycle; }));
   }
 
   bool run() {
