@@ -293,7 +293,10 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   // The controllers compute their commands inline, in publish(); the observers with queues of
   // their own (the generator) are woken only once those commands are taken, below: each wake-up
   // costs this thread 13-16 us here (deferred_wakes.hpp).
-  DeferWakes defer;
+  // In lockstep they are not woken but run here, after the commands (DeferWakes::kRun): the
+  // generator's woken thread would otherwise run into the next cycle, contending for the PMFBC
+  // blocks and roscpp's publication lock with this thread.
+  DeferWakes defer(lockstep_ ? DeferWakes::kRun : DeferWakes::kRing);
   // Realtime and HAL: the controllers in this manager get each feedback directly, and their
   // commands come back the same way; every ROS publish (the feedback to the observers, the
   // controllers' outputs to theirs) waits until the commands are taken. Not in lockstep, where

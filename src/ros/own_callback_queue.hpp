@@ -37,6 +37,12 @@ namespace pmfbc_motion {
 // what is there without waiting (the queue's own condition has no waiter: notifying it is free).
 class DoorbellQueue : public ros::CallbackQueueInterface {
  public:
+  DoorbellQueue() {
+    bell_->setWork([this] { queue_.callAvailable(ros::WallDuration(0)); });
+  }
+  ~DoorbellQueue() override { bell_->setWork(nullptr); }
+  DoorbellQueue(const DoorbellQueue&) = delete;
+  DoorbellQueue& operator=(const DoorbellQueue&) = delete;
   void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
     queue_.addCallback(callback, owner_id);
     if (ring_) bell_->ring();
@@ -44,8 +50,8 @@ class DoorbellQueue : public ros::CallbackQueueInterface {
   void removeByID(std::uint64_t owner_id) override { queue_.removeByID(owner_id); }
   // Until a callback was added since the last call (true) or `timeout` has passed (false).
   bool waitForRing(std::chrono::microseconds timeout) { return bell_->wait(timeout); }
-  // Runs the callbacks there are.
-  void callAvailable() { queue_.callAvailable(ros::WallDuration(0)); }
+  // Runs the callbacks there are (never while a DeferWakes::kRun scope runs them elsewhere).
+  void callAvailable() { bell_->runWork(); }
   // false: a polling consumer, nobody to ring.
   void setRing(bool ring) { ring_ = ring; }
 

@@ -1,6 +1,7 @@
 // Doorbell and DeferWakes (deferred_wakes.hpp) and the DoorbellQueue of OwnCallbackQueue: a ring
 // from within a DeferWakes scope wakes nobody until the scope's end (the bridge's cycle thread,
-// publishing feedback until the commands are in), and is then not lost.
+// publishing feedback until the commands are in), and is then not lost; in a kRun scope (lockstep)
+// the consumer's work runs on the scope's thread at its end, never at once with the consumer's.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -131,6 +132,79 @@ TEST(DoorbellQueue, RemoveByIdForgetsThatOwnersCallbacks) {
   q.removeByID(1);
   q.callAvailable();
   EXPECT_EQ(ran, 10);
+}
+
+TEST(DoorbellQueue, AKRunScopeRunsTheCallbacksOnItsThreadAtItsEndAndWakesNobody) {
+  DoorbellQueue q;
+  std::thread::id ran_on;
+  int ran = 0;
+  {
+    DeferWakes defer(DeferWakes::kRun);
+    q.addCallback(FunctionCallback::of([&] {
+                    ++ran;
+                    ran_on = std::this_thread::get_id();
+                  }),
+                  1);
+    EXPECT_EQ(ran, 0) << "run before the scope's end";
+  }
+  EXPECT_EQ(ran, 1);
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
+  EXPECT_FALSE(std::async(std::launch::async, [&] { return q.waitForRing(0us); }).get())
+      << "the consumer was woken as well";
+  q.callAvailable();
+  EXPECT_EQ(ran, 1) << "a callback ran twice";
+}
+
+TEST(DoorbellQueue, ANestedScopeKeepsTheOutermostScopesMode) {
+  DoorbellQueue q;
+  int ran = 0;
+  {
+    DeferWakes outer;  // kRing
+    {
+      DeferWakes inner(DeferWakes::kRun);
+      q.addCallback(FunctionCallback::of([&] { ++ran; }), 1);
+    }
+  }
+  EXPECT_EQ(ran, 0) << "run by a ring scope";
+  EXPECT_TRUE(q.waitForRing(0us));
+  q.callAvailable();
+  EXPECT_EQ(ran, 1);
+}
+
+TEST(DoorbellQueue, AKRunScopeWaitsForTheConsumerRunningTheQueueElsewhere) {
+  DoorbellQueue q;
+  std::promise<void> started;
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::atomic<int> running{0};
+  std::atomic<int> most{0};
+  std::atomic<bool> first_done{false};
+  std::atomic<bool> second_after_first{false};
+  q.addCallback(FunctionCallback::of([&] {
+                  ++running;
+                  started.set_value();
+                  released.wait();
+                  --running;
+                  first_done = true;
+                }),
+                1);
+  std::thread consumer([&] { q.callAvailable(); });  // the consumer's thread, in the first one
+  started.get_future().wait();
+  std::thread producer([&] {
+    DeferWakes defer(DeferWakes::kRun);
+    q.addCallback(FunctionCallback::of([&] {
+                    most = std::max(most.load(), ++running);
+                    --running;
+                    second_after_first = first_done.load();
+                  }),
+                  1);
+  });
+  std::this_thread::sleep_for(20ms);
+  release.set_value();
+  producer.join();
+  consumer.join();
+  EXPECT_EQ(most, 1) << "two callbacks of the queue ran at once";
+  EXPECT_TRUE(second_after_first) << "the scope's end did not wait for the consumer";
 }
 
 }  // namespace
