@@ -18,6 +18,8 @@
 // woken generator's thread used to run into the next cycle, contending with the bridge's thread for
 // the PMFBC blocks' queues and roscpp's publication lock (lockstep 20,400 / 17,800 / 28,100 ->
 // 27,700 / 26,300 / 27,800 cycles/s, fused 25,700 / 25,700 -> 31,600 / 34,600: interleaved pairs).
+// A consumer busy on its own thread (the generator in its run service) is rung as before: the
+// scope never waits for it. Not in realtime: three pairs gave no better p50 or p99.9 there.
 //
 // A Doorbell is shared (std::shared_ptr): a scope notes weak references, so a queue destroyed
 // meanwhile (a nodelet unloaded) is simply not rung.
@@ -47,16 +49,23 @@ class Doorbell : public std::enable_shared_from_this<Doorbell> {
     cv_.notify_one();
   }
   // The consumer's work, for a scope that runs it on the ringing thread instead of waking the
-  // consumer (DeferWakes::kRun); the consumer runs it through runWork() too, so never twice at
-  // once.
+  // consumer (DeferWakes::kRun). The consumer runs it through runWork() too: never twice at once.
   void setWork(std::function<void()> work) {
     std::lock_guard<std::mutex> lock(work_mutex_);
     work_ = std::move(work);
   }
-  // Runs the work (true), or false when there is none.
+  // Runs the work (true); false when there is none.
   bool runWork() {
     std::lock_guard<std::mutex> lock(work_mutex_);
     if (!work_) return false;
+    work_();
+    return true;
+  }
+  // Runs the work if nobody is running it (true); false, at once, when there is none or it is
+  // running elsewhere (the consumer's thread, which may be in a long callback: a service).
+  bool tryRunWork() {
+    std::unique_lock<std::mutex> lock(work_mutex_, std::try_to_lock);
+    if (!lock.owns_lock() || !work_) return false;
     work_();
     return true;
   }
@@ -100,7 +109,7 @@ class DeferWakes {
     std::vector<std::weak_ptr<Doorbell>> noted;
     noted.swap(s.noted);
     for (const auto& weak : noted)
-      if (const auto bell = weak.lock(); bell && !(s.run && bell->runWork())) bell->ringNow();
+      if (const auto bell = weak.lock(); bell && !(s.run && bell->tryRunWork())) bell->ringNow();
     noted.clear();
     s.noted.swap(noted);  // keeps the capacity: no allocation per cycle
   }

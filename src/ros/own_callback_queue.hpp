@@ -15,7 +15,8 @@
 // this VM an inter-processor interrupt), and what came meanwhile is run in one go. For observers
 // that may lag by `poll` (the contour monitor). Without `poll` the thread sleeps on a Doorbell that
 // each message rings: from within the bridge's DeferWakes scope (publishing feedback until the
-// commands are in), only at the scope's end, off the cycle's critical path (deferred_wakes.hpp).
+// commands are in), only at the scope's end, off the cycle's critical path (deferred_wakes.hpp);
+// in lockstep that scope's end runs the queue itself, unless this thread is running it.
 #pragma once
 
 #include <pthread.h>

@@ -171,40 +171,38 @@ TEST(DoorbellQueue, ANestedScopeKeepsTheOutermostScopesMode) {
   EXPECT_EQ(ran, 1);
 }
 
-TEST(DoorbellQueue, AKRunScopeWaitsForTheConsumerRunningTheQueueElsewhere) {
+TEST(DoorbellQueue, AKRunScopeLeavesTheWorkToAConsumerRunningItElsewhereAndRingsIt) {
   DoorbellQueue q;
   std::promise<void> started;
   std::promise<void> release;
-  std::shared_future<void> released = release.get_future().share();
   std::atomic<int> running{0};
   std::atomic<int> most{0};
-  std::atomic<bool> first_done{false};
-  std::atomic<bool> second_after_first{false};
+  std::atomic<int> second{0};
   q.addCallback(FunctionCallback::of([&] {
                   ++running;
                   started.set_value();
-                  released.wait();
+                  release.get_future().wait();  // a long callback: a service
                   --running;
-                  first_done = true;
                 }),
                 1);
-  std::thread consumer([&] { q.callAvailable(); });  // the consumer's thread, in the first one
+  std::thread consumer([&] { q.callAvailable(); });
   started.get_future().wait();
-  std::thread producer([&] {
+  {
     DeferWakes defer(DeferWakes::kRun);
     q.addCallback(FunctionCallback::of([&] {
                     most = std::max(most.load(), ++running);
                     --running;
-                    second_after_first = first_done.load();
+                    ++second;
                   }),
                   1);
-  });
-  std::this_thread::sleep_for(20ms);
+  }  // does not wait for the consumer
+  EXPECT_EQ(second, 0) << "run at once with the consumer's callback";
   release.set_value();
-  producer.join();
   consumer.join();
+  EXPECT_TRUE(q.waitForRing(0us)) << "the consumer was not rung";
+  q.callAvailable();
+  EXPECT_EQ(second, 1);
   EXPECT_EQ(most, 1) << "two callbacks of the queue ran at once";
-  EXPECT_TRUE(second_after_first) << "the scope's end did not wait for the consumer";
 }
 
 }  // namespace
