@@ -68,9 +68,13 @@ void AxisBlockRos::start() {
   // before the design subscription, whose callback answers on it.
   ack_pub_ = nh_.advertise<DesignAck>(block_ + "/design_ack", 20, true);
   design_sub_ = nh_.subscribe(topic, 2, &AxisBlockRos::onDesign, this);
-  diag_timer_ = timer_nh_.createWallTimer(
-      ros::WallDuration(1.0),
-      [this](const ros::WallTimerEvent&) { post([this] { updater_.force_update(); }); });
+  diag_timer_ =
+      timer_nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+        // The counters as of now, or, if the queue is busy on another thread, as that thread
+        // copies them after its callback (the report then shows the last copy, <= 1 s old).
+        post([this] { takeCounters(); });
+        updater_.force_update();
+      });
 }
 
 AxisBlockRos::~AxisBlockRos() {
@@ -195,28 +199,49 @@ bool AxisBlockRos::acceptFeedbackVelocities(const std::string& topic, std::uint6
   return false;
 }
 
+void AxisBlockRos::takeCounters() {
+  Counters c;
+  c.design_id = design_id_;
+  c.join = joinCounters();
+  c.done = done_;
+  c.invalid = invalid_;
+  c.no_design = no_design_;
+  c.late = late_;
+  c.late_switches = late_switches_;
+  c.rejected_designs = rejected_designs_;
+  c.restarts = restarts_;
+  c.handed_over = dispatchedInline() ? handedOver() : 0;
+  std::lock_guard<std::mutex> lock(counters_mutex_);
+  counters_ = c;
+}
+
 void AxisBlockRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-  const JoinCounters& j = joinCounters();
-  if (design_id_ == 0) {
+  Counters c;
+  {
+    std::lock_guard<std::mutex> lock(counters_mutex_);
+    c = counters_;
+  }
+  if (c.design_id == 0) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no design yet");
-  } else if (invalid_ > 0 || rejected_designs_ > 0) {
+  } else if (c.invalid > 0 || c.rejected_designs > 0) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "inputs or designs rejected");
   } else {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
   }
-  stat.add("design id", design_id_);
-  stat.add("cycles done", done_);
-  stat.add("dropped", j.dropped() + invalid_ + no_design_);
-  stat.add("stale", j.stale);
-  stat.add("duplicate", j.duplicate);
-  stat.add("out of order", j.out_of_order);
-  stat.add("missed", j.missed);
-  stat.add("invalid", invalid_);
-  stat.add("before any design", no_design_);
-  stat.add("late", late_);
-  stat.add("late design switches", late_switches_);
-  stat.add("rejected designs", rejected_designs_);
-  stat.add("cycle master restarts", restarts_);
+  stat.add("design id", c.design_id);
+  stat.add("cycles done", c.done);
+  stat.add("dropped", c.join.dropped() + c.invalid + c.no_design);
+  stat.add("stale", c.join.stale);
+  stat.add("duplicate", c.join.duplicate);
+  stat.add("out of order", c.join.out_of_order);
+  stat.add("missed", c.join.missed);
+  stat.add("invalid", c.invalid);
+  stat.add("before any design", c.no_design);
+  stat.add("late", c.late);
+  stat.add("late design switches", c.late_switches);
+  stat.add("rejected designs", c.rejected_designs);
+  stat.add("cycle master restarts", c.restarts);
+  if (dispatchedInline()) stat.add("inputs run by another thread", c.handed_over);
 }
 
 }  // namespace pmfbc_motion

@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ class BlockDispatch {
   // this process too. (On the manager's queue a direct message would bypass roscpp's bounded
   // subscription queue.)
   IntraLinks inputLinks() const { return inline_ ? IntraLinks::kDirectAndRos : IntraLinks::kRos; }
+  bool dispatchedInline() const { return inline_; }
+  // Inline: callbacks another thread ran, having the queue when they came (SerialInlineQueue).
+  std::uint64_t handedOver() { return queue_.handedOver(); }
 
  private:
   static constexpr std::uint64_t kPosted = 1;  // the owner id of post()'s work (not an address)
@@ -122,6 +126,17 @@ class AxisBlockRos : private BlockDispatch {
 
  private:
   void onDesign(const CellDesignCoefficients::ConstPtr& msg);
+  // The counters diagnose() reports, copied in the block's order (a posted work of ~100 ns):
+  // formatting and publishing the report there took the block's queue for long enough that a
+  // cycle's input, arriving meanwhile, was left to the timer's thread (SerialInlineQueue: a
+  // hand-off, ~20 of the ~33 reports a block made in 33 s of realtime).
+  struct Counters {
+    std::uint32_t design_id = 0;
+    JoinCounters join;
+    std::uint64_t done = 0, invalid = 0, no_design = 0, late = 0, late_switches = 0,
+                  rejected_designs = 0, restarts = 0, handed_over = 0;
+  };
+  void takeCounters();
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void acknowledge(std::uint32_t design_id, bool accepted, const std::string& reason);
 
@@ -130,6 +145,8 @@ class AxisBlockRos : private BlockDispatch {
   ros::Publisher ack_pub_;
   diagnostic_updater::Updater updater_;
   ros::WallTimer diag_timer_;
+  std::mutex counters_mutex_;  // taken by takeCounters() in the block's order, diagnose() outside
+  Counters counters_;
   double state_rate_ = 50.0;
   double late_after_ = 5e-4;
   std::uint64_t decimation_ = 1;

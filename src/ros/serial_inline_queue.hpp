@@ -39,7 +39,10 @@ class SerialInlineQueue : public ros::CallbackQueueInterface {
   void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
     std::unique_lock<std::mutex> lock(mutex_);
     pending_.push_back(Item{callback, owner_id});
-    if (running_) return;  // the running thread takes it (it empties pending_ before it leaves)
+    if (running_) {  // the running thread takes it (it empties pending_ before it leaves)
+      if (runner_ != std::this_thread::get_id()) ++handed_over_;
+      return;
+    }
     running_ = true;
     runner_ = std::this_thread::get_id();
     while (!pending_.empty()) {
@@ -71,6 +74,13 @@ class SerialInlineQueue : public ros::CallbackQueueInterface {
     addCallback(FunctionCallback::of(std::move(work)), owner_id);
   }
 
+  // Callbacks added while another thread ran this queue, and run by that thread: their adder
+  // (a publisher, the bridge's cycle thread) did not get its answer at once.
+  std::uint64_t handedOver() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return handed_over_;
+  }
+
   // Forgets the owner's callbacks not yet run and waits for one running on another thread (the
   // subscription or timer is going away).
   void removeByID(std::uint64_t owner_id) override {
@@ -93,6 +103,7 @@ class SerialInlineQueue : public ros::CallbackQueueInterface {
   bool running_ = false;
   std::thread::id runner_;
   std::uint64_t running_owner_ = kNone;
+  std::uint64_t handed_over_ = 0;
 };
 
 }  // namespace pmfbc_motion

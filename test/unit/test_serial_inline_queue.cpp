@@ -60,6 +60,19 @@ TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
   runner.join();
   EXPECT_EQ(order, (std::vector<int>{1, 2}));
   EXPECT_EQ(second_ran_on, runner_id) << "the running thread takes what arrived meanwhile";
+  EXPECT_EQ(q.handedOver(), 1u) << "the second callback, run by the runner, is counted";
+}
+
+TEST(SerialInlineQueue, ACallbackAddedFromInsideACallbackIsNotCountedAsHandedOver) {
+  SerialInlineQueue q;
+  int ran = 0;
+  q.addCallback(FunctionCallback::of([&] {
+                  ++ran;
+                  q.addCallback(FunctionCallback::of([&] { ++ran; }), 2);  // runs after this one
+                }),
+                1);
+  EXPECT_EQ(ran, 2);
+  EXPECT_EQ(q.handedOver(), 0u) << "the same thread ran it";
 }
 
 TEST(SerialInlineQueue, RunsCallbacksOneAtATimeAndEachThreadsInItsOrder) {
