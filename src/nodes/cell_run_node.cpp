@@ -81,11 +81,10 @@ class CellRun {
     subs_.push_back(nh_.subscribe<ContourReport>(
         "/cell/report", 10,
         [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
+    // The cycle from the bridge's status (every 100 cycles, ~status_rate): a per-cycle topic would
+    // cost the bridge a TCP send every cycle.
     subs_.push_back(nh_.subscribe<BridgeStatus>("/cell/bridge_status", 10,
                                                 [this](const BridgeStatus::ConstPtr& m) {
-                                                  // The cycle from the status (every 100 cycles,
-                                                  // ~status_rate): a per-cycle topic would cost the
-                                                  // bridge a TCP send every cycle.
                                                   status_ = *m;
                                                   cycle_ = m->cycle;
                                                 }));
@@ -214,6 +213,9 @@ class CellRun {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "cell_run");
+  // Held across the try: when the last NodeHandle goes, roscpp shuts down and its logging with
+  // it, and the fatal line naming the bad parameter would not be printed.
+  ros::NodeHandle keep_node;
   try {
     pmfbc_motion::CellRun run;
     const bool ok = run.run();

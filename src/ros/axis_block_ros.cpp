@@ -102,7 +102,7 @@ void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {
                         std::to_string(design_id_) + ")");
     prepare(fromMessage(*mine, msg->sample_time), msg->max_preview);
   } catch (const std::exception& e) {
-    ++rejected_designs_;
+    ++counts_.rejected_designs;
     ROS_ERROR("%s %s: rejected design %u (%s): %s; design %u stays in force", block_.c_str(),
               axis_.c_str(), msg->design_id, msg->case_name.c_str(), e.what(), design_id_);
     acknowledge(msg->design_id, false, e.what());
@@ -132,7 +132,7 @@ void AxisBlockRos::acknowledge(std::uint32_t design_id, bool accepted, const std
 
 bool AxisBlockRos::beginCycle(std::uint64_t cycle) {
   if (pending_ && (design_id_ == 0 || cycle >= switch_cycle_)) {
-    if (design_id_ != 0 && cycle > switch_cycle_) ++late_switches_;
+    if (design_id_ != 0 && cycle > switch_cycle_) ++counts_.late_switches;
     adopt(pending_blend_);
     design_id_ = pending_id_;
     sample_time_ = pending_sample_time_;
@@ -142,7 +142,7 @@ bool AxisBlockRos::beginCycle(std::uint64_t cycle) {
     pending_ = false;
   }
   if (design_id_ == 0) {
-    ++no_design_;
+    ++counts_.no_design;
     ROS_WARN_THROTTLE(1.0, "%s %s: cycle %lu arrived before any design", block_.c_str(),
                       axis_.c_str(), static_cast<unsigned long>(cycle));
     return false;
@@ -158,14 +158,14 @@ void AxisBlockRos::inputArrived(std::uint64_t cycle) {
 }
 
 void AxisBlockRos::cycleDone(std::uint64_t cycle) {
-  ++done_;
+  ++counts_.done;
   if (cycle == first_input_cycle_ &&
       (ros::WallTime::now() - first_input_time_).toSec() > late_after_)
-    ++late_;
+    ++counts_.late;
 }
 
 void AxisBlockRos::restartNumbering(std::uint64_t last_cycle) {
-  ++restarts_;
+  ++counts_.restarts;
   restart_pending_ = true;
   if (pending_) switch_cycle_ = 0;  // its switch cycle was of the old numbering
   ROS_WARN(
@@ -175,7 +175,7 @@ void AxisBlockRos::restartNumbering(std::uint64_t last_cycle) {
 }
 
 void AxisBlockRos::rejectInput(const std::string& topic, std::uint64_t cycle, const char* why) {
-  ++invalid_;
+  ++counts_.invalid;
   ROS_ERROR_THROTTLE(1.0, "%s %s: rejected %s for cycle %lu: %s", block_.c_str(), axis_.c_str(),
                      nh_.resolveName(topic).c_str(), static_cast<unsigned long>(cycle), why);
 }
@@ -200,48 +200,39 @@ bool AxisBlockRos::acceptFeedbackVelocities(const std::string& topic, std::uint6
 }
 
 void AxisBlockRos::takeCounters() {
-  Counters c;
-  c.design_id = design_id_;
-  c.join = joinCounters();
-  c.done = done_;
-  c.invalid = invalid_;
-  c.no_design = no_design_;
-  c.late = late_;
-  c.late_switches = late_switches_;
-  c.rejected_designs = rejected_designs_;
-  c.restarts = restarts_;
-  c.handed_over = dispatchedInline() ? handedOver() : 0;
-  std::lock_guard<std::mutex> lock(counters_mutex_);
-  counters_ = c;
+  const Report r{design_id_, joinCounters(), counts_, dispatchedInline() ? handedOver() : 0};
+  std::lock_guard<std::mutex> lock(report_mutex_);
+  report_ = r;
 }
 
 void AxisBlockRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-  Counters c;
+  Report r;
   {
-    std::lock_guard<std::mutex> lock(counters_mutex_);
-    c = counters_;
+    std::lock_guard<std::mutex> lock(report_mutex_);
+    r = report_;
   }
-  if (c.design_id == 0) {
+  const Counts& c = r.counts;
+  if (r.design_id == 0) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no design yet");
   } else if (c.invalid > 0 || c.rejected_designs > 0) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "inputs or designs rejected");
   } else {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
   }
-  stat.add("design id", c.design_id);
+  stat.add("design id", r.design_id);
   stat.add("cycles done", c.done);
-  stat.add("dropped", c.join.dropped() + c.invalid + c.no_design);
-  stat.add("stale", c.join.stale);
-  stat.add("duplicate", c.join.duplicate);
-  stat.add("out of order", c.join.out_of_order);
-  stat.add("missed", c.join.missed);
+  stat.add("dropped", r.join.dropped() + c.invalid + c.no_design);
+  stat.add("stale", r.join.stale);
+  stat.add("duplicate", r.join.duplicate);
+  stat.add("out of order", r.join.out_of_order);
+  stat.add("missed", r.join.missed);
   stat.add("invalid", c.invalid);
   stat.add("before any design", c.no_design);
   stat.add("late", c.late);
   stat.add("late design switches", c.late_switches);
   stat.add("rejected designs", c.rejected_designs);
   stat.add("cycle master restarts", c.restarts);
-  if (dispatchedInline()) stat.add("inputs run by another thread", c.handed_over);
+  if (dispatchedInline()) stat.add("inputs run by another thread", r.handed_over);
 }
 
 }  // namespace pmfbc_motion

@@ -126,15 +126,20 @@ class AxisBlockRos : private BlockDispatch {
 
  private:
   void onDesign(const CellDesignCoefficients::ConstPtr& msg);
-  // The counters diagnose() reports, copied in the block's order (a posted work of ~100 ns):
-  // formatting and publishing the report there took the block's queue for long enough that a
-  // cycle's input, arriving meanwhile, was left to the timer's thread (SerialInlineQueue: a
-  // hand-off, ~20 of the ~33 reports a block made in 33 s of realtime).
-  struct Counters {
+  // The block's own counters, written in its order.
+  struct Counts {
+    std::uint64_t done = 0, late = 0, invalid = 0, no_design = 0, rejected_designs = 0,
+                  late_switches = 0, restarts = 0;
+  };
+  // What diagnose() reports, copied in the block's order (a posted work of ~100 ns): formatting and
+  // publishing the report there took the block's queue for long enough that a cycle's input,
+  // arriving meanwhile, was left to the timer's thread (SerialInlineQueue: a hand-off, ~20 of the
+  // ~33 reports a block made in 33 s of realtime).
+  struct Report {
     std::uint32_t design_id = 0;
     JoinCounters join;
-    std::uint64_t done = 0, invalid = 0, no_design = 0, late = 0, late_switches = 0,
-                  rejected_designs = 0, restarts = 0, handed_over = 0;
+    Counts counts;
+    std::uint64_t handed_over = 0;
   };
   void takeCounters();
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -145,8 +150,8 @@ class AxisBlockRos : private BlockDispatch {
   ros::Publisher ack_pub_;
   diagnostic_updater::Updater updater_;
   ros::WallTimer diag_timer_;
-  std::mutex counters_mutex_;  // taken by takeCounters() in the block's order, diagnose() outside
-  Counters counters_;
+  std::mutex report_mutex_;  // taken by takeCounters() in the block's order, diagnose() outside
+  Report report_;
   double state_rate_ = 50.0;
   double late_after_ = 5e-4;
   std::uint64_t decimation_ = 1;
@@ -155,13 +160,7 @@ class AxisBlockRos : private BlockDispatch {
   std::uint64_t switch_cycle_ = 0;
   double pending_sample_time_ = 0.0;
   std::size_t pending_blend_ = 0;
-  std::uint64_t done_ = 0;
-  std::uint64_t late_ = 0;
-  std::uint64_t invalid_ = 0;
-  std::uint64_t no_design_ = 0;
-  std::uint64_t rejected_designs_ = 0;
-  std::uint64_t late_switches_ = 0;
-  std::uint64_t restarts_ = 0;
+  Counts counts_;
   bool restart_pending_ = false;
   std::vector<std::string> design_axes_;  // of the last design accepted, sorted
   std::uint64_t first_input_cycle_ = UINT64_MAX;
