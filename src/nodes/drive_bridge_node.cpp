@@ -6,6 +6,9 @@
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "drive_bridge");
+  // Held across the try: when the last NodeHandle goes, roscpp shuts down and its logging with
+  // it, and the fatal line naming the bad parameter would not be printed.
+  ros::NodeHandle keep_node;
   try {
     pmfbc_motion::DriveBridgeRos bridge(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::AsyncSpinner spinner(2);
