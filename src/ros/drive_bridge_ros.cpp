@@ -654,27 +654,51 @@ void DriveBridgeRos::halLoop() {
   }
 }
 
+DriveBridgeRos::CycleFigures DriveBridgeRos::takeFigures(std::uint64_t k) const {
+  CycleFigures f;
+  f.cycle = k;
+  f.missing = missing_;
+  f.overruns = overruns_;
+  f.period_mean = period_stats_.mean();
+  f.period_min = period_stats_.min();
+  f.period_max = period_stats_.max();
+  f.jitter_p99 = jitter_stats_.quantile(0.99);
+  f.jitter_p999 = jitter_stats_.quantile(0.999);
+  f.jitter_max = jitter_stats_.max();
+  f.latency_p50 = latency_stats_.quantile(0.5);
+  f.latency_p99 = latency_stats_.quantile(0.99);
+  f.latency_p999 = latency_stats_.quantile(0.999);
+  f.latency_max = latency_stats_.max();
+  f.latency_cycles = latency_stats_.count();
+  return f;
+}
+
 void DriveBridgeRos::publishStatus(std::uint64_t k) {
+  const CycleFigures f = takeFigures(k);
+  {
+    std::lock_guard<std::mutex> lock(figures_mutex_);
+    figures_ = f;
+  }
   auto s = boost::make_shared<BridgeStatus>();
   s->cycle = k;
   s->mode = mode_;
   s->state = excitation_->active() && safety_->running() ? "exciting" : toString(safety_->state());
   s->reason = safety_->reason();
   s->fault_cycle = safety_->faultCycle();
-  s->missing_commands = missing_;
-  s->overruns = overruns_;
+  s->missing_commands = f.missing;
+  s->overruns = f.overruns;
   s->velocity_saturated = safety_->counters().velocity_saturated;
   s->acceleration_limited = safety_->counters().acceleration_limited;
   s->max_following_error = safety_->counters().max_following_error;
-  s->period_mean = period_stats_.mean();
-  s->jitter_p99 = jitter_stats_.quantile(0.99);
-  s->jitter_p999 = jitter_stats_.quantile(0.999);
-  s->jitter_max = jitter_stats_.max();
-  s->latency_p50 = latency_stats_.quantile(0.5);
-  s->latency_p99 = latency_stats_.quantile(0.99);
-  s->latency_p999 = latency_stats_.quantile(0.999);
-  s->latency_max = latency_stats_.max();
-  s->latency_cycles = latency_stats_.count();
+  s->period_mean = f.period_mean;
+  s->jitter_p99 = f.jitter_p99;
+  s->jitter_p999 = f.jitter_p999;
+  s->jitter_max = f.jitter_max;
+  s->latency_p50 = f.latency_p50;
+  s->latency_p99 = f.latency_p99;
+  s->latency_p999 = f.latency_p999;
+  s->latency_max = f.latency_max;
+  s->latency_cycles = f.latency_cycles;
   const double wall = monotonicNow() - start_wall_.load();
   s->cycle_rate = start_wall_.load() > 0.0 && wall > 0.0 ? static_cast<double>(k) / wall : 0.0;
   status_pub_.publish(s);
@@ -747,40 +771,61 @@ bool DriveBridgeRos::onExcite(Excite::Request& req, Excite::Response& res) {
 }
 
 void DriveBridgeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const BridgeState s = safety_->state();
+  CycleFigures f;
+  {
+    std::lock_guard<std::mutex> lock(figures_mutex_);
+    f = figures_;
+  }
+  BridgeState state;
+  std::string reason;
+  SafetyCounters counters;
+  std::uint64_t stale = 0, duplicate = 0, late = 0, skipped = 0;
+  std::string component;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state = safety_->state();
+    reason = safety_->reason();
+    counters = safety_->counters();
+    stale = stale_commands_;
+    duplicate = duplicate_commands_;
+    if (hal_ != nullptr) {
+      late = hal_->feedback().late_commands;
+      skipped = skipped_periods_;
+      component = hal_->componentFault();
+    }
+  }
   stat.summary(
-      s == BridgeState::kRunning ? diagnostic_msgs::DiagnosticStatus::OK
-                                 : diagnostic_msgs::DiagnosticStatus::ERROR,
-      s == BridgeState::kRunning ? "running" : std::string(toString(s)) + ": " + safety_->reason());
+      state == BridgeState::kRunning ? diagnostic_msgs::DiagnosticStatus::OK
+                                     : diagnostic_msgs::DiagnosticStatus::ERROR,
+      state == BridgeState::kRunning ? "running" : std::string(toString(state)) + ": " + reason);
   stat.add("mode", mode_);
   if (hal_ != nullptr) {
     stat.add("HAL servo period [us]", period_ * 1e6);
-    stat.add("HAL late commands", hal_->feedback().late_commands);
-    stat.add("HAL periods skipped", skipped_periods_);
-    stat.add("HAL component", hal_->componentFault().empty() ? "ok" : hal_->componentFault());
+    stat.add("HAL late commands", late);
+    stat.add("HAL periods skipped", skipped);
+    stat.add("HAL component", component.empty() ? "ok" : component);
   }
-  stat.add("cycle", cycle_);
-  stat.add("missing commands", missing_);
-  stat.add("stale commands", stale_commands_);
-  stat.add("duplicate commands", duplicate_commands_);
-  stat.add("overruns", overruns_);
-  stat.add("velocity saturated", safety_->counters().velocity_saturated);
-  stat.add("acceleration limited", safety_->counters().acceleration_limited);
-  stat.add("max following error [mm]", safety_->counters().max_following_error * 1e3);
+  stat.add("cycle", f.cycle);
+  stat.add("missing commands", f.missing);
+  stat.add("stale commands", stale);
+  stat.add("duplicate commands", duplicate);
+  stat.add("overruns", f.overruns);
+  stat.add("velocity saturated", counters.velocity_saturated);
+  stat.add("acceleration limited", counters.acceleration_limited);
+  stat.add("max following error [mm]", counters.max_following_error * 1e3);
   if (!lockstep_) {
     stat.add("SCHED_FIFO", realtime_scheduling_);
     stat.add("mlockall", memory_locked_);
-    stat.add("period mean [us]", period_stats_.mean() * 1e6);
-    stat.add("period min [us]", period_stats_.min() * 1e6);
-    stat.add("period max [us]", period_stats_.max() * 1e6);
-    stat.add("jitter p99 [us]", jitter_stats_.quantile(0.99) * 1e6);
-    stat.add("jitter p99.9 [us]", jitter_stats_.quantile(0.999) * 1e6);
-    stat.add("jitter max [us]", jitter_stats_.max() * 1e6);
+    stat.add("period mean [us]", f.period_mean * 1e6);
+    stat.add("period min [us]", f.period_min * 1e6);
+    stat.add("period max [us]", f.period_max * 1e6);
+    stat.add("jitter p99 [us]", f.jitter_p99 * 1e6);
+    stat.add("jitter p99.9 [us]", f.jitter_p999 * 1e6);
+    stat.add("jitter max [us]", f.jitter_max * 1e6);
   }
-  stat.add("latency p50 [us]", latency_stats_.quantile(0.5) * 1e6);
-  stat.add("latency p99.9 [us]", latency_stats_.quantile(0.999) * 1e6);
-  stat.add("latency max [us]", latency_stats_.max() * 1e6);
+  stat.add("latency p50 [us]", f.latency_p50 * 1e6);
+  stat.add("latency p99.9 [us]", f.latency_p999 * 1e6);
+  stat.add("latency max [us]", f.latency_max * 1e6);
 }
 
 }  // namespace pmfbc_motion

@@ -115,7 +115,22 @@ class DriveBridgeRos {
   void onCommand(std::size_t axis, const AxisCommand::ConstPtr& m);
   template <typename Done>
   bool awaitCommands(std::unique_lock<std::mutex>& lock, double timeout, Done done);
+  // The cycle thread's figures (below): taken by publishStatus, kept for diagnose.
+  struct CycleFigures {
+    std::uint64_t cycle = 0;
+    std::uint64_t missing = 0;
+    std::uint64_t overruns = 0;
+    double period_mean = 0.0, period_min = 0.0, period_max = 0.0;
+    double jitter_p99 = 0.0, jitter_p999 = 0.0, jitter_max = 0.0;
+    double latency_p50 = 0.0, latency_p99 = 0.0, latency_p999 = 0.0, latency_max = 0.0;
+    std::uint64_t latency_cycles = 0;
+  };
+  CycleFigures takeFigures(std::uint64_t k) const;  // on the cycle thread
   void publishStatus(std::uint64_t k);
+  // On the diagnostics timer's thread: the figures of the last status, and what mutex_ guards
+  // copied under it, then formatted with no lock held. The cycle thread takes mutex_ for each
+  // command inside its latency window (onCommand); formatting ~25 values and scanning the
+  // histograms under it made that window wait for this normal-priority thread, once a second.
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   std::string causePresent();
   bool onHalt(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
@@ -191,7 +206,11 @@ class DriveBridgeRos {
   bool estop_ = false;
   std::string last_missing_;
 
-  // Owned by the cycle thread (read by diagnostics under mutex_).
+  // The figures of the last status the cycle thread published (diagnose reads them).
+  std::mutex figures_mutex_;
+  CycleFigures figures_;
+
+  // Owned by the cycle thread.
   std::vector<AxisReading> readings_;
   std::vector<double> commands_;
   std::vector<double> reference_now_;

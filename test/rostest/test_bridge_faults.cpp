@@ -95,12 +95,13 @@ class Observer {
           subs_.push_back(nh_.subscribe<DesignAck>(
               std::string("/cell/") + axis + "/" + block + "/design_ack", 10,
               [this](const DesignAck::ConstPtr& m) { acks_[m->axis + " " + m->block] = *m; }));
+    }
+    if (scenario_ == "bad_inputs" || scenario_ == "realtime")
       subs_.push_back(nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
           "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
             for (const auto& st : m->status)
               for (const auto& kv : st.values) diagnostics_[st.name][kv.key] = kv.value;
           }));
-    }
   }
 
   // Scenario bad_inputs: what is sent beside the good messages, at the feedback of y's cycle k.
@@ -263,6 +264,21 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     EXPECT_GE(o.status_.jitter_p999, o.status_.jitter_p99);
     EXPECT_GE(o.status_.jitter_max + 1e-6, o.status_.jitter_p999);
     EXPECT_LT(o.status_.jitter_p99, 5e-3);
+    // The bridge's diagnostics carry the cycle thread's figures of its last status (taken there,
+    // formatted on the timer's thread without the cycle's lock).
+    const auto figure = [&](const std::string& key) {
+      for (const auto& [name, values] : o.diagnostics_)
+        if (name.size() >= 12 && name.compare(name.size() - 12, 12, "drive bridge") == 0 &&
+            values.count(key))
+          return std::stod(values.at(key));
+      return -1.0;
+    };
+    ASSERT_TRUE(o.spinUntil([&] { return figure("cycle") >= 10000; }, 5.0))
+        << "no drive bridge diagnostics of cycle 10000 or later";
+    EXPECT_GT(figure("latency p50 [us]"), 0.0);
+    EXPECT_GE(figure("latency p99.9 [us]"), figure("latency p50 [us]"));
+    EXPECT_GE(figure("jitter p99.9 [us]"), figure("jitter p99 [us]"));
+    EXPECT_GT(figure("period mean [us]"), 950.0);
     RecordProperty("state", o.status_.state);
     RecordProperty("overruns", static_cast<int>(o.status_.overruns));
     std::printf(
