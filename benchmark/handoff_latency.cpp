@@ -5,9 +5,10 @@
 // and (back to back) as fast as the two threads can ping-pong, as in lockstep. Also what the
 // notify itself costs the notifying thread (p50): the system call that wakes the other one, which
 // the bridge's cycle thread pays for every thread it wakes (src/ros/deferred_wakes.hpp).
-//   handoff_latency [CYCLES (100000)]
+//   handoff_latency [CYCLES (100000)] [CPU_DMA_LATENCY (0 us; -1: no request)]
 // With permission, the notifier runs SCHED_FIFO 80 and the woken thread 70, like the realtime
-// bridge and the nodelet manager (cell.launch). Prints one markdown table row per mode.
+// bridge and the nodelet manager (cell.launch), holding the bridge's CPU wake-up latency request
+// (cpu_latency_request.hpp). Prints one markdown table row per mode.
 #include <pthread.h>
 #include <sched.h>
 
@@ -16,10 +17,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "pmfbc_motion/drive/cycle_statistics.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
+#include "pmfbc_motion/realtime/cpu_latency_request.hpp"
 
 namespace {
 
@@ -88,13 +91,26 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "handoff_latency: CYCLES must be a positive integer, got '%s'\n", argv[1]);
     return 2;
   }
+  const long latency = argc > 2 ? std::strtol(argv[2], nullptr, 10) : 0;
+  if (latency < -1 || latency > 1000000) {
+    std::fprintf(stderr,
+                 "handoff_latency: CPU_DMA_LATENCY must be -1 or in [0, 1000000] us, got '%s'\n",
+                 argv[2]);
+    return 2;
+  }
+  const pmfbc_motion::CpuLatencyRequest request =
+      latency >= 0 ? pmfbc_motion::CpuLatencyRequest(static_cast<std::int32_t>(latency))
+                   : pmfbc_motion::CpuLatencyRequest();
+  const std::string cpus = request.held()
+                               ? "CPU latency " + std::to_string(request.microseconds()) + " us"
+                               : "no CPU latency request";
   for (const bool paced : {true, false}) {
     bool fifo = false;
     pmfbc_motion::CycleStatistics notify;
     const pmfbc_motion::CycleStatistics s = measure(cycles, paced, &fifo, &notify);
-    std::printf("| %s | %s | %llu | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us |\n",
+    std::printf("| %s | %s, %s | %llu | %.0f us | %.0f us | %.0f us | %.0f us | %.0f us |\n",
                 paced ? "paced, 1 kHz" : "back to back", fifo ? "SCHED_FIFO" : "normal",
-                static_cast<unsigned long long>(s.count()), s.quantile(0.5) * 1e6,
+                cpus.c_str(), static_cast<unsigned long long>(s.count()), s.quantile(0.5) * 1e6,
                 s.quantile(0.99) * 1e6, s.quantile(0.999) * 1e6, s.max() * 1e6,
                 notify.quantile(0.5) * 1e6);
   }

@@ -1,13 +1,15 @@
 // (c) of the pipeline latency (issue: performance): the core library called directly in one
 // thread, paced like the realtime drive bridge, the limit the ROS stack is measured against. Each
-// 1 ms period (absolute clock_nanosleep on CLOCK_MONOTONIC, SCHED_FIFO 80 and mlockall where
-// permitted) it applies the commands of k - 1 to the simulated drives, computes the references of
-// k (a circle, before the window, as the bridge takes the generator's before publishing), then
-// times what the bridge times: from sampling the drives for feedback(k) to holding every axis's
-// command(k), here AxisController::step() of each axis. The caches are as cold as the bridge's
-// after its sleep; Google Benchmark's hot loop (bench_cycle) is the other bound.
-//   pipeline_core CONFIG CASE [CYCLES (100000)]
-// Prints one line of key=value pairs (seconds): cycles, p50, p99, p999, max, jitter_p999, fifo.
+// 1 ms period (absolute clock_nanosleep on CLOCK_MONOTONIC, SCHED_FIFO 80, mlockall and the
+// bridge's CPU wake-up latency request, 0 us by default, where permitted) it applies the commands
+// of k - 1 to the simulated drives, computes the references of k (a circle, before the window, as
+// the bridge takes the generator's before publishing), then times what the bridge times: from
+// sampling the drives for feedback(k) to holding every axis's command(k), here
+// AxisController::step() of each axis. The caches are as cold as the bridge's after its sleep;
+// Google Benchmark's hot loop (bench_cycle) is the other bound.
+//   pipeline_core CONFIG CASE [CYCLES (100000)] [CPU_DMA_LATENCY (0 us; -1: no request)]
+// Prints one line of key=value pairs (seconds): cycles, p50, p99, p999, max, jitter_p999, fifo,
+// cpu_dma_latency (the request held [us], -1 for none).
 // Percentiles are exact (every sample kept, sorted at the end), not the bridge's 1 us bins.
 #include <pthread.h>
 #include <sched.h>
@@ -28,6 +30,7 @@
 #include "pmfbc_motion/drive/cycle_statistics.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
 #include "pmfbc_motion/drive/simulated_drive.hpp"
+#include "pmfbc_motion/realtime/cpu_latency_request.hpp"
 
 namespace {
 
@@ -40,7 +43,8 @@ double quantile(const std::vector<double>& sorted, double q) {
   return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
 }
 
-int run(const std::string& config, const std::string& case_name, std::uint64_t cycles) {
+int run(const std::string& config, const std::string& case_name, std::uint64_t cycles,
+        int cpu_dma_latency) {
   const MachineConfig machine = loadMachineConfig(config);
   const CellSimulationConfig sim = loadSimulationConfig(config);
   const CellDesign cell = designCell(machine.machine, machine.caseSpec(case_name));
@@ -54,6 +58,11 @@ int run(const std::string& config, const std::string& case_name, std::uint64_t c
   sp.sched_priority = 80;
   const bool fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
   mlockall(MCL_CURRENT | MCL_FUTURE);
+  const CpuLatencyRequest request =
+      cpu_dma_latency >= 0 ? CpuLatencyRequest(cpu_dma_latency) : CpuLatencyRequest();
+  if (cpu_dma_latency >= 0 && !request.held())
+    std::fprintf(stderr, "pipeline_core: no CPU wake-up latency request: %s\n",
+                 request.error().c_str());
 
   std::vector<AxisReading> readings(n);
   std::vector<double> commands(n, 0.0);
@@ -84,9 +93,12 @@ int run(const std::string& config, const std::string& case_name, std::uint64_t c
     if (monotonicNow() > next) next = monotonicNow() + ts;  // fell behind: do not burst
   }
   std::sort(latency.begin(), latency.end());
-  std::printf("cycles=%zu p50=%.9f p99=%.9f p999=%.9f max=%.9f jitter_p999=%.9f fifo=%d\n",
-              latency.size(), quantile(latency, 0.5), quantile(latency, 0.99),
-              quantile(latency, 0.999), latency.back(), jitter.quantile(0.999), fifo ? 1 : 0);
+  std::printf(
+      "cycles=%zu p50=%.9f p99=%.9f p999=%.9f max=%.9f jitter_p999=%.9f fifo=%d "
+      "cpu_dma_latency=%d\n",
+      latency.size(), quantile(latency, 0.5), quantile(latency, 0.99), quantile(latency, 0.999),
+      latency.back(), jitter.quantile(0.999), fifo ? 1 : 0,
+      request.held() ? request.microseconds() : -1);
   return 0;
 }
 
@@ -94,7 +106,8 @@ int run(const std::string& config, const std::string& case_name, std::uint64_t c
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: pipeline_core CONFIG CASE [CYCLES (100000)]\n");
+    std::fprintf(stderr,
+                 "usage: pipeline_core CONFIG CASE [CYCLES (100000)] [CPU_DMA_LATENCY (0)]\n");
     return 2;
   }
   const std::uint64_t cycles = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 100000;
@@ -102,8 +115,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pipeline_core: CYCLES must be a positive integer, got '%s'\n", argv[3]);
     return 2;
   }
+  const long latency = argc > 4 ? std::strtol(argv[4], nullptr, 10) : 0;
+  if (latency < -1 || latency > 1000000) {
+    std::fprintf(stderr,
+                 "pipeline_core: CPU_DMA_LATENCY must be -1 or in [0, 1000000] us, got '%s'\n",
+                 argv[4]);
+    return 2;
+  }
   try {
-    return run(argv[1], argv[2], cycles);
+    return run(argv[1], argv[2], cycles, static_cast<int>(latency));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pipeline_core: %s\n", e.what());
     return 1;

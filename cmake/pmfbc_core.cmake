@@ -91,6 +91,7 @@ set(PMFBC_UNIT_TESTS
   test_cycle_join
   test_runtime_blocks
   test_simulated_axis
+  test_cpu_latency_request
   test_paper_designs
   test_gcode
   test_identify

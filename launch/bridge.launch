@@ -11,6 +11,9 @@
   <arg name="record" default=""/>             <!-- file for the feedback stream -->
   <arg name="command_timeout" default="2.0"/> <!-- [s] lockstep: wall time, long enough for a busy machine -->
   <arg name="min_feedback_subscribers" default="1"/>
+  <!-- [us] realtime and hal: the CPUs' wake-up latency while the bridge runs (0: idle CPUs poll);
+       -1: no request -->
+  <arg name="cpu_dma_latency" default="0"/>
   <!-- the controller blocks of every axis whose design acknowledgements the bridge waits for -->
   <arg name="blocks" default="[zpetc, pmfbc, ddob]"/>
 
@@ -23,6 +26,7 @@
       <param name="record" value="$(arg record)"/>
       <param name="command_timeout" value="$(arg command_timeout)"/>
       <param name="min_feedback_subscribers" value="$(arg min_feedback_subscribers)"/>
+      <param name="cpu_dma_latency" value="$(arg cpu_dma_latency)"/>
       <rosparam param="blocks" subst_value="true">$(arg blocks)</rosparam>
     </node>
   </group>

@@ -32,6 +32,7 @@
   <arg name="magnification" default="100"/>     <!-- of the error in rviz -->
   <arg name="max_preview" default="8"/>
   <arg name="cycles" default="0"/>              <!-- the bridge stops after this many; 0 = runs -->
+  <arg name="cpu_dma_latency" default="0"/>     <!-- [us] realtime, hal: idle CPUs poll; -1: halt -->
   <arg name="standalone" default="false"/>      <!-- the blocks as processes of their own (TCPROS) -->
   <arg name="fused" default="false"/>           <!-- each axis's ZPETC, PMFBC and DDOB as one
        nodelet (AxisChainNodelet): the same loop, one hop per cycle instead of three -->
@@ -68,6 +69,7 @@
     <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="cycles" value="$(arg cycles)"/>
+    <arg name="cpu_dma_latency" value="$(arg cpu_dma_latency)"/>
     <arg name="blocks" value="$(eval '[chain]' if fused else '[zpetc, pmfbc, ddob]')"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/trajectory.launch">

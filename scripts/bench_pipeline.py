@@ -3,6 +3,9 @@
 
 usage: bench_pipeline.py CYCLES LOCKSTEP_RUNS OUT_MARKDOWN PIPELINE_CORE
 
+Realtime rows hold the drive bridge's default CPU wake-up latency request (0 us: idle CPUs poll);
+(c) and (a) with 2 axes are measured without it as well (cpu_dma_latency -1).
+
 For 2 and 3 axes, (c) the core library called directly in one thread, paced the same way
 (PIPELINE_CORE: benchmark/pipeline_core's binary, case vi), (a) the stack as shipped (every block a nodelet in one manager, dispatched
 inline), (a') each axis's blocks fused into one nodelet (fused:=true), the same two on the manager's
@@ -24,6 +27,9 @@ import rospy
 from pmfbc_motion.msg import BridgeStatus
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# The rows without the CPU wake-up latency request (2 axes): their key in the tables' dicts.
+HALTING = "halting"
+HALTING_NAME = "no CPU latency request (cpu_dma_latency -1)"
 
 
 def paper_experiment(args):
@@ -45,9 +51,10 @@ def paper_experiment(args):
     return seconds, reports
 
 
-def core(binary, config, cycles):
+def core(binary, config, cycles, cpu_dma_latency=0):
     """(c): the row benchmark/pipeline_core prints, as a dict of floats (seconds)."""
-    out = subprocess.run([binary, config, "vi", str(cycles)], check=True, capture_output=True,
+    out = subprocess.run([binary, config, "vi", str(cycles), str(cpu_dma_latency)], check=True,
+                         capture_output=True,
                          text=True, timeout=cycles / 1000.0 * 2 + 60).stdout
     return {k: float(v) for k, v in (kv.split("=") for kv in out.split())}
 
@@ -91,6 +98,9 @@ def main():
     for axes, config in ((2, "dyna1007.yaml"), (3, "dyna1007_3axis.yaml")):
         limits[axes] = core(binary, "%s/config/%s" % (ROOT, config), cycles)
         print("%d axes, (c) the core alone: %s" % (axes, limits[axes]), flush=True)
+    # The same without the bridge's CPU wake-up latency request: idle CPUs halt between cycles.
+    limits[HALTING] = core(binary, "%s/config/dyna1007.yaml" % ROOT, cycles, -1)
+    print("2 axes, (c) the core alone, %s: %s" % (HALTING_NAME, limits[HALTING]), flush=True)
     # One master for this script's node and every launch (roslaunch uses a running one).
     master = subprocess.Popen(["roscore"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
@@ -104,6 +114,9 @@ def main():
             variants = [("(a) nodelets, one manager, inline", []),
                         ("(a') fused chain nodelets, one manager, inline", ["fused:=true"])]
             if axes == 2:
+                variants += [("(a) nodelets, one manager, inline, " + HALTING_NAME,
+                              ["cpu_dma_latency:=-1"])]
+            if axes == 2:
                 variants += [("(a) nodelets, the manager's workers", manager),
                              ("(a') fused, the manager's workers", ["fused:=true"] + manager)]
             # A plain ROS stack's nodes: callbacks on their own spinner threads, not the poll thread.
@@ -111,7 +124,8 @@ def main():
             for name, variant in variants:
                 status = run(["mode:=realtime"] + extra + variant, cycles,
                              timeout=cycles / 1000.0 * 3 + 120)
-                rows.append((axes, name, status))
+                rows.append((HALTING if "cpu_dma_latency:=-1" in variant else axes, name,
+                             status))
                 print("%d axes, %s: %s" % (axes, name, summary(status)), flush=True)
         lock = {}
         for name, variant in (("blocks, inline", []), ("fused, inline", ["fused:=true"]),
@@ -132,11 +146,15 @@ def main():
     with open(out, "w") as f:
         f.write("| axes | blocks | cycles | latency p50 | p99 | p99.9 | max | overruns | "
                 "wake-up jitter p99.9 |\n|---|---|---|---|---|---|---|---|---|\n")
-        for axes, c in limits.items():
-            f.write("| %d | (c) the core library called directly, one thread | %d | %s | %s | %s | "
-                    "%s | - | %.0f us |\n" % (axes, c["cycles"], us(c["p50"]), us(c["p99"]),
-                                               us(c["p999"]), us(c["max"]), c["jitter_p999"] * 1e6))
-        for axes, name, s in rows:
+        for key, c in limits.items():
+            name = "(c) the core library called directly, one thread"
+            if key == HALTING:
+                name += ", " + HALTING_NAME
+            f.write("| %d | %s | %d | %s | %s | %s | %s | - | %.0f us |\n" % (
+                axes_of(key), name, c["cycles"], us(c["p50"]), us(c["p99"]), us(c["p999"]),
+                us(c["max"]), c["jitter_p999"] * 1e6))
+        for key, name, s in rows:
+            axes = axes_of(key)
             if not s:
                 f.write("| %d | %s | no status |\n" % (axes, name))
                 continue
@@ -144,12 +162,14 @@ def main():
                 axes, name, s.latency_cycles, s.latency_p50 * 1e6, s.latency_p99 * 1e6,
                 s.latency_p999 * 1e6, s.latency_max * 1e6, s.overruns, s.jitter_p999 * 1e6))
         f.write("\nThe bridge's percentiles are the upper edges of 1 us bins; (c)'s are exact. "
-                "p50 as a multiple of (c)'s (target: (a) within 20 times):\n\n"
+                "Every row holds the bridge's default CPU wake-up latency request of 0 us (idle "
+                "CPUs poll; cpu_latency_request.hpp) but those marked otherwise. p50 as a multiple "
+                "of (c)'s with the same request (target: (a) within 20 times):\n\n"
                 "| axes | blocks | p50 / (c) p50 |\n|---|---|---|\n")
-        for axes, name, s in rows:
+        for key, name, s in rows:
             if s:
-                f.write("| %d | %s | %.1f |\n" % (axes, name,
-                                                   s.latency_p50 / limits[axes]["p50"]))
+                f.write("| %d | %s | %.1f |\n" % (axes_of(key), name,
+                                                   s.latency_p50 / limits[key]["p50"]))
         f.write("\n## Lockstep throughput, the whole cell (2 axes, idle), 30000 cycles per run\n\n"
                 "| controllers | runs | mean | min | max | latency p50 (mean) |\n"
                 "|---|---|---|---|---|---|\n")
@@ -165,6 +185,10 @@ def main():
                 "| controllers | wall time | reports |\n|---|---|---|\n")
         for name, (seconds, reports) in experiment.items():
             f.write("| %s | **%.0f s** | %d of 24 |\n" % (name, seconds, reports))
+
+
+def axes_of(key):
+    return 2 if key == HALTING else key
 
 
 def summary(s):

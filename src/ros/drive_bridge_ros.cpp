@@ -90,6 +90,11 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw std::invalid_argument(pnh_.resolveName("startup_grace") + ": must be >= 0 [cycles]");
   startup_grace_ = static_cast<std::uint64_t>(grace);
   pnh_.param("priority", priority_, 80);
+  pnh_.param("cpu_dma_latency", cpu_dma_latency_, 0);
+  if (cpu_dma_latency_ < -1 || cpu_dma_latency_ > 1000000)
+    throw std::invalid_argument(pnh_.resolveName("cpu_dma_latency") +
+                                ": must be -1 (no request) or in [0, 1000000] us, got " +
+                                std::to_string(cpu_dma_latency_));
   int cycles = 0;
   pnh_.param("cycles", cycles, 0);
   if (!(command_timeout_ > 0.0))
@@ -526,6 +531,29 @@ void DriveBridgeRos::enterRealtime() {
     ROS_WARN("drive bridge: mlockall not permitted (%s); page faults may add latency",
              std::strerror(errno));
   }
+  if (cpu_dma_latency_ >= 0) {
+    CpuLatencyRequest request(cpu_dma_latency_);
+    if (!request.held())
+      ROS_WARN(
+          "drive bridge: ~cpu_dma_latency %d us not granted (%s); idle CPUs may halt between "
+          "cycles, expect a slower and more jittery cycle",
+          cpu_dma_latency_, request.error().c_str());
+    std::lock_guard<std::mutex> lock(figures_mutex_);
+    cpu_latency_ = std::move(request);
+  }
+  const std::string scheduling =
+      realtime_scheduling_ ? "SCHED_FIFO " + std::to_string(priority_) : "normal scheduling";
+  ROS_INFO("drive bridge: %s, memory %s, CPU wake-up latency %s", scheduling.c_str(),
+           memory_locked_ ? "locked" : "not locked", cpuLatencyText().c_str());
+}
+
+std::string DriveBridgeRos::cpuLatencyText() {
+  std::lock_guard<std::mutex> lock(figures_mutex_);
+  if (cpu_latency_.held())
+    return "at most " + std::to_string(cpu_latency_.microseconds()) + " us (" +
+           CpuLatencyRequest::kDevice + ")";
+  if (cpu_dma_latency_ < 0) return "not requested (~cpu_dma_latency -1)";
+  return "not granted: " + cpu_latency_.error();
 }
 
 void DriveBridgeRos::countOverrun(bool complete, int& consecutive, std::uint64_t cycle) {
@@ -816,6 +844,7 @@ void DriveBridgeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   if (!lockstep_) {
     stat.add("SCHED_FIFO", realtime_scheduling_);
     stat.add("mlockall", memory_locked_);
+    stat.add("CPU wake-up latency", cpuLatencyText());
     stat.add("period mean [us]", f.period_mean * 1e6);
     stat.add("period min [us]", f.period_min * 1e6);
     stat.add("period max [us]", f.period_max * 1e6);

@@ -7,8 +7,9 @@
 //             and steps as soon as every command of k is in; a command missing for
 //             ~command_timeout (wall clock) is a fault. Before a design's switch cycle
 //             it waits until every block has accepted the design, so no axis switches late.
-//   realtime  absolute clock_nanosleep on CLOCK_MONOTONIC at ~period, SCHED_FIFO ~priority and
-//             mlockall where permitted (a warning where not). Commands of k are applied at the
+//   realtime  absolute clock_nanosleep on CLOCK_MONOTONIC at ~period, SCHED_FIFO ~priority,
+//             mlockall and a CPU wake-up latency of ~cpu_dma_latency where permitted (a warning
+//             where not; cpu_latency_request.hpp). Commands of k are applied at the
 //             start of k + 1; one that has not arrived is an overrun: the last command is held for
 //             ~overrun_hold cycles, then the bridge faults.
 //   (backend hal) HAL's servo thread is the clock (~mode is not used): each period the bridge takes
@@ -31,12 +32,13 @@
 //               ~startup_timeout (10 s: cycle 0 is published again every 100 ms until it is
 //               answered), ~startup_grace (500 cycles in realtime mode without overrun faults),
 //               ~period (s, the config's sample time), ~deadline (s, = period), ~overrun_hold (3),
-//               ~priority (80), ~cycles (0 = for ever), ~min_feedback_subscribers (1: lockstep
-//               starts when every feedback topic has that many subscriber nodes), ~joint_state_rate
-//               (50 Hz), ~status_rate (10 Hz), ~blocks ([zpetc, pmfbc, ddob]), ~max_preview (8),
-//               ~record (file of the feedback stream, flushed every cycle; "" = none),
-//               ~inject/<axis>/drive_fault_at, ~inject/<axis>/freeze_encoder_at (cycles, for
-//               tests), ~machine_frame (machine),
+//               ~priority (80), ~cpu_dma_latency (0 us: idle CPUs poll while the bridge runs
+//               in realtime or hal; -1: no request), ~cycles (0 = for ever),
+//               ~min_feedback_subscribers (1: lockstep starts when every feedback topic has that
+//               many subscriber nodes), ~joint_state_rate (50 Hz), ~status_rate (10 Hz), ~blocks
+//               ([zpetc, pmfbc, ddob]), ~max_preview (8), ~record (file of the feedback stream,
+//               flushed every cycle; "" = none), ~inject/<axis>/drive_fault_at,
+//               ~inject/<axis>/freeze_encoder_at (cycles, for tests), ~machine_frame (machine),
 //               ~tool_frame (tool), ~world_frame (world: a static identity world -> machine)
 #pragma once
 
@@ -72,6 +74,7 @@
 #include "pmfbc_motion/drive/excitation_player.hpp"
 #include "pmfbc_motion/drive/safety_supervisor.hpp"
 #include "pmfbc_motion/hal/hal_drive.hpp"
+#include "pmfbc_motion/realtime/cpu_latency_request.hpp"
 
 namespace pmfbc_motion {
 
@@ -97,7 +100,9 @@ class DriveBridgeRos {
   void lockstepLoop();
   void realtimeLoop();
   void halLoop();
-  void enterRealtime();  // SCHED_FIFO ~priority and mlockall, where permitted
+  // SCHED_FIFO ~priority, mlockall and the CPU wake-up latency request, where permitted.
+  void enterRealtime();
+  std::string cpuLatencyText();  // the request, for the log and the diagnostics
   // The commands of `cycle` complete by the deadline or not: an overrun is counted, and
   // ~overrun_hold of them in a row fault the bridge (not within the first ~startup_grace cycles).
   void countOverrun(bool complete, int& consecutive, std::uint64_t cycle);
@@ -156,6 +161,7 @@ class DriveBridgeRos {
   int overrun_hold_ = 3;
   std::uint64_t startup_grace_ = 500;
   int priority_ = 80;
+  int cpu_dma_latency_ = 0;  // [us] realtime and hal: requested while the bridge runs; -1: none
   std::uint64_t max_cycles_ = 0;
   std::uint64_t joint_state_every_ = 20;
   std::uint64_t status_every_ = 100;
@@ -209,6 +215,7 @@ class DriveBridgeRos {
   // The figures of the last status the cycle thread published (diagnose reads them).
   std::mutex figures_mutex_;
   CycleFigures figures_;
+  CpuLatencyRequest cpu_latency_;  // made by the cycle thread (enterRealtime), under figures_mutex_
 
   // Owned by the cycle thread.
   std::vector<AxisReading> readings_;

@@ -21,6 +21,7 @@
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -279,6 +280,18 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     EXPECT_GE(figure("latency p99.9 [us]"), figure("latency p50 [us]"));
     EXPECT_GE(figure("jitter p99.9 [us]"), figure("jitter p99 [us]"));
     EXPECT_GT(figure("period mean [us]"), 950.0);
+    // Granted where SCHED_FIFO is (root, as in make test): the bridge's default request of 0 us.
+    int granted = 0;
+    for (const auto& [name, values] : o.diagnostics_) {
+      if (values.count("SCHED_FIFO") && values.at("SCHED_FIFO") == "True") {
+        ++granted;
+        EXPECT_EQ(values.at("CPU wake-up latency").rfind("at most 0 us", 0), 0u)
+            << values.at("CPU wake-up latency");
+      }
+    }
+    if (geteuid() == 0) {
+      EXPECT_EQ(granted, 1) << "running as root, the bridge had no SCHED_FIFO";
+    }
     RecordProperty("state", o.status_.state);
     RecordProperty("overruns", static_cast<int>(o.status_.overruns));
     std::printf(
