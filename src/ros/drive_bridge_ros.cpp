@@ -398,14 +398,23 @@ void DriveBridgeRos::afterCycle(std::uint64_t k) {
     }
     tf_.sendTransform(t);
   }
-  const BridgeState state = safety_->state();
+  BridgeState state;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);  // the services change the supervisor under it
+    state = safety_->state();
+  }
   if (state != last_state_ || k % status_every_ == 0) {
     if (state != last_state_) {
       if (state == BridgeState::kRunning) {
         ROS_INFO("drive bridge: running again at cycle %lu", static_cast<unsigned long>(k));
       } else {
+        std::string reason;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          reason = safety_->reason();
+        }
         ROS_ERROR("drive bridge: %s at cycle %lu: %s; zero velocity commands, drives disabled",
-                  toString(state), static_cast<unsigned long>(k), safety_->reason());
+                  toString(state), static_cast<unsigned long>(k), reason.c_str());
       }
     }
     last_state_ = state;
@@ -564,6 +573,7 @@ void DriveBridgeRos::countOverrun(bool complete, int& consecutive, std::uint64_t
   ++overruns_;
   ++consecutive;
   // During start-up the chain may still be connecting: hold, but do not fault.
+  std::lock_guard<std::mutex> lock(mutex_);  // the supervisor is shared with the services
   if (consecutive > overrun_hold_ && safety_->running() && cycle >= startup_grace_) {
     char buf[160];
     std::snprintf(buf, sizeof(buf),
@@ -635,11 +645,15 @@ void DriveBridgeRos::halLoop() {
   for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
     // The next servo period's feedback; a stopped servo thread faults (and is waited for).
     while (!stop_ && !hal_->waitFeedback(1.0)) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (safety_->state() != BridgeState::kFaulted) {
-        safety_->fault("HAL servo thread stopped: no feedback from pmfbc_bridge for 1 s");
-        afterCycle(k == 0 ? 0 : k - 1);
+      bool faulted = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (safety_->state() != BridgeState::kFaulted) {
+          safety_->fault("HAL servo thread stopped: no feedback from pmfbc_bridge for 1 s");
+          faulted = true;
+        }
       }
+      if (faulted) afterCycle(k == 0 ? 0 : k - 1);  // takes mutex_ itself
     }
     if (stop_) break;
     const HalFeedback& fb = hal_->feedback();
@@ -710,14 +724,18 @@ void DriveBridgeRos::publishStatus(std::uint64_t k) {
   auto s = boost::make_shared<BridgeStatus>();
   s->cycle = k;
   s->mode = mode_;
-  s->state = excitation_->active() && safety_->running() ? "exciting" : toString(safety_->state());
-  s->reason = safety_->reason();
-  s->fault_cycle = safety_->faultCycle();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);  // the supervisor and the excitation player
+    s->state =
+        excitation_->active() && safety_->running() ? "exciting" : toString(safety_->state());
+    s->reason = safety_->reason();
+    s->fault_cycle = safety_->faultCycle();
+    s->velocity_saturated = safety_->counters().velocity_saturated;
+    s->acceleration_limited = safety_->counters().acceleration_limited;
+    s->max_following_error = safety_->counters().max_following_error;
+  }
   s->missing_commands = f.missing;
   s->overruns = f.overruns;
-  s->velocity_saturated = safety_->counters().velocity_saturated;
-  s->acceleration_limited = safety_->counters().acceleration_limited;
-  s->max_following_error = safety_->counters().max_following_error;
   s->period_mean = f.period_mean;
   s->jitter_p99 = f.jitter_p99;
   s->jitter_p999 = f.jitter_p999;
