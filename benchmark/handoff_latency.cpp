@@ -91,16 +91,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "handoff_latency: CYCLES must be a positive integer, got '%s'\n", argv[1]);
     return 2;
   }
-  const long latency = argc > 2 ? std::strtol(argv[2], nullptr, 10) : 0;
-  if (latency < -1 || latency > 1000000) {
+  std::int32_t latency = 0;
+  if (argc > 2 && !pmfbc_motion::CpuLatencyRequest::parse(argv[2], &latency)) {
     std::fprintf(stderr,
                  "handoff_latency: CPU_DMA_LATENCY must be -1 or in [0, 1000000] us, got '%s'\n",
                  argv[2]);
     return 2;
   }
-  const pmfbc_motion::CpuLatencyRequest request =
-      latency >= 0 ? pmfbc_motion::CpuLatencyRequest(static_cast<std::int32_t>(latency))
-                   : pmfbc_motion::CpuLatencyRequest();
+  const pmfbc_motion::CpuLatencyRequest request(latency);
   const std::string cpus = request.held()
                                ? "CPU latency " + std::to_string(request.microseconds()) + " us"
                                : "no CPU latency request";

@@ -44,7 +44,7 @@ double quantile(const std::vector<double>& sorted, double q) {
 }
 
 int run(const std::string& config, const std::string& case_name, std::uint64_t cycles,
-        int cpu_dma_latency) {
+        std::int32_t cpu_dma_latency) {
   const MachineConfig machine = loadMachineConfig(config);
   const CellSimulationConfig sim = loadSimulationConfig(config);
   const CellDesign cell = designCell(machine.machine, machine.caseSpec(case_name));
@@ -58,8 +58,7 @@ int run(const std::string& config, const std::string& case_name, std::uint64_t c
   sp.sched_priority = 80;
   const bool fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
   mlockall(MCL_CURRENT | MCL_FUTURE);
-  const CpuLatencyRequest request =
-      cpu_dma_latency >= 0 ? CpuLatencyRequest(cpu_dma_latency) : CpuLatencyRequest();
+  const CpuLatencyRequest request(cpu_dma_latency);
   if (cpu_dma_latency >= 0 && !request.held())
     std::fprintf(stderr, "pipeline_core: no CPU wake-up latency request: %s\n",
                  request.error().c_str());
@@ -115,15 +114,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pipeline_core: CYCLES must be a positive integer, got '%s'\n", argv[3]);
     return 2;
   }
-  const long latency = argc > 4 ? std::strtol(argv[4], nullptr, 10) : 0;
-  if (latency < -1 || latency > 1000000) {
+  std::int32_t latency = 0;
+  if (argc > 4 && !CpuLatencyRequest::parse(argv[4], &latency)) {
     std::fprintf(stderr,
                  "pipeline_core: CPU_DMA_LATENCY must be -1 or in [0, 1000000] us, got '%s'\n",
                  argv[4]);
     return 2;
   }
   try {
-    return run(argv[1], argv[2], cycles, static_cast<int>(latency));
+    return run(argv[1], argv[2], cycles, latency);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pipeline_core: %s\n", e.what());
     return 1;

@@ -115,9 +115,8 @@ def main():
                         ("(a') fused chain nodelets, one manager, inline", ["fused:=true"])]
             if axes == 2:
                 variants += [("(a) nodelets, one manager, inline, " + HALTING_NAME,
-                              ["cpu_dma_latency:=-1"])]
-            if axes == 2:
-                variants += [("(a) nodelets, the manager's workers", manager),
+                              ["cpu_dma_latency:=-1"]),
+                             ("(a) nodelets, the manager's workers", manager),
                              ("(a') fused, the manager's workers", ["fused:=true"] + manager)]
             # A plain ROS stack's nodes: callbacks on their own spinner threads, not the poll thread.
             variants += [("(b) separate processes, TCPROS", ["standalone:=true"] + manager)]

@@ -91,7 +91,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   startup_grace_ = static_cast<std::uint64_t>(grace);
   pnh_.param("priority", priority_, 80);
   pnh_.param("cpu_dma_latency", cpu_dma_latency_, 0);
-  if (cpu_dma_latency_ < -1 || cpu_dma_latency_ > 1000000)
+  if (!CpuLatencyRequest::valid(cpu_dma_latency_))
     throw std::invalid_argument(pnh_.resolveName("cpu_dma_latency") +
                                 ": must be -1 (no request) or in [0, 1000000] us, got " +
                                 std::to_string(cpu_dma_latency_));

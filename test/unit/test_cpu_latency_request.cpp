@@ -39,5 +39,22 @@ TEST(CpuLatencyRequest, ARequestThatCannotBeMadeSaysWhy) {
   EXPECT_EQ(CpuLatencyRequest::current("/nonexistent/cpu_dma_latency"), -1);
 }
 
+TEST(CpuLatencyRequest, AcceptsNoRequestOrZeroToOneSecondAndParsesOnlyAWholeInteger) {
+  EXPECT_TRUE(CpuLatencyRequest::valid(CpuLatencyRequest::kNone));
+  EXPECT_TRUE(CpuLatencyRequest::valid(0));
+  EXPECT_TRUE(CpuLatencyRequest::valid(1000000));
+  EXPECT_FALSE(CpuLatencyRequest::valid(-2));
+  EXPECT_FALSE(CpuLatencyRequest::valid(1000001));
+  std::int32_t us = 7;
+  EXPECT_TRUE(CpuLatencyRequest::parse("-1", &us));
+  EXPECT_EQ(us, -1);
+  EXPECT_TRUE(CpuLatencyRequest::parse("25", &us));
+  EXPECT_EQ(us, 25);
+  for (const char* bad : {"", "abc", "5us", "-5", "2000000", "99999999999999999999"}) {
+    EXPECT_FALSE(CpuLatencyRequest::parse(bad, &us)) << "'" << bad << "'";
+    EXPECT_EQ(us, 25) << "'" << bad << "' changed the value";
+  }
+}
+
 }  // namespace
 }  // namespace pmfbc_motion

@@ -15,6 +15,7 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <utility>
@@ -25,9 +26,25 @@ class CpuLatencyRequest {
  public:
   static constexpr const char* kDevice = "/dev/cpu_dma_latency";
 
+  // What a request may ask for [us]: kNone (no request) or 0 .. kMaxMicroseconds.
+  static constexpr long kNone = -1;
+  static constexpr long kMaxMicroseconds = 1000000;
+  static bool valid(long microseconds) noexcept {
+    return microseconds == kNone || (microseconds >= 0 && microseconds <= kMaxMicroseconds);
+  }
+  // A command-line value: an integer valid() accepts and nothing after it.
+  static bool parse(const char* text, std::int32_t* microseconds) noexcept {
+    char* end = nullptr;
+    errno = 0;
+    const long value = std::strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE || !valid(value)) return false;
+    *microseconds = static_cast<std::int32_t>(value);
+    return true;
+  }
+
   CpuLatencyRequest() = default;  // no request
   // Asks for at most `microseconds` (>= 0) of wake-up latency; held() says whether the kernel
-  // took it, error() why not (e.g. the device needs root).
+  // took it, error() why not (e.g. the device needs root). A negative value (kNone) asks nothing.
   explicit CpuLatencyRequest(std::int32_t microseconds, const char* device = kDevice) {
     if (microseconds < 0) {
       error_ = "a negative latency is no request";
