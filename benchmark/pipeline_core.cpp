@@ -10,7 +10,7 @@
 //   pipeline_core CONFIG CASE [CYCLES (100000)] [CPU_DMA_LATENCY (0 us; -1: no request)]
 // Prints one line of key=value pairs (seconds): cycles, p50, p99, p999, max, jitter_p999, fifo,
 // cpu_dma_latency (the request held [us], -1 for none).
-// Percentiles are exact (every sample kept, sorted at the end), not the bridge's 1 us bins.
+// Percentiles are exact (every sample kept, sorted at the end), not the bridge's bins (0.1 us below 100 us).
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>

@@ -89,6 +89,7 @@ set(PMFBC_UNIT_TESTS
   test_core_cell
   test_feed_override
   test_cycle_join
+  test_cycle_statistics
   test_runtime_blocks
   test_simulated_axis
   test_cpu_latency_request

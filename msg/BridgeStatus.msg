@@ -14,7 +14,7 @@ float64 jitter_p99                # [s] realtime: wake-up lateness
 float64 jitter_p999
 float64 jitter_max
 float64 latency_p50               # [s] pipeline latency: feedback(k) published -> every command(k)
-float64 latency_p99               #     held (1 us bins; after the first startup_grace cycles)
+float64 latency_p99               #     held (0.1 us bins below 100 us; after the first startup_grace cycles)
 float64 latency_p999
 float64 latency_max
 uint64 latency_cycles             # cycles counted in the latency figures

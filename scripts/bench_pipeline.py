@@ -60,7 +60,8 @@ def core(binary, config, cycles, cpu_dma_latency=0):
 
 
 def us(seconds):
-    """Microseconds for the table: a decimal below 10 us ((c)'s exact percentiles)."""
+    """Microseconds for the table: a decimal below 10 us ((c)'s exact percentiles, the bridge's
+    0.1 us bins)."""
     return "%.1f us" % (seconds * 1e6) if seconds < 1e-5 else "%.0f us" % (seconds * 1e6)
 
 
@@ -157,10 +158,10 @@ def main():
             if not s:
                 f.write("| %d | %s | no status |\n" % (axes, name))
                 continue
-            f.write("| %d | %s | %d | %.0f us | %.0f us | %.0f us | %.0f us | %d | %.0f us |\n" % (
-                axes, name, s.latency_cycles, s.latency_p50 * 1e6, s.latency_p99 * 1e6,
-                s.latency_p999 * 1e6, s.latency_max * 1e6, s.overruns, s.jitter_p999 * 1e6))
-        f.write("\nThe bridge's percentiles are the upper edges of 1 us bins; (c)'s are exact. "
+            f.write("| %d | %s | %d | %s | %s | %s | %s | %d | %.0f us |\n" % (
+                axes, name, s.latency_cycles, us(s.latency_p50), us(s.latency_p99),
+                us(s.latency_p999), us(s.latency_max), s.overruns, s.jitter_p999 * 1e6))
+        f.write("\nThe bridge's percentiles are the upper edges of its bins (0.1 us below 100 us, 1 us above); (c)'s are exact. "
                 "Every row holds the bridge's default CPU wake-up latency request of 0 us (idle "
                 "CPUs poll; cpu_latency_request.hpp) but those marked otherwise. p50 as a multiple "
                 "of (c)'s with the same request (target: (a) within 20 times):\n\n"
@@ -193,7 +194,7 @@ def axes_of(key):
 def summary(s):
     if not s:
         return "no status"
-    return "latency p50 %.0f us, p99.9 %.0f us, max %.0f us, overruns %d (%d cycles)" % (
+    return "latency p50 %.1f us, p99.9 %.0f us, max %.0f us, overruns %d (%d cycles)" % (
         s.latency_p50 * 1e6, s.latency_p999 * 1e6, s.latency_max * 1e6, s.overruns,
         s.latency_cycles)
 
