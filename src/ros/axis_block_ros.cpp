@@ -150,17 +150,16 @@ bool AxisBlockRos::beginCycle(std::uint64_t cycle) {
   return true;
 }
 
-void AxisBlockRos::inputArrived(std::uint64_t cycle) {
-  if (cycle != first_input_cycle_) {
-    first_input_cycle_ = cycle;
-    first_input_time_ = ros::WallTime::now();
+void AxisBlockRos::inputWaiting(std::uint64_t cycle) {
+  if (cycle != waiting_cycle_) {
+    waiting_cycle_ = cycle;
+    waiting_since_ = ros::WallTime::now();
   }
 }
 
 void AxisBlockRos::cycleDone(std::uint64_t cycle) {
   ++counts_.done;
-  if (cycle == first_input_cycle_ &&
-      (ros::WallTime::now() - first_input_time_).toSec() > late_after_)
+  if (cycle == waiting_cycle_ && (ros::WallTime::now() - waiting_since_).toSec() > late_after_)
     ++counts_.late;
 }
 

@@ -5,7 +5,8 @@
 // Publishes <block>/design_ack (DesignAck, latched): the answer to each design.
 // Parameters (private): axis (string, required); design_topic (string, "/cell/design");
 // state_rate (double [Hz], 50; 0 = every cycle); late_after (double [s], 0.0005: a cycle is late
-// when its inputs complete later than this after its first input arrived); dispatch (string,
+// when its inputs complete later than this after its first paced input arrived: the feedback, or
+// an output computed from it, not a reference sent ahead); dispatch (string,
 // "inline": the callbacks run on the thread that delivers each message, one at a time
 // (SerialInlineQueue): a message from a nodelet of the same manager is then computed on its
 // publisher's thread, with no hand-off, and the per-cycle inputs (feedback, the other blocks'
@@ -18,6 +19,7 @@
 #include <pmfbc_motion/DesignAck.h>
 #include <ros/ros.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <mutex>
@@ -85,8 +87,12 @@ class AxisBlockRos : private BlockDispatch {
   // To be called when every input of `cycle` is there, before computing it: adopts a pending
   // design whose switch cycle has come. False when no design is in force yet (cycle not computed).
   bool beginCycle(std::uint64_t cycle);
-  // Bookkeeping of an input's arrival and of a computed cycle (late detection, counters).
-  void inputArrived(std::uint64_t cycle);
+  // Late detection: a paced input (one the cycle master's feedback drives, not a reference sent
+  // ahead) that arrived and left its cycle waiting for another input starts the cycle's clock;
+  // cycleDone() counts the cycle, and as late if that clock ran longer than late_after. A cycle
+  // completed by its first paced input reads no clock. (The clock used to start at any input, and
+  // a reference held ahead for the next cycle made every PMFBC cycle late by about a period.)
+  void inputWaiting(std::uint64_t cycle);
   void cycleDone(std::uint64_t cycle);
   // The cycle master restarted after `last_cycle`: counted and logged; a pending design switches
   // at the new numbering's first cycle; restartPending() is true until takeRestart().
@@ -162,9 +168,9 @@ class AxisBlockRos : private BlockDispatch {
   std::size_t pending_blend_ = 0;
   Counts counts_;
   bool restart_pending_ = false;
-  std::vector<std::string> design_axes_;  // of the last design accepted, sorted
-  std::uint64_t first_input_cycle_ = UINT64_MAX;
-  ros::WallTime first_input_time_;
+  std::vector<std::string> design_axes_;      // of the last design accepted, sorted
+  std::uint64_t waiting_cycle_ = UINT64_MAX;  // whose clock runs (inputWaiting)
+  ros::WallTime waiting_since_;
 };
 
 // The input join of a block (cycle k complete when every input of k is there) and its output
@@ -188,9 +194,12 @@ class JoinedInputsRos : public AxisBlockRos {
   // forgets the old numbering and takeRestart() tells the derived class to reset the block's state
   // bumplessly. (Closer to the start, a first cycle again is a start-up repeat: answered below.)
   static constexpr std::uint64_t kRestartAfter = 64;
+  // An input that waits for the others starts the cycle's late clock (inputWaiting), unless its
+  // slot runs ahead (setAhead).
   bool offerInput(std::size_t slot, std::uint64_t cycle, const Value& value,
                   std::uint64_t first_cycle = 0) {
     JoinResult r = join_.offer(slot, cycle, value);
+    if (r == JoinResult::kWaiting && !ahead_slot_[slot]) inputWaiting(cycle);
     if (r == JoinResult::kStale && cycle == first_cycle &&
         join_.cycle() > first_cycle + kRestartAfter) {
       restartNumbering(join_.cycle());
@@ -205,6 +214,9 @@ class JoinedInputsRos : public AxisBlockRos {
   // For the one input of a block that runs ahead of the others (the references, the generator's
   // lead): true when it was kept, beyond the cycle its slot waits with (HeldAhead); after a cycle
   // is done, takeHeld(cycle + 1, &v) gives the one to offer next.
+  // Marks the input `slot` as one sent ahead of its cycle (the references): it starts no late
+  // clock while it waits for the cycle's paced inputs.
+  void setAhead(std::size_t slot) { ahead_slot_[slot] = true; }
   bool holdAhead(std::size_t slot, std::uint64_t cycle, const Value& value) {
     return ahead_.hold(join_, slot, cycle, value);
   }
@@ -219,6 +231,7 @@ class JoinedInputsRos : public AxisBlockRos {
 
  private:
   HeldAhead<Value> ahead_;
+  std::array<bool, Inputs> ahead_slot_{};
   boost::shared_ptr<const Output> last_output_;
 };
 

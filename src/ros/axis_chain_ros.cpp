@@ -17,6 +17,7 @@ AxisChainRos::AxisChainRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   reference_sub_ = nh_.subscribe("reference", 100, &AxisChainRos::onReference, this, hints);
   subscribeInput<AxisFeedback>(feedback_sub_, "feedback",
                                [this](const AxisFeedback::ConstPtr& m) { onFeedback(m); });
+  setAhead(0);  // the references come ahead of their cycle (the generator's lead)
   start();
 }
 
@@ -64,7 +65,6 @@ void AxisChainRos::onFeedback(const AxisFeedback::ConstPtr& msg) {
 }
 
 void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput& value) {
-  inputArrived(cycle);
   if (!offerInput(slot, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();
   if (takeRestart()) {  // at rest at the new first reference: no history, no estimate

@@ -26,7 +26,6 @@ DdobBlock DdobRos::make(const AxisRuntimeDesign& design, std::size_t /*max_previ
 }
 
 void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& value) {
-  inputArrived(cycle);
   if (!offerInput(slot, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
   if (takeRestart()) block_->reset();              // no disturbance estimate, no signal history

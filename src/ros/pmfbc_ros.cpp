@@ -19,6 +19,7 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh,
   subscribeInput<AxisFeedback>(feedback_sub_, "feedback", [this](const AxisFeedback::ConstPtr& m) {
     if (acceptPosition("feedback", m->cycle, m->position)) offer(1, m->cycle, m->position);
   });
+  setAhead(0);  // the references come ahead of their cycle (the generator's lead)
   start();
 }
 
@@ -28,7 +29,6 @@ FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_
 }
 
 void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
-  inputArrived(cycle);
   if (!offerInput(slot, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
   if (takeRestart()) block_->reset();              // at rest: no error history, no command

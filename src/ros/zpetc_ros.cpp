@@ -32,7 +32,6 @@ void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
       block_ ? block_->current().maxPreview() : (next_ ? next_->maxPreview() : 0);
   // Reference cycles start at max_preview (r(P) comes with feedback(0)).
   if (!offerInput(0, msg->cycle, msg->position, max_preview)) return;
-  inputArrived(msg->cycle);
   if (msg->cycle < max_preview)
     return rejectInput("reference", msg->cycle, "cycle is below max_preview");
   const std::uint64_t k = msg->cycle - max_preview;

@@ -143,9 +143,12 @@ class Observer {
     // The path pauses while the bridge is halted or faulted (a status in hand saying so).
     const bool stopped = status_.state == "halted" || status_.state == "faulted";
     if (i == 0 && f.cycle > last_cycle_ && !stopped) ++path_cycle_;
+    // Realtime: for the next cycle, as the trajectory generator runs ahead (~lead), so that the
+    // reference is there before the feedback it is joined with; lockstep waits for it anyway.
+    const std::uint64_t lead = scenario_ == "realtime" ? 1 : 0;
     auto r = boost::make_shared<AxisReference>();
-    r->cycle = f.cycle + kPreview;
-    r->position = reference(i, path_cycle_ + kPreview);
+    r->cycle = f.cycle + kPreview + lead;
+    r->position = reference(i, path_cycle_ + kPreview + lead);
     reference_pub_[i].publish(r);
     positions_[i][f.cycle] = f.position;
     velocities_[i][f.cycle] = f.velocity;
@@ -280,6 +283,17 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     EXPECT_GE(figure("latency p99.9 [us]"), figure("latency p50 [us]"));
     EXPECT_GE(figure("jitter p99.9 [us]"), figure("jitter p99 [us]"));
     EXPECT_GT(figure("period mean [us]"), 950.0);
+    // Each block's late cycles (a paced input waiting longer than ~late_after for the others): in
+    // 10 s of inline dispatch hardly any. Every PMFBC cycle was counted late while a reference
+    // sent ahead (here one cycle) started the clock about a period before the feedback came.
+    for (const char* axis : {"x", "y"}) {
+      for (const std::string& block : o.blocks_) {
+        const std::string task = block + " " + axis;
+        ASSERT_TRUE(o.spinUntil([&] { return counter(o, task, "cycles done") >= 5000; }, 5.0))
+            << "no diagnostics of " << task << " with 5000 cycles done";
+        EXPECT_LE(counter(o, task, "late"), counter(o, task, "cycles done") / 100) << task;
+      }
+    }
     // Granted where SCHED_FIFO is (root, as in make test): the bridge's default request of 0 us.
     int granted = 0;
     for (const auto& [name, values] : o.diagnostics_) {
