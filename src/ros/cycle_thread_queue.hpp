@@ -13,9 +13,11 @@
 #include <cstdint>
 #include <thread>
 
+#include "direct_call_queue.hpp"
+
 namespace pmfbc_motion {
 
-class CycleThreadQueue : public ros::CallbackQueueInterface {
+class CycleThreadQueue : public ros::CallbackQueueInterface, public DirectCallQueue {
  public:
   explicit CycleThreadQueue(ros::CallbackQueueInterface& others) : others_(others) {}
   // Called by the cycle thread before its first cycle.
@@ -27,6 +29,13 @@ class CycleThreadQueue : public ros::CallbackQueueInterface {
       return;
     }
     others_.addCallback(callback, owner_id);
+  }
+  // A direct link's delivery (direct_call_queue.hpp) on the cycle thread: at once, nothing
+  // allocated.
+  bool callNow(std::uint64_t /*owner_id*/, void (*call)(void*), void* context) override {
+    if (std::this_thread::get_id() != cycle_thread_.load()) return false;
+    call(context);
+    return true;
   }
   // A callback run at once has returned before a subscriber can be cut (IntraChannel::unlink).
   void removeByID(std::uint64_t owner_id) override { others_.removeByID(owner_id); }

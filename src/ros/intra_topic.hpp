@@ -13,7 +13,10 @@
 // first to the IntraSubscribers of its topic in this process (a process-wide table by topic name
 // and message type), into each one's callback queue: the same message, no copy, no serialization.
 // A block dispatched inline (SerialInlineQueue) computes it at once on the publisher's thread; the
-// bridge's command queue takes it when the cycle thread runs it. The message's ROS publish, for
+// bridge's command queue takes it when the cycle thread runs it. Where the subscriber's queue can
+// run the callback at once (DirectCallQueue: an idle inline queue, the bridge's on its cycle
+// thread), the delivery calls it directly, with no callback object allocated or queued; otherwise
+// it queues one. The message's ROS publish, for
 // every other subscriber (the observers in this process: contour monitor, trajectory generator;
 // rostopic, rosbag, other processes), waits for the scope's end. Outside a scope an IntraPublisher
 // is a ros::Publisher: in lockstep, where the whole cycle is one thread's serial work and
@@ -50,6 +53,8 @@
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#include "direct_call_queue.hpp"
 
 namespace pmfbc_motion {
 
@@ -120,6 +125,7 @@ class IntraChannel : public IntraChannelBase {
     std::mutex mutex;  // held by a delivery while it adds to `queue`; shutdown takes it to cut
     bool alive = true;
     ros::CallbackQueueInterface* queue = nullptr;
+    DirectCallQueue* direct = nullptr;  // `queue`, where it can run the callback at once
     Callback callback;
   };
   using LinkList = std::vector<std::shared_ptr<Link>>;
@@ -157,13 +163,24 @@ class IntraChannel : public IntraChannelBase {
     }
     for (const auto& l : *links) {
       std::lock_guard<std::mutex> lock(l->mutex);
-      if (l->alive)
-        l->queue->addCallback(boost::make_shared<Delivery>(l, m),
-                              reinterpret_cast<std::uint64_t>(l.get()));
+      if (!l->alive) continue;
+      const auto owner = reinterpret_cast<std::uint64_t>(l.get());
+      DirectCall call{l.get(), &m};
+      if (l->direct != nullptr && l->direct->callNow(owner, &DirectCall::run, &call)) continue;
+      l->queue->addCallback(boost::make_shared<Delivery>(l, m), owner);
     }
   }
 
  private:
+  // A delivery run at once (DirectCallQueue): the link and the message, on the caller's stack.
+  struct DirectCall {
+    Link* link;
+    const boost::shared_ptr<const M>* message;
+    static void run(void* self) {
+      const auto* c = static_cast<const DirectCall*>(self);
+      c->link->callback(*c->message);
+    }
+  };
   class Delivery : public ros::CallbackInterface {
    public:
     Delivery(std::shared_ptr<Link> link, boost::shared_ptr<const M> m)
@@ -244,6 +261,7 @@ class IntraSubscriber {
       channel_ = IntraChannel<M>::of(nh.resolveName(topic));
       link_ = std::make_shared<typename IntraChannel<M>::Link>();
       link_->queue = direct_queue != nullptr ? direct_queue : queue;
+      link_->direct = dynamic_cast<DirectCallQueue*>(link_->queue);
       const std::shared_ptr<State> s = state_;
       link_->callback = [s](const boost::shared_ptr<const M>& m) {
         s->noteDirect(m);

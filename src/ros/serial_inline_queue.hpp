@@ -26,11 +26,12 @@
 #include <mutex>
 #include <thread>
 
+#include "direct_call_queue.hpp"
 #include "function_callback.hpp"
 
 namespace pmfbc_motion {
 
-class SerialInlineQueue : public ros::CallbackQueueInterface {
+class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQueue {
  public:
   SerialInlineQueue() = default;
   SerialInlineQueue(const SerialInlineQueue&) = delete;
@@ -45,28 +46,28 @@ class SerialInlineQueue : public ros::CallbackQueueInterface {
     }
     running_ = true;
     runner_ = std::this_thread::get_id();
-    while (!pending_.empty()) {
-      Item item = std::move(pending_.front());
-      pending_.pop_front();
-      running_owner_ = item.owner_id;
-      lock.unlock();
-      ros::CallbackInterface::CallResult result = ros::CallbackInterface::Invalid;
-      try {
-        result = item.callback->call();
-      } catch (const std::exception& e) {
-        ROS_ERROR("serial inline queue: a callback threw: %s", e.what());
-      }
-      lock.lock();
-      running_owner_ = kNone;
-      idle_.notify_all();
-      if (result == ros::CallbackInterface::TryAgain) {
-        // Only a callback running elsewhere says so, which this queue's serial order rules out;
-        // kept for the next arrival rather than spun on.
-        pending_.push_front(std::move(item));
-        break;
-      }
+    runPending(lock);
+  }
+
+  // A direct link's delivery (direct_call_queue.hpp): at once when the queue is idle (nothing
+  // pending, no thread running it), with no callback object or queue entry; then what other
+  // threads added meanwhile, as addCallback() would.
+  bool callNow(std::uint64_t owner_id, void (*call)(void*), void* context) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (running_ || !pending_.empty()) return false;  // queued behind what runs or waits
+    running_ = true;
+    runner_ = std::this_thread::get_id();
+    running_owner_ = owner_id;
+    lock.unlock();
+    try {
+      call(context);
+    } catch (const std::exception& e) {
+      ROS_ERROR("serial inline queue: a callback threw: %s", e.what());
     }
-    running_ = false;
+    lock.lock();
+    finished();
+    runPending(lock);
+    return true;
   }
 
   // Runs `work` in this queue's serial order (at once, or on the thread running the queue).
@@ -88,10 +89,43 @@ class SerialInlineQueue : public ros::CallbackQueueInterface {
     for (auto it = pending_.begin(); it != pending_.end();)
       it = it->owner_id == owner_id ? pending_.erase(it) : std::next(it);
     if (running_ && runner_ == std::this_thread::get_id()) return;  // from inside a callback
+    ++removers_;
     idle_.wait(lock, [&] { return running_owner_ != owner_id; });
+    --removers_;
   }
 
  private:
+  // With `lock` held and running_ set: runs pending_ until it is empty (other threads' additions
+  // meanwhile too), then leaves the queue idle.
+  void runPending(std::unique_lock<std::mutex>& lock) {
+    while (!pending_.empty()) {
+      Item item = std::move(pending_.front());
+      pending_.pop_front();
+      running_owner_ = item.owner_id;
+      lock.unlock();
+      ros::CallbackInterface::CallResult result = ros::CallbackInterface::Invalid;
+      try {
+        result = item.callback->call();
+      } catch (const std::exception& e) {
+        ROS_ERROR("serial inline queue: a callback threw: %s", e.what());
+      }
+      lock.lock();
+      finished();
+      if (result == ros::CallbackInterface::TryAgain) {
+        // Only a callback running elsewhere says so, which this queue's serial order rules out;
+        // kept for the next arrival rather than spun on.
+        pending_.push_front(std::move(item));
+        break;
+      }
+    }
+    running_ = false;
+  }
+  // A callback has returned (mutex_ held): wakes a removeByID() waiting for its owner.
+  void finished() {
+    running_owner_ = kNone;
+    if (removers_ > 0) idle_.notify_all();
+  }
+
   static constexpr std::uint64_t kNone = UINT64_MAX;
   struct Item {
     ros::CallbackInterfacePtr callback;
@@ -104,6 +138,7 @@ class SerialInlineQueue : public ros::CallbackQueueInterface {
   std::thread::id runner_;
   std::uint64_t running_owner_ = kNone;
   std::uint64_t handed_over_ = 0;
+  int removers_ = 0;  // threads waiting in removeByID()
 };
 
 }  // namespace pmfbc_motion

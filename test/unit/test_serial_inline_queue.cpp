@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "../../src/ros/cycle_thread_queue.hpp"
 #include "../../src/ros/function_callback.hpp"
 #include "../../src/ros/serial_inline_queue.hpp"
 
@@ -165,6 +166,88 @@ TEST(SerialInlineQueue, PostedWorkRunsInTheSameOrder) {
   q.post([&] { order.push_back(1); }, 3);
   q.addCallback(FunctionCallback::of([&] { order.push_back(2); }), 4);
   EXPECT_EQ(order, (std::vector<int>{1, 2}));
+}
+
+// A direct link's delivery (callNow): at once when the queue is idle, nothing when it is not.
+void record(void* ran) {
+  *static_cast<std::thread::id*>(ran) = std::this_thread::get_id();
+}
+
+TEST(SerialInlineQueue, CallNowRunsAtOnceWhenIdleAndThenWhatOthersAddedMeanwhile) {
+  SerialInlineQueue q;
+  std::thread::id ran_on;
+  EXPECT_TRUE(q.callNow(7, &record, &ran_on));
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
+  // Another thread adds while the direct call runs: this thread runs it before callNow returns.
+  struct Context {
+    SerialInlineQueue* q;
+    std::thread::id added_ran_on;
+    int order = 0, direct_at = 0, added_at = 0;
+  } c{&q, {}};
+  auto call = [](void* p) {
+    auto* c = static_cast<Context*>(p);
+    c->direct_at = ++c->order;
+    std::thread([c] {
+      c->q->addCallback(FunctionCallback::of([c] {
+                          c->added_ran_on = std::this_thread::get_id();
+                          c->added_at = ++c->order;
+                        }),
+                        8);
+    }).join();
+  };
+  EXPECT_TRUE(q.callNow(7, call, &c));
+  EXPECT_EQ(c.direct_at, 1);
+  EXPECT_EQ(c.added_at, 2) << "the callback added meanwhile was not run before callNow returned";
+  EXPECT_EQ(c.added_ran_on, std::this_thread::get_id());
+  EXPECT_EQ(q.handedOver(), 1u);
+}
+
+TEST(SerialInlineQueue, CallNowRunsNothingWhileAnotherThreadRunsTheQueueOrACallbackWaits) {
+  SerialInlineQueue q;
+  std::promise<void> started;
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::thread runner([&] {
+    q.addCallback(FunctionCallback::of([&] {
+                    started.set_value();
+                    released.wait();
+                  }),
+                  1);
+  });
+  started.get_future().wait();
+  std::thread::id ran_on;
+  EXPECT_FALSE(q.callNow(2, &record, &ran_on)) << "ran beside the running callback";
+  EXPECT_EQ(ran_on, std::thread::id()) << "callNow ran its call although it said no";
+  release.set_value();
+  runner.join();
+  // A callback kept for later (it answered TryAgain) waits: a direct call must not overtake it.
+  bool again = true;
+  q.addCallback(boost::make_shared<FunctionCallback>([&] {
+                  return again ? ros::CallbackInterface::TryAgain : ros::CallbackInterface::Success;
+                }),
+                3);
+  EXPECT_FALSE(q.callNow(2, &record, &ran_on)) << "overtook a waiting callback";
+  again = false;
+  EXPECT_FALSE(q.callNow(2, &record, &ran_on)) << "the kept callback waits for the next arrival";
+  bool next_ran = false;
+  q.addCallback(FunctionCallback::of([&] { next_ran = true; }), 4);  // the kept one, then this
+  EXPECT_TRUE(next_ran);
+  EXPECT_TRUE(q.callNow(2, &record, &ran_on)) << "idle again";
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
+}
+
+TEST(CycleThreadQueue, CallNowRunsAtOnceOnTheCycleThreadOnly) {
+  SerialInlineQueue others;
+  CycleThreadQueue q(others);
+  std::thread::id ran_on;
+  std::thread([&] {
+    q.setCycleThread();
+    EXPECT_TRUE(q.callNow(1, &record, &ran_on));
+    EXPECT_EQ(ran_on, std::this_thread::get_id());
+  }).join();
+  ran_on = std::thread::id();
+  EXPECT_FALSE(q.callNow(1, &record, &ran_on)) << "ran on a thread that is not the cycle thread";
+  EXPECT_EQ(ran_on, std::thread::id());
 }
 
 }  // namespace
