@@ -8,8 +8,9 @@ namespace pmfbc_motion {
 AxisChainRos::AxisChainRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     : JoinedInputsRos(nh, pnh, "chain") {
   output_pub_ = IntraPublisher<AxisCommand>(nh_, "command", kObserverQueue);
-  reference_filtered_pub_ = nh_.advertise<AxisReference>("reference_filtered", kObserverQueue);
-  control_pub_ = nh_.advertise<AxisCommand>("control", kObserverQueue);
+  signals_ = std::make_shared<ChainSignals>(
+      nh_.advertise<AxisReference>("reference_filtered", kObserverQueue),
+      nh_.advertise<AxisCommand>("control", kObserverQueue));
   zpetc_state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
   pmfbc_state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
   ddob_state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
@@ -96,14 +97,7 @@ void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput
 void AxisChainRos::publishObservers(std::uint64_t cycle, const AxisStep& s,
                                     const ChainInput& feedback) {
   const double ts = sample_time_;
-  auto rf = boost::make_shared<AxisReference>();
-  rf->cycle = cycle;
-  rf->position = s.reference_filtered;
-  publishObserved(reference_filtered_pub_, rf);
-  auto u = boost::make_shared<AxisCommand>();
-  u->cycle = cycle;
-  u->velocity = s.control / ts;
-  publishObserved(control_pub_, u);
+  ChainSignals::publishLater(signals_, cycle, s.reference_filtered, s.control / ts);
   if (!stateDue(cycle)) return;
   publishObserved(zpetc_state_pub_,
                   zpetcState(cycle, design_id_, controller_->zpetc(), s.reference_filtered));
@@ -112,6 +106,47 @@ void AxisChainRos::publishObservers(std::uint64_t cycle, const AxisStep& s,
                              feedback.position, s.control / ts));
   publishObserved(ddob_state_pub_, ddobState(cycle, design_id_, controller_->ddob(), s.control / ts,
                                              s.command / ts, ts));
+}
+
+void ChainSignals::publishLater(const std::shared_ptr<ChainSignals>& self, std::uint64_t cycle,
+                                double reference_filtered, double control) {
+  bool earlier = false;
+  {
+    std::lock_guard<std::mutex> lock(self->mutex_);
+    earlier = self->pending_;
+  }
+  if (earlier) publishPending(self.get());
+  {
+    std::lock_guard<std::mutex> lock(self->mutex_);
+    self->pending_ = true;
+    self->cycle_ = cycle;
+    self->reference_filtered_ = reference_filtered;
+    self->control_ = control;
+  }
+  DeferObservers::later(self, &ChainSignals::publishPending);
+}
+
+void ChainSignals::publishPending(void* p) {
+  auto* self = static_cast<ChainSignals*>(p);
+  std::uint64_t cycle = 0;
+  double reference_filtered = 0.0;
+  double control = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(self->mutex_);
+    if (!self->pending_) return;  // published already (before a later cycle's)
+    self->pending_ = false;
+    cycle = self->cycle_;
+    reference_filtered = self->reference_filtered_;
+    control = self->control_;
+  }
+  auto rf = boost::make_shared<AxisReference>();
+  rf->cycle = cycle;
+  rf->position = reference_filtered;
+  self->reference_filtered_pub_.publish(rf);
+  auto u = boost::make_shared<AxisCommand>();
+  u->cycle = cycle;
+  u->velocity = control;
+  self->control_pub_.publish(u);
 }
 
 }  // namespace pmfbc_motion

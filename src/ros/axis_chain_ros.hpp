@@ -17,6 +17,8 @@
 #include <pmfbc_motion/AxisReference.h>
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 
 #include "axis_block_ros.hpp"
@@ -28,6 +30,30 @@ struct ChainInput {
   double position = 0.0;         // r(k + max_preview) or a(k) [m]
   double velocity = 0.0;         // v(k) [m/s]
   double applied_command = 0.0;  // e(k - 1) as the drive applied it [m/s]
+};
+
+// The chain's per-cycle intermediate signals, published after the cycle's commands are taken
+// (DeferObservers::later): the two messages are built there too, not in the window from feedback
+// to commands, where they delayed every axis after this one. Shared with the deferred work, so an
+// unloaded chain's last values are still published safely.
+class ChainSignals {
+ public:
+  ChainSignals(ros::Publisher reference_filtered, ros::Publisher control)
+      : reference_filtered_pub_(std::move(reference_filtered)), control_pub_(std::move(control)) {}
+  // The signals of `cycle` [m, m/s], for the end of the calling thread's DeferObservers scope (at
+  // once outside one). A cycle's signals not yet published when the next comes go out first.
+  static void publishLater(const std::shared_ptr<ChainSignals>& self, std::uint64_t cycle,
+                           double reference_filtered, double control);
+
+ private:
+  static void publishPending(void* self);
+  std::mutex mutex_;  // the chain's thread writes, the scope's thread publishes (the same in use)
+  bool pending_ = false;
+  std::uint64_t cycle_ = 0;
+  double reference_filtered_ = 0.0;
+  double control_ = 0.0;
+  ros::Publisher reference_filtered_pub_;
+  ros::Publisher control_pub_;
 };
 
 class AxisChainRos : public JoinedInputsRos<2, ChainInput, AxisCommand> {
@@ -47,8 +73,7 @@ class AxisChainRos : public JoinedInputsRos<2, ChainInput, AxisCommand> {
   bool primed_ = false;
   ros::Subscriber reference_sub_;
   IntraSubscriber<AxisFeedback> feedback_sub_;
-  ros::Publisher reference_filtered_pub_;
-  ros::Publisher control_pub_;
+  std::shared_ptr<ChainSignals> signals_;
   ros::Publisher zpetc_state_pub_;
   ros::Publisher pmfbc_state_pub_;
   ros::Publisher ddob_state_pub_;

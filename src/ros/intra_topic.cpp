@@ -14,7 +14,10 @@ void DeferObservers::flush() {
   ++s.depth;  // what the publishes below publish is appended, and taken by this loop
   for (std::size_t i = 0; i < s.held.size(); ++i) {
     Held h = std::move(s.held[i]);
-    if (h.pub) h.publish(h.pub, h.message);  // not if its nodelet was unloaded meanwhile
+    if (h.run != nullptr)
+      h.run(h.owner.get());
+    else if (h.pub)
+      h.publish(h.pub, h.message);  // not if its nodelet was unloaded meanwhile
   }
   s.held.clear();  // keeps the capacity
   --s.depth;

@@ -75,10 +75,19 @@ class DeferObservers {
   static void publish(const ros::Publisher& pub, const boost::shared_ptr<const M>& m) {
     State& s = state();
     if (s.depth == 0) return pub.publish(m);
-    s.held.push_back(
-        Held{pub, m, [](const ros::Publisher& p, const boost::shared_ptr<const void>& v) {
-               p.publish(boost::static_pointer_cast<const M>(v));
-             }});
+    s.held.push_back(Held{pub, m,
+                          [](const ros::Publisher& p, const boost::shared_ptr<const void>& v) {
+                            p.publish(boost::static_pointer_cast<const M>(v));
+                          },
+                          nullptr, nullptr});
+  }
+  // Runs run(owner.get()) now, or at the end of the calling thread's scope, keeping `owner` alive
+  // until then: for observers' messages built from values their owner keeps, so that neither the
+  // messages nor their publishes are paid for inside the scope.
+  static void later(const std::shared_ptr<void>& owner, void (*run)(void*)) {
+    State& s = state();
+    if (s.depth == 0) return run(owner.get());
+    s.held.push_back(Held{{}, {}, nullptr, owner, run});
   }
   // The calling thread is in a scope (IntraPublisher delivers directly).
   static bool active() { return state().depth > 0; }
@@ -87,10 +96,12 @@ class DeferObservers {
   // Publishes what this thread holds, and what those publishes add meanwhile (the depth is kept
   // above 0 while it runs, so they are appended, not flushed again).
   static void flush();
-  struct Held {
+  struct Held {  // a message to publish, or work to run (later())
     ros::Publisher pub;
     boost::shared_ptr<const void> message;
     void (*publish)(const ros::Publisher&, const boost::shared_ptr<const void>&);
+    std::shared_ptr<void> owner;
+    void (*run)(void*);
   };
   struct State {
     int depth = 0;

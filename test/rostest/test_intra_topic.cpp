@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -173,6 +174,41 @@ TEST_F(IntraTopic, ObserversGetTheMessageAtTheScopesEnd) {
   EXPECT_EQ(observed.cycles[1], 2u);
   EXPECT_EQ(taken.size(), 2u);  // the ROS copies dropped
   EXPECT_EQ(sub.droppedCopies(), 2u);
+}
+
+// DeferObservers::later (the fused chain's intermediate signals): work run at the scope's end, in
+// order with the held publishes, its owner kept alive until then; outside a scope at once.
+TEST_F(IntraTopic, LaterWorkRunsAtTheScopesEndInOrderKeepingItsOwner) {
+  IntraPublisher<Command> pub(nh_, "later", 10);
+  Taken observed;
+  SerialInlineQueue observer_queue;  // runs the observer inside roscpp's publish
+  ros::Subscriber observer = observe("later", 10, observed, &observer_queue);
+  ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
+  struct Owner {
+    Taken* observed;
+    std::vector<std::size_t>* seen;  // what the observer had when the work ran
+  };
+  std::vector<std::size_t> seen;
+  const auto run = [](void* p) {
+    auto* o = static_cast<Owner*>(p);
+    o->seen->push_back(o->observed->size());
+  };
+  std::weak_ptr<Owner> weak;
+  {
+    DeferObservers scope;
+    pub.publish(command(1));  // the observer's copy held, ahead of the work
+    {
+      auto owner = std::make_shared<Owner>(Owner{&observed, &seen});
+      weak = owner;
+      DeferObservers::later(owner, run);
+    }
+    EXPECT_FALSE(weak.expired()) << "the scope does not keep the work's owner";
+    EXPECT_TRUE(seen.empty()) << "the work ran inside the scope";
+  }
+  EXPECT_EQ(seen, (std::vector<std::size_t>{1})) << "not run, or before the message held ahead";
+  EXPECT_TRUE(weak.expired()) << "the owner outlived its work";
+  DeferObservers::later(std::make_shared<Owner>(Owner{&observed, &seen}), run);
+  EXPECT_EQ(seen, (std::vector<std::size_t>{1, 1})) << "outside a scope the work runs at once";
 }
 
 TEST_F(IntraTopic, NoCallbackAfterShutdown) {
