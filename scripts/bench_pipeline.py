@@ -60,8 +60,10 @@ def core(binary, config, cycles, cpu_dma_latency=0):
 
 
 def us(seconds):
-    """Microseconds for the table: a decimal below 10 us ((c)'s exact percentiles, the bridge's
-    0.1 us bins)."""
+    """Microseconds for the table: two decimals below 1 us ((c)'s exact percentiles), one below
+    10 us (also the bridge's 0.1 us bins)."""
+    if seconds < 1e-6:
+        return "%.2f us" % (seconds * 1e6)
     return "%.1f us" % (seconds * 1e6) if seconds < 1e-5 else "%.0f us" % (seconds * 1e6)
 
 
