@@ -163,7 +163,8 @@ def main():
             f.write("| %d | %s | %d | %s | %s | %s | %s | %d | %.0f us |\n" % (
                 axes, name, s.latency_cycles, us(s.latency_p50), us(s.latency_p99),
                 us(s.latency_p999), us(s.latency_max), s.overruns, s.jitter_p999 * 1e6))
-        f.write("\nThe bridge's percentiles are the upper edges of its bins (0.1 us below 100 us, 1 us above); (c)'s are exact. "
+        f.write("\nThe bridge's percentiles are the upper edges of its bins (0.1 us below "
+                "100 us, 1 us above); (c)'s are exact. "
                 "Every row holds the bridge's default CPU wake-up latency request of 0 us (idle "
                 "CPUs poll; cpu_latency_request.hpp) but those marked otherwise. p50 as a multiple "
                 "of (c)'s with the same request (target: (a) within 20 times):\n\n"

@@ -211,12 +211,12 @@ class JoinedInputsRos : public AxisBlockRos {
       output_pub_.publish(last_output_);
     return r == JoinResult::kComplete;
   }
-  // For the one input of a block that runs ahead of the others (the references, the generator's
-  // lead): true when it was kept, beyond the cycle its slot waits with (HeldAhead); after a cycle
-  // is done, takeHeld(cycle + 1, &v) gives the one to offer next.
   // Marks the input `slot` as one sent ahead of its cycle (the references): it starts no late
   // clock while it waits for the cycle's paced inputs.
   void setAhead(std::size_t slot) { ahead_slot_[slot] = true; }
+  // For the one input of a block that runs ahead of the others (the references, the generator's
+  // lead): true when it was kept, beyond the cycle its slot waits with (HeldAhead); after a cycle
+  // is done, takeHeld(cycle + 1, &v) gives the one to offer next.
   bool holdAhead(std::size_t slot, std::uint64_t cycle, const Value& value) {
     return ahead_.hold(join_, slot, cycle, value);
   }

@@ -1,5 +1,7 @@
 #include "axis_chain_ros.hpp"
 
+#include <utility>
+
 #include "block_states.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 
@@ -111,42 +113,36 @@ void AxisChainRos::publishObservers(std::uint64_t cycle, const AxisStep& s,
 void ChainSignals::publishLater(const std::shared_ptr<ChainSignals>& self, std::uint64_t cycle,
                                 double reference_filtered, double control) {
   bool earlier = false;
+  Values previous;
   {
     std::lock_guard<std::mutex> lock(self->mutex_);
-    earlier = self->pending_;
+    earlier = std::exchange(self->pending_, true);
+    previous = std::exchange(self->values_, Values{cycle, reference_filtered, control});
   }
-  if (earlier) publishPending(self.get());
-  {
-    std::lock_guard<std::mutex> lock(self->mutex_);
-    self->pending_ = true;
-    self->cycle_ = cycle;
-    self->reference_filtered_ = reference_filtered;
-    self->control_ = control;
-  }
+  if (earlier) self->publish(previous);
   DeferObservers::later(self, &ChainSignals::publishPending);
 }
 
 void ChainSignals::publishPending(void* p) {
   auto* self = static_cast<ChainSignals*>(p);
-  std::uint64_t cycle = 0;
-  double reference_filtered = 0.0;
-  double control = 0.0;
+  Values v;
   {
     std::lock_guard<std::mutex> lock(self->mutex_);
-    if (!self->pending_) return;  // published already (before a later cycle's)
-    self->pending_ = false;
-    cycle = self->cycle_;
-    reference_filtered = self->reference_filtered_;
-    control = self->control_;
+    if (!std::exchange(self->pending_, false)) return;  // published already, before a later one
+    v = self->values_;
   }
+  self->publish(v);
+}
+
+void ChainSignals::publish(const Values& v) const {
   auto rf = boost::make_shared<AxisReference>();
-  rf->cycle = cycle;
-  rf->position = reference_filtered;
-  self->reference_filtered_pub_.publish(rf);
+  rf->cycle = v.cycle;
+  rf->position = v.reference_filtered;
+  reference_filtered_pub_.publish(rf);
   auto u = boost::make_shared<AxisCommand>();
-  u->cycle = cycle;
-  u->velocity = control;
-  self->control_pub_.publish(u);
+  u->cycle = v.cycle;
+  u->velocity = v.control;
+  control_pub_.publish(u);
 }
 
 }  // namespace pmfbc_motion

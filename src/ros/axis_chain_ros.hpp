@@ -46,12 +46,16 @@ class ChainSignals {
                            double reference_filtered, double control);
 
  private:
+  struct Values {
+    std::uint64_t cycle = 0;
+    double reference_filtered = 0.0;  // [m]
+    double control = 0.0;             // [m/s]
+  };
   static void publishPending(void* self);
+  void publish(const Values& v) const;
   std::mutex mutex_;  // the chain's thread writes, the scope's thread publishes (the same in use)
   bool pending_ = false;
-  std::uint64_t cycle_ = 0;
-  double reference_filtered_ = 0.0;
-  double control_ = 0.0;
+  Values values_;
   ros::Publisher reference_filtered_pub_;
   ros::Publisher control_pub_;
 };

@@ -24,7 +24,7 @@ class CycleThreadQueue : public ros::CallbackQueueInterface, public DirectCallQu
   void setCycleThread() { cycle_thread_ = std::this_thread::get_id(); }
 
   void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
-    if (std::this_thread::get_id() == cycle_thread_.load()) {
+    if (onCycleThread()) {
       callback->call();
       return;
     }
@@ -33,7 +33,7 @@ class CycleThreadQueue : public ros::CallbackQueueInterface, public DirectCallQu
   // A direct link's delivery (direct_call_queue.hpp) on the cycle thread: at once, nothing
   // allocated.
   bool callNow(std::uint64_t /*owner_id*/, void (*call)(void*), void* context) override {
-    if (std::this_thread::get_id() != cycle_thread_.load()) return false;
+    if (!onCycleThread()) return false;
     call(context);
     return true;
   }
@@ -41,6 +41,7 @@ class CycleThreadQueue : public ros::CallbackQueueInterface, public DirectCallQu
   void removeByID(std::uint64_t owner_id) override { others_.removeByID(owner_id); }
 
  private:
+  bool onCycleThread() const { return std::this_thread::get_id() == cycle_thread_.load(); }
   ros::CallbackQueueInterface& others_;
   std::atomic<std::thread::id> cycle_thread_{};
 };

@@ -16,9 +16,9 @@
 // bridge's command queue takes it when the cycle thread runs it. Where the subscriber's queue can
 // run the callback at once (DirectCallQueue: an idle inline queue, the bridge's on its cycle
 // thread), the delivery calls it directly, with no callback object allocated or queued; otherwise
-// it queues one. The message's ROS publish, for
-// every other subscriber (the observers in this process: contour monitor, trajectory generator;
-// rostopic, rosbag, other processes), waits for the scope's end. Outside a scope an IntraPublisher
+// it queues one. The message's ROS publish, for every other subscriber (the observers in this
+// process: contour monitor, trajectory generator; rostopic, rosbag, other processes), waits for the
+// scope's end. Outside a scope an IntraPublisher
 // is a ros::Publisher: in lockstep, where the whole cycle is one thread's serial work and
 // throughput counts, the direct delivery plus roscpp's copy (below) cost more than roscpp alone
 // (lockstep 16,900 -> 13,800 cycles/s, three pairs, when the bridge opened the scope in lockstep

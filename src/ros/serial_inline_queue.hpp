@@ -59,11 +59,10 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
     runner_ = std::this_thread::get_id();
     running_owner_ = owner_id;
     lock.unlock();
-    try {
+    invoke([&] {
       call(context);
-    } catch (const std::exception& e) {
-      ROS_ERROR("serial inline queue: a callback threw: %s", e.what());
-    }
+      return ros::CallbackInterface::Success;
+    });
     lock.lock();
     finished();
     runPending(lock);
@@ -103,12 +102,8 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
       pending_.pop_front();
       running_owner_ = item.owner_id;
       lock.unlock();
-      ros::CallbackInterface::CallResult result = ros::CallbackInterface::Invalid;
-      try {
-        result = item.callback->call();
-      } catch (const std::exception& e) {
-        ROS_ERROR("serial inline queue: a callback threw: %s", e.what());
-      }
+      const ros::CallbackInterface::CallResult result =
+          invoke([&] { return item.callback->call(); });
       lock.lock();
       finished();
       if (result == ros::CallbackInterface::TryAgain) {
@@ -119,6 +114,16 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
       }
     }
     running_ = false;
+  }
+  // Runs a callback without the lock; one that throws is logged and answers Invalid.
+  template <typename Call>
+  static ros::CallbackInterface::CallResult invoke(const Call& call) {
+    try {
+      return call();
+    } catch (const std::exception& e) {
+      ROS_ERROR("serial inline queue: a callback threw: %s", e.what());
+      return ros::CallbackInterface::Invalid;
+    }
   }
   // A callback has returned (mutex_ held): wakes a removeByID() waiting for its owner.
   void finished() {

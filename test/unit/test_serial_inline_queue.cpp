@@ -1,7 +1,8 @@
 // SerialInlineQueue (the controllers' inline dispatch): callbacks run at once on the adding thread,
 // one at a time in arrival order, and no thread ever waits for another one in addCallback (the
 // deadlock the queue exists to avoid: roscpp delivers intra-process messages holding its
-// publication lock, which a callback running elsewhere may need).
+// publication lock, which a callback running elsewhere may need). And the direct links' call at
+// once (callNow, direct_call_queue.hpp) on it and on the bridge's CycleThreadQueue.
 #include <gtest/gtest.h>
 
 #include <atomic>
