@@ -111,10 +111,19 @@ TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
   EXPECT_NEAR(i.roundness, 0.43e-3, 0.04e-3);
   EXPECT_NEAR(i.tracking_rms, 1.1e-3, 0.1e-3);
 
-  // Markers of case (i)'s whole circle (one published after its report), in the machine frame
-  // with finite points.
+  // Markers of case (i)'s whole circle, in the machine frame with finite points. The markers are
+  // a snapshot at 20 Hz on a connection of their own: one taken during the circle may arrive
+  // after the report (it did in CI, with 200 of its points, behind this node's flood of
+  // feedback and errors), so wait for the snapshot with every sample of the report. The circle
+  // has fewer cycles than max_marker_points, so no sample is decimated away.
+  const auto actual_points = [&]() -> std::size_t {
+    for (const auto& m : c.markers_.markers)
+      if (m.ns == "actual") return m.points.size();
+    return 0;
+  };
   c.markers_ = visualization_msgs::MarkerArray();
-  ASSERT_TRUE(c.spinUntil([&] { return c.markers_.markers.size() >= 4; }, 10.0)) << "no markers";
+  c.spinUntil([&] { return actual_points() >= i.samples; }, 10.0);
+  ASSERT_GE(c.markers_.markers.size(), 4u) << "no markers";
   std::map<std::string, const visualization_msgs::Marker*> by_ns;
   for (const auto& m : c.markers_.markers) by_ns[m.ns] = &m;
   for (const char* ns : {"programmed", "actual", "error_magnified", "tool"}) {
@@ -123,7 +132,7 @@ TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
     for (const auto& p : by_ns[ns]->points)
       ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << ns;
   }
-  EXPECT_GT(by_ns["actual"]->points.size(), 1000u);
+  EXPECT_EQ(by_ns["actual"]->points.size(), i.samples) << "one point per measured cycle";
   EXPECT_EQ(by_ns["actual"]->colors.size(), by_ns["actual"]->points.size());
   EXPECT_EQ(by_ns["error_magnified"]->points.size(), by_ns["actual"]->points.size());
   EXPECT_GT(by_ns["programmed"]->points.size(), 180u);
