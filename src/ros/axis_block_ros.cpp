@@ -6,6 +6,7 @@
 
 #include "design_conversion.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/drive/monotonic_clock.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -54,6 +55,8 @@ AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::s
     throw std::invalid_argument(pnh_.resolveName("axis") + ": required (the axis name, e.g. x)");
   pnh_.param("state_rate", state_rate_, 50.0);
   pnh_.param("late_after", late_after_, 5e-4);
+  if (!(late_after_ > 0.0) || !std::isfinite(late_after_))
+    throw std::invalid_argument(pnh_.resolveName("late_after") + ": must be > 0 [s]");
   if (!(state_rate_ >= 0.0) || !std::isfinite(state_rate_))
     throw std::invalid_argument(pnh_.resolveName("state_rate") + ": must be >= 0 [Hz]");
   updater_.setHardwareID("cell/" + axis_);
@@ -153,14 +156,13 @@ bool AxisBlockRos::beginCycle(std::uint64_t cycle) {
 void AxisBlockRos::inputWaiting(std::uint64_t cycle) {
   if (cycle != waiting_cycle_) {
     waiting_cycle_ = cycle;
-    waiting_since_ = ros::WallTime::now();
+    waiting_since_ = monotonicNow();
   }
 }
 
 void AxisBlockRos::cycleDone(std::uint64_t cycle) {
   ++counts_.done;
-  if (cycle == waiting_cycle_ && (ros::WallTime::now() - waiting_since_).toSec() > late_after_)
-    ++counts_.late;
+  if (cycle == waiting_cycle_ && monotonicNow() - waiting_since_ > late_after_) ++counts_.late;
 }
 
 void AxisBlockRos::restartNumbering(std::uint64_t last_cycle) {

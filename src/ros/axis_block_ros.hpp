@@ -170,7 +170,7 @@ class AxisBlockRos : private BlockDispatch {
   bool restart_pending_ = false;
   std::vector<std::string> design_axes_;      // of the last design accepted, sorted
   std::uint64_t waiting_cycle_ = UINT64_MAX;  // whose clock runs (inputWaiting)
-  ros::WallTime waiting_since_;
+  double waiting_since_ = 0.0;                // monotonicNow() [s], not ros::WallTime: cheaper
 };
 
 // The input join of a block (cycle k complete when every input of k is there) and its output
