@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "intra_topic.hpp"
+#include "message_pool.hpp"
 #include "pmfbc_motion/control/axis_controller.hpp"
 #include "pmfbc_motion/control/crossfade.hpp"
 #include "pmfbc_motion/control/cycle_join.hpp"
@@ -221,6 +222,8 @@ class JoinedInputsRos : public AxisBlockRos {
     return ahead_.hold(join_, slot, cycle, value);
   }
   bool takeHeld(std::uint64_t cycle, Value* value) { return ahead_.take(cycle, value); }
+  // The message for the next output (message_pool.hpp: reused once its subscribers let it go).
+  boost::shared_ptr<Output> newOutput() { return output_pool_.take(); }
   void publishOutput(const boost::shared_ptr<Output>& out) {
     last_output_ = out;
     output_pub_.publish(out);
@@ -233,6 +236,7 @@ class JoinedInputsRos : public AxisBlockRos {
   HeldAhead<Value> ahead_;
   std::array<bool, Inputs> ahead_slot_{};
   boost::shared_ptr<const Output> last_output_;
+  MessagePool<Output> output_pool_;
 };
 
 // One block of the chain on its inputs: the block in force (cross-fading into a new design) and the

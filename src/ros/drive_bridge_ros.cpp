@@ -148,6 +148,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   for (std::size_t i = 0; i < n; ++i) {
     feedback_pub_.emplace_back(nh_, axes_[i] + "/feedback", kTopicQueue);
+    feedback_pool_.emplace_back();
     applied_pub_.push_back(nh_.advertise<AxisCommand>(axes_[i] + "/applied_command", kTopicQueue));
     // Directly from a controller in this manager (intra_topic.hpp), through ROS from elsewhere.
     command_subs_.push_back(std::make_unique<IntraSubscriber<AxisCommand>>());
@@ -309,7 +310,7 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   std::optional<DeferObservers> observers;
   if (!lockstep_) observers.emplace();
   for (std::size_t i = 0; i < axes_.size(); ++i) {
-    auto f = boost::make_shared<AxisFeedback>();
+    auto f = feedback_pool_[i].take();
     f->cycle = k;
     f->position = readings_[i].position;
     f->velocity = readings_[i].velocity;

@@ -69,6 +69,7 @@
 #include "clock_thread.hpp"
 #include "cycle_thread_queue.hpp"
 #include "intra_topic.hpp"
+#include "message_pool.hpp"
 #include "pmfbc_motion/drive/cycle_statistics.hpp"
 #include "pmfbc_motion/drive/drive.hpp"
 #include "pmfbc_motion/drive/excitation_player.hpp"
@@ -171,6 +172,7 @@ class DriveBridgeRos {
   std::string tool_frame_;
 
   std::vector<IntraPublisher<AxisFeedback>> feedback_pub_;
+  std::vector<MessagePool<AxisFeedback>> feedback_pool_;  // per axis, taken on the cycle thread
   std::vector<ros::Publisher> applied_pub_;
   std::unique_ptr<ClockThread> clock_;  // lockstep: /clock
   double clock_offset_ = 0.0;  // [s] sim time at cycle 0 (the last clock of a bridge before)

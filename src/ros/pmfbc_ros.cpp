@@ -34,7 +34,7 @@ void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
   if (takeRestart()) block_->reset();              // at rest: no error history, no command
   const double rf = join_.value(0);
   const double a = join_.value(1);
-  auto out = boost::make_shared<AxisCommand>();
+  auto out = newOutput();
   out->cycle = cycle;
   out->velocity = block_->step(rf, a) / sample_time_;
   publishOutput(out);

@@ -41,7 +41,7 @@ void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
     block_->current().prime(msg->position);
     primed_ = true;
   }
-  auto out = boost::make_shared<AxisReference>();
+  auto out = newOutput();
   out->cycle = k;
   out->position = block_->step(msg->position);
   publishOutput(out);
