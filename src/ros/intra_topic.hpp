@@ -73,8 +73,16 @@ class DeferObservers {
   // Publishes `m` on `pub` now, or at the end of the calling thread's scope.
   template <typename M>
   static void publish(const ros::Publisher& pub, const boost::shared_ptr<const M>& m) {
+    publish(pub, m, [](const boost::shared_ptr<const M>&) {});
+  }
+  // The same, and within a scope deliver(m) first, at once (IntraPublisher): one look at the
+  // thread's state for both.
+  template <typename M, typename Deliver>
+  static void publish(const ros::Publisher& pub, const boost::shared_ptr<const M>& m,
+                      const Deliver& deliver) {
     State& s = state();
     if (s.depth == 0) return pub.publish(m);
+    deliver(m);  // may add held publishes of its own (the blocks computed inline): before this one
     s.held.push_back(Held{pub, m,
                           [](const ros::Publisher& p, const boost::shared_ptr<const void>& v) {
                             p.publish(boost::static_pointer_cast<const M>(v));
@@ -89,8 +97,6 @@ class DeferObservers {
     if (s.depth == 0) return run(owner.get());
     s.held.push_back(Held{{}, {}, nullptr, owner, run});
   }
-  // The calling thread is in a scope (IntraPublisher delivers directly).
-  static bool active() { return state().depth > 0; }
 
  private:
   // Publishes what this thread holds, and what those publishes add meanwhile (the depth is kept
@@ -107,6 +113,7 @@ class DeferObservers {
     int depth = 0;
     std::vector<Held> held;
   };
+  // The calling thread's state: a function call and one initial-exec TLS load (intra_topic.cpp).
   static State& state();
 };
 
@@ -221,8 +228,8 @@ class IntraPublisher {
   // Within a DeferObservers scope: to the direct subscribers at once, through ROS at its end.
   // Outside: through ROS only.
   void publish(const boost::shared_ptr<const M>& m) const {
-    if (DeferObservers::active()) channel_->deliver(m);
-    DeferObservers::publish(pub_, m);
+    DeferObservers::publish(pub_, m,
+                            [this](const boost::shared_ptr<const M>& d) { channel_->deliver(d); });
   }
   // Through ROS (every direct subscriber is one there too).
   std::uint32_t getNumSubscribers() const { return pub_.getNumSubscribers(); }
