@@ -150,8 +150,8 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_cell_faults.cpp ${catkin_LIBRARIES})
   add_rostest(test/rostest/cell_faults.test ARGS fused:=true DEPENDENCIES test_cell_faults)
 
-  # The ROS layer's threading pieces, on roscpp's callback interfaces.
-  foreach(name test_serial_inline_queue test_deferred_wakes)
+  # The ROS layer's threading pieces, on roscpp's callback interfaces, and its message pool.
+  foreach(name test_serial_inline_queue test_deferred_wakes test_message_pool)
     catkin_add_gtest(${name} test/unit/${name}.cpp)
     target_include_directories(${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(${name} ${catkin_LIBRARIES} GTest::gtest_main)
