@@ -46,6 +46,7 @@
 #include <boost/shared_ptr.hpp>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -83,11 +84,10 @@ class DeferObservers {
     State& s = state();
     if (s.depth == 0) return pub.publish(m);
     deliver(m);  // may add held publishes of its own (the blocks computed inline): before this one
-    s.held.push_back(Held{pub, m,
-                          [](const ros::Publisher& p, const boost::shared_ptr<const void>& v) {
-                            p.publish(boost::static_pointer_cast<const M>(v));
-                          },
-                          nullptr, nullptr});
+    s.held.emplace_back(pub, m,
+                        [](const ros::Publisher& p, const boost::shared_ptr<const void>& v) {
+                          p.publish(boost::static_pointer_cast<const M>(v));
+                        });
   }
   // Runs run(owner.get()) now, or at the end of the calling thread's scope, keeping `owner` alive
   // until then: for observers' messages built from values their owner keeps, so that neither the
@@ -95,19 +95,26 @@ class DeferObservers {
   static void later(const std::shared_ptr<void>& owner, void (*run)(void*)) {
     State& s = state();
     if (s.depth == 0) return run(owner.get());
-    s.held.push_back(Held{{}, {}, nullptr, owner, run});
+    s.held.emplace_back(owner, run);
   }
 
  private:
   // Publishes what this thread holds, and what those publishes add meanwhile (the depth is kept
   // above 0 while it runs, so they are appended, not flushed again).
   static void flush();
-  struct Held {  // a message to publish, or work to run (later())
+  // A message to publish, or work to run (later()). Made in place: ros::Publisher has no move
+  // constructor, so a Held moved into the list copied it (a call into roscpp and two atomic counts
+  // more per held publish).
+  struct Held {
+    using Publish = void (*)(const ros::Publisher&, const boost::shared_ptr<const void>&);
+    Held(const ros::Publisher& p, const boost::shared_ptr<const void>& m, Publish f)
+        : pub(p), message(m), publish(f) {}
+    Held(const std::shared_ptr<void>& o, void (*r)(void*)) : owner(o), run(r) {}
     ros::Publisher pub;
     boost::shared_ptr<const void> message;
-    void (*publish)(const ros::Publisher&, const boost::shared_ptr<const void>&);
+    Publish publish = nullptr;
     std::shared_ptr<void> owner;
-    void (*run)(void*);
+    void (*run)(void*) = nullptr;
   };
   struct State {
     int depth = 0;
@@ -148,6 +155,8 @@ class IntraChannel : public IntraChannelBase {
   };
   using LinkList = std::vector<std::shared_ptr<Link>>;
 
+  IntraChannel() { publishList(std::make_unique<LinkList>()); }
+
   static std::shared_ptr<IntraChannel> of(const std::string& resolved_topic) {
     const std::string key =
         resolved_topic + " " + ros::message_traits::MD5Sum<M>::value();  // a type of its own
@@ -157,29 +166,24 @@ class IntraChannel : public IntraChannelBase {
 
   void link(const std::shared_ptr<Link>& l) {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto next = std::make_shared<LinkList>(*links_);
+    auto next = std::make_unique<LinkList>(*lists_.back());
     next->push_back(l);
-    links_ = std::move(next);
+    publishList(std::move(next));
   }
   void unlink(const std::shared_ptr<Link>& l) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      auto next = std::make_shared<LinkList>();
-      for (const auto& other : *links_)
+      auto next = std::make_unique<LinkList>();
+      for (const auto& other : *lists_.back())
         if (other != l) next->push_back(other);
-      links_ = std::move(next);
+      publishList(std::move(next));
     }
     std::lock_guard<std::mutex> lock(l->mutex);  // waits for a delivery adding to its queue
     l->alive = false;
   }
 
   void deliver(const boost::shared_ptr<const M>& m) const {
-    std::shared_ptr<const LinkList> links;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      links = links_;
-    }
-    for (const auto& l : *links) {
+    for (const auto& l : *links_.load(std::memory_order_acquire)) {
       std::lock_guard<std::mutex> lock(l->mutex);
       if (!l->alive) continue;
       const auto owner = reinterpret_cast<std::uint64_t>(l.get());
@@ -213,8 +217,19 @@ class IntraChannel : public IntraChannelBase {
     boost::shared_ptr<const M> message_;
   };
 
-  mutable std::mutex mutex_;  // guards links_ (a copy on write: deliver() runs on a snapshot)
-  std::shared_ptr<const LinkList> links_ = std::make_shared<LinkList>();
+  // The links, copied on write: deliver() reads the current list with one atomic load, no lock and
+  // no reference count (a shared_ptr snapshot under the mutex cost a lock and two atomic counts per
+  // delivery, four deliveries per axis and cycle). Every list made stays until the channel goes,
+  // so one being read is never freed (nor the links of subscribers gone meanwhile, which a
+  // delivery skips: not alive): lists change only when a subscriber (a nodelet) comes or goes, a
+  // few times per process.
+  void publishList(std::unique_ptr<LinkList> next) {  // mutex_ held
+    links_.store(next.get(), std::memory_order_release);
+    lists_.push_back(std::move(next));
+  }
+  std::mutex mutex_;  // guards lists_ (link, unlink)
+  std::vector<std::unique_ptr<LinkList>> lists_;
+  std::atomic<const LinkList*> links_{nullptr};
 };
 
 // A ros::Publisher that first delivers to the direct subscribers of its topic in this process.
