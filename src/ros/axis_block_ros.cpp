@@ -54,11 +54,11 @@ AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::s
   if (!pnh_.getParam("axis", axis_) || axis_.empty())
     throw std::invalid_argument(pnh_.resolveName("axis") + ": required (the axis name, e.g. x)");
   pnh_.param("state_rate", state_rate_, 50.0);
+  if (!(state_rate_ >= 0.0) || !std::isfinite(state_rate_))
+    throw std::invalid_argument(pnh_.resolveName("state_rate") + ": must be >= 0 [Hz]");
   pnh_.param("late_after", late_after_, 5e-4);
   if (!(late_after_ > 0.0) || !std::isfinite(late_after_))
     throw std::invalid_argument(pnh_.resolveName("late_after") + ": must be > 0 [s]");
-  if (!(state_rate_ >= 0.0) || !std::isfinite(state_rate_))
-    throw std::invalid_argument(pnh_.resolveName("state_rate") + ": must be >= 0 [Hz]");
   updater_.setHardwareID("cell/" + axis_);
   updater_.add(block_ + " " + axis_, this, &AxisBlockRos::diagnose);
 }
