@@ -175,25 +175,25 @@ void AxisBlockRos::restartNumbering(std::uint64_t last_cycle) {
       block_.c_str(), axis_.c_str(), static_cast<unsigned long>(last_cycle));
 }
 
-void AxisBlockRos::rejectInput(const std::string& topic, std::uint64_t cycle, const char* why) {
+void AxisBlockRos::rejectInput(const char* topic, std::uint64_t cycle, const char* why) {
   ++counts_.invalid;
   ROS_ERROR_THROTTLE(1.0, "%s %s: rejected %s for cycle %lu: %s", block_.c_str(), axis_.c_str(),
                      nh_.resolveName(topic).c_str(), static_cast<unsigned long>(cycle), why);
 }
 
-bool AxisBlockRos::acceptPosition(const std::string& topic, std::uint64_t cycle, double x) {
+bool AxisBlockRos::acceptPosition(const char* topic, std::uint64_t cycle, double x) {
   if (std::abs(x) <= kMaxPosition) return true;
   rejectInput(topic, cycle, "position is not finite or beyond 1000 m");
   return false;
 }
 
-bool AxisBlockRos::acceptVelocity(const std::string& topic, std::uint64_t cycle, double v) {
+bool AxisBlockRos::acceptVelocity(const char* topic, std::uint64_t cycle, double v) {
   if (std::abs(v) <= kMaxVelocity) return true;
   rejectInput(topic, cycle, "velocity is not finite or beyond 1000 m/s");
   return false;
 }
 
-bool AxisBlockRos::acceptFeedbackVelocities(const std::string& topic, std::uint64_t cycle, double v,
+bool AxisBlockRos::acceptFeedbackVelocities(const char* topic, std::uint64_t cycle, double v,
                                             double applied_command) {
   if (std::abs(v) <= kMaxVelocity && std::abs(applied_command) <= kMaxVelocity) return true;
   rejectInput(topic, cycle, "velocity or applied_command is not finite or beyond 1000 m/s");

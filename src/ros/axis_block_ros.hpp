@@ -108,12 +108,13 @@ class AxisBlockRos : private BlockDispatch {
   static constexpr double kMaxPosition = 1e3;  // [m]
   static constexpr double kMaxVelocity = 1e3;  // [m/s]
   // Counts a message rejected for a non-finite value, with a throttled log line naming the topic.
-  void rejectInput(const std::string& topic, std::uint64_t cycle, const char* why);
+  void rejectInput(const char* topic, std::uint64_t cycle, const char* why);
   // True for a position / a velocity (and the command the drive applied) within the limits above;
-  // otherwise the message is rejected (rejectInput) and false.
-  bool acceptPosition(const std::string& topic, std::uint64_t cycle, double x);
-  bool acceptVelocity(const std::string& topic, std::uint64_t cycle, double v);
-  bool acceptFeedbackVelocities(const std::string& topic, std::uint64_t cycle, double v,
+  // otherwise the message is rejected (rejectInput) and false. `topic` is a C string: a
+  // std::string parameter built one from the literal on every message, in the realtime window.
+  bool acceptPosition(const char* topic, std::uint64_t cycle, double x);
+  bool acceptVelocity(const char* topic, std::uint64_t cycle, double v);
+  bool acceptFeedbackVelocities(const char* topic, std::uint64_t cycle, double v,
                                 double applied_command);
   bool stateDue(std::uint64_t cycle) const { return decimation_ <= 1 || cycle % decimation_ == 0; }
   // Subscribes a per-cycle input (`topic` in nh_; inputLinks()).

@@ -33,6 +33,8 @@
 #include <mutex>
 #include <vector>
 
+#include "thread_state.hpp"
+
 namespace pmfbc_motion {
 
 // A thread's wake-up: ring() from producers, wait() in the consumer.
@@ -131,10 +133,7 @@ class DeferWakes {
     bool run = false;  // kRun
     std::vector<std::weak_ptr<Doorbell>> noted;
   };
-  static State& state() {
-    thread_local State s;
-    return s;
-  }
+  static State& state() { return threadState<State>(); }  // one initial-exec TLS load
 };
 
 inline void Doorbell::ring() {

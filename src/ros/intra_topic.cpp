@@ -2,21 +2,12 @@
 
 #include <map>
 
+#include "thread_state.hpp"
+
 namespace pmfbc_motion {
 
-// A thread_local of a library loaded with dlopen (the nodelets) is reached through
-// __tls_get_addr, a call that checks the thread's TLS generation: about 7 % of the realtime window
-// (perf, at 93a2f05: a dozen lookups per cycle, cold after each period's sleep). A pointer of the
-// initial-exec model is one load relative to the thread pointer; glibc keeps static TLS room for
-// such variables of dlopen'ed libraries (a few hundred bytes; this takes 8), and dlopen fails
-// loudly ("cannot allocate memory in static TLS block") where there is none. The state itself is
-// made on the thread's first use.
 DeferObservers::State& DeferObservers::state() {
-  static thread_local State* current __attribute__((tls_model("initial-exec"))) = nullptr;
-  if (current != nullptr) return *current;
-  thread_local State s;
-  current = &s;
-  return s;
+  return threadState<State>();
 }
 
 void DeferObservers::flush() {

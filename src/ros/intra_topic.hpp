@@ -120,7 +120,7 @@ class DeferObservers {
     int depth = 0;
     std::vector<Held> held;
   };
-  // The calling thread's state: a function call and one initial-exec TLS load (intra_topic.cpp).
+  // The calling thread's state: a function call and one initial-exec TLS load (thread_state.hpp).
   static State& state();
 };
 
