@@ -128,6 +128,8 @@ if(CATKIN_ENABLE_TESTING)
   endfunction()
   pmfbc_add_rostest_gtest(test_intra_topic test/rostest/intra_topic.test
     test/rostest/test_intra_topic.cpp ${PROJECT_NAME}_ros)
+  pmfbc_add_rostest_gtest(test_node_params test/rostest/node_params.test
+    test/rostest/test_node_params.cpp ${catkin_LIBRARIES})
   pmfbc_add_rostest_gtest(test_closed_loop_lockstep test/rostest/closed_loop_lockstep.test
     test/rostest/test_closed_loop_lockstep.cpp ${PROJECT_NAME}_ros)
   foreach(args "fused:=true" "dispatch:=manager" "fused:=true dispatch:=manager")

@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "../ros/typed_param.hpp"
+
 namespace pmfbc_motion {
 namespace {
 
@@ -76,8 +78,8 @@ class CellRun {
     cases_ = listParam(pnh_, "cases", {"vi"});
     for (const std::string& c : listParam(pnh_, "contours", {"circle:5000"}))
       contours_.push_back(parseContour(c));
-    pnh_.param<std::string>("csv", csv_, "");
-    pnh_.param("timeout", timeout_, 600.0);
+    typedParam(pnh_, "csv", csv_, "");
+    typedParam(pnh_, "timeout", timeout_, 600.0);
     subs_.push_back(nh_.subscribe<ContourReport>(
         "/cell/report", 10,
         [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));

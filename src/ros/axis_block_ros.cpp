@@ -7,6 +7,7 @@
 #include "design_conversion.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
+#include "typed_param.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -21,7 +22,7 @@ std::string join(const std::vector<std::string>& names) {
 
 BlockDispatch::BlockDispatch(const ros::NodeHandle& pnh) {
   std::string dispatch;
-  pnh.param<std::string>("dispatch", dispatch, "inline");  // as the launch files
+  typedParam(pnh, "dispatch", dispatch, "inline");  // as the launch files
   if (dispatch != "manager" && dispatch != "inline")
     throw std::invalid_argument(pnh.resolveName("dispatch") + ": must be manager or inline, got '" +
                                 dispatch + "'");
@@ -53,10 +54,10 @@ AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::s
       updater_(nh, pnh) {
   if (!pnh_.getParam("axis", axis_) || axis_.empty())
     throw std::invalid_argument(pnh_.resolveName("axis") + ": required (the axis name, e.g. x)");
-  pnh_.param("state_rate", state_rate_, 50.0);
+  typedParam(pnh_, "state_rate", state_rate_, 50.0);
   if (!(state_rate_ >= 0.0) || !std::isfinite(state_rate_))
     throw std::invalid_argument(pnh_.resolveName("state_rate") + ": must be >= 0 [Hz]");
-  pnh_.param("late_after", late_after_, 5e-4);
+  typedParam(pnh_, "late_after", late_after_, 5e-4);
   if (!(late_after_ > 0.0) || !std::isfinite(late_after_))
     throw std::invalid_argument(pnh_.resolveName("late_after") + ": must be > 0 [s]");
   updater_.setHardwareID("cell/" + axis_);
@@ -65,7 +66,7 @@ AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::s
 
 void AxisBlockRos::start() {
   std::string topic;
-  pnh_.param<std::string>("design_topic", topic, "/cell/design");
+  typedParam(pnh_, "design_topic", topic, "/cell/design");
   // Latched, one topic per block (all blocks of a manager share a process, and a latched topic
   // keeps one message per process): a late listener sees every block's last answer. Advertised
   // before the design subscription, whose callback answers on it.

@@ -8,6 +8,7 @@
 
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/identify/commissioning.hpp"
+#include "typed_param.hpp"
 
 namespace pmfbc_motion {
 
@@ -22,9 +23,9 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   int max_preview = 8;
   int lead = 100;
   int blend = 100;
-  pnh_.param("max_preview", max_preview, 8);
-  pnh_.param("switch_lead", lead, 100);
-  pnh_.param("blend_cycles", blend, 100);
+  typedParam(pnh_, "max_preview", max_preview, 8);
+  typedParam(pnh_, "switch_lead", lead, 100);
+  typedParam(pnh_, "blend_cycles", blend, 100);
   if (blend < 0 || blend > 100000)
     throw std::invalid_argument(pnh_.resolveName("blend_cycles") +
                                 ": must be in [0, 100000], got " + std::to_string(blend));
@@ -36,17 +37,17 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   max_preview_ = static_cast<std::size_t>(max_preview);
   switch_lead_ = static_cast<std::uint64_t>(lead);
   std::string initial_case;
-  pnh_.param<std::string>("case", initial_case, "vi");
+  typedParam(pnh_, "case", initial_case, "vi");
   // The commands the bridge applied (cycle k, sent once k is applied): not its feedback, whose
   // TCP send to this node would cost the bridge's cycle thread before the controllers compute.
-  pnh_.param<std::string>("cycle_topic", cycle_topic_,
-                          "/cell/" + cfg_.machine.axis_names.front() + "/applied_command");
-  pnh_.param("cycle_timeout", cycle_timeout_, 1.0);
+  typedParam(pnh_, "cycle_topic", cycle_topic_,
+             "/cell/" + cfg_.machine.axis_names.front() + "/applied_command");
+  typedParam(pnh_, "cycle_timeout", cycle_timeout_, 1.0);
   if (!(cycle_timeout_ > 0.0 && cycle_timeout_ <= 60.0))
     throw std::invalid_argument(pnh_.resolveName("cycle_timeout") + ": must be in (0, 60] s, got " +
                                 std::to_string(cycle_timeout_));
   std::string design_topic;
-  pnh_.param<std::string>("design_topic", design_topic, "/cell/design");
+  typedParam(pnh_, "design_topic", design_topic, "/cell/design");
 
   design_pub_ = nh_.advertise<CellDesignCoefficients>(design_topic, 1, true);
   updater_.setHardwareID("cell");

@@ -10,6 +10,7 @@
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
+#include "typed_param.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -34,27 +35,27 @@ ContourMonitorRos::ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : 
     throw std::invalid_argument("contour monitor: at most 3 axes (X, Y, Z), the config has " +
                                 std::to_string(axes_.size()));
   int settle = 300;
-  pnh_.param("settle_cycles", settle, 300);
+  typedParam(pnh_, "settle_cycles", settle, 300);
   if (settle < 0)
     throw std::invalid_argument(pnh_.resolveName("settle_cycles") + ": must be >= 0, got " +
                                 std::to_string(settle));
   settle_cycles_ = static_cast<std::uint64_t>(settle);
   double marker_rate = 20.0;
-  pnh_.param("marker_rate", marker_rate, 20.0);
+  typedParam(pnh_, "marker_rate", marker_rate, 20.0);
   if (!(marker_rate >= 0.0) || !std::isfinite(marker_rate))
     throw std::invalid_argument(pnh_.resolveName("marker_rate") + ": must be >= 0 [Hz]");
   int max_points = 4000;
-  pnh_.param("max_marker_points", max_points, 4000);
+  typedParam(pnh_, "max_marker_points", max_points, 4000);
   if (max_points < 2)
     throw std::invalid_argument(pnh_.resolveName("max_marker_points") + ": must be >= 2");
   max_marker_points_ = static_cast<std::size_t>(max_points);
-  pnh_.param("color_scale", color_scale_, 0.0);
+  typedParam(pnh_, "color_scale", color_scale_, 0.0);
   if (!(color_scale_ >= 0.0) || !std::isfinite(color_scale_))
     throw std::invalid_argument(pnh_.resolveName("color_scale") + ": must be >= 0 [m]");
-  pnh_.param<std::string>("frame_id", frame_id_, "machine");
-  pnh_.param<std::string>("record_dir", record_dir_, "");
+  typedParam(pnh_, "frame_id", frame_id_, "machine");
+  typedParam(pnh_, "record_dir", record_dir_, "");
   double magnification = 100.0;
-  pnh_.param("magnification", magnification, 100.0);
+  typedParam(pnh_, "magnification", magnification, 100.0);
   pnh_.setParam("magnification", magnification);
 
   const std::size_t n = axes_.size();

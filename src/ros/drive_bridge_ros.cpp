@@ -18,6 +18,7 @@
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
 #include "pmfbc_motion/drive/simulated_drive.hpp"
+#include "typed_param.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -47,14 +48,14 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
       cfg.axes[i].freeze_encoder_at = at;
   }
   std::string backend;
-  pnh_.param<std::string>("backend", backend, "simulated");
+  typedParam(pnh_, "backend", backend, "simulated");
   if (backend != "simulated" && backend != "hal")
     throw std::invalid_argument(pnh_.resolveName("backend") + ": unknown backend '" + backend +
                                 "' (available: simulated, hal)");
-  pnh_.param("startup_timeout", startup_timeout_, 10.0);
+  typedParam(pnh_, "startup_timeout", startup_timeout_, 10.0);
   if (backend == "hal") {
     int key = PMFBC_HAL_KEY;
-    pnh_.param("hal_key", key, PMFBC_HAL_KEY);
+    typedParam(pnh_, "hal_key", key, PMFBC_HAL_KEY);
     auto hal = std::make_unique<HalDrive>(axes_, ts_, key, startup_timeout_);
     hal_ = hal.get();
     drive_ = std::move(hal);
@@ -65,38 +66,38 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   excitation_ = std::make_unique<ExcitationPlayer>(ts_);
 
   std::string mode;
-  pnh_.param<std::string>("mode", mode, "lockstep");
+  typedParam(pnh_, "mode", mode, "lockstep");
   if (mode != "lockstep" && mode != "realtime")
     throw std::invalid_argument(pnh_.resolveName("mode") + ": '" + mode +
                                 "' is neither lockstep nor realtime");
   if (hal_ != nullptr) mode = "hal";  // HAL's servo thread is the clock
   mode_ = mode;
   lockstep_ = mode == "lockstep";
-  pnh_.param("command_timeout", command_timeout_, 2.0);
+  typedParam(pnh_, "command_timeout", command_timeout_, 2.0);
   if (!(startup_timeout_ > 0.0))
     throw std::invalid_argument(pnh_.resolveName("startup_timeout") + ": must be > 0 [s]");
-  pnh_.param("period", period_, ts_);
+  typedParam(pnh_, "period", period_, ts_);
   if (hal_ != nullptr) {
     // The component measures the servo thread's period on its first calls.
     for (int i = 0; i < 200 && !(hal_->period() > 0.0); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (hal_->period() > 0.0) period_ = hal_->period();
   }
-  pnh_.param("deadline", deadline_, hal_ != nullptr ? 0.8 * period_ : period_);
-  pnh_.param("overrun_hold", overrun_hold_, 3);
+  typedParam(pnh_, "deadline", deadline_, hal_ != nullptr ? 0.8 * period_ : period_);
+  typedParam(pnh_, "overrun_hold", overrun_hold_, 3);
   int grace = 500;
-  pnh_.param("startup_grace", grace, 500);
+  typedParam(pnh_, "startup_grace", grace, 500);
   if (grace < 0)
     throw std::invalid_argument(pnh_.resolveName("startup_grace") + ": must be >= 0 [cycles]");
   startup_grace_ = static_cast<std::uint64_t>(grace);
-  pnh_.param("priority", priority_, 80);
-  pnh_.param("cpu_dma_latency", cpu_dma_latency_, 0);
+  typedParam(pnh_, "priority", priority_, 80);
+  typedParam(pnh_, "cpu_dma_latency", cpu_dma_latency_, 0);
   if (!CpuLatencyRequest::valid(cpu_dma_latency_))
     throw std::invalid_argument(pnh_.resolveName("cpu_dma_latency") +
                                 ": must be -1 (no request) or in [0, 1000000] us, got " +
                                 std::to_string(cpu_dma_latency_));
   int cycles = 0;
-  pnh_.param("cycles", cycles, 0);
+  typedParam(pnh_, "cycles", cycles, 0);
   if (!(command_timeout_ > 0.0))
     throw std::invalid_argument(pnh_.resolveName("command_timeout") + ": must be > 0 [s]");
   if (!(period_ > 0.0))
@@ -108,20 +109,20 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (cycles < 0) throw std::invalid_argument(pnh_.resolveName("cycles") + ": must be >= 0");
   max_cycles_ = static_cast<std::uint64_t>(cycles);
   double rate = 50.0;
-  pnh_.param("joint_state_rate", rate, 50.0);
+  typedParam(pnh_, "joint_state_rate", rate, 50.0);
   joint_state_every_ = every(rate, ts_, pnh_.resolveName("joint_state_rate"));
-  pnh_.param("status_rate", rate, 10.0);
+  typedParam(pnh_, "status_rate", rate, 10.0);
   status_every_ = every(rate, ts_, pnh_.resolveName("status_rate"));
   int min_subscribers = 1;
-  pnh_.param("min_feedback_subscribers", min_subscribers, 1);
+  typedParam(pnh_, "min_feedback_subscribers", min_subscribers, 1);
   if (min_subscribers < 1)
     throw std::invalid_argument(pnh_.resolveName("min_feedback_subscribers") + ": must be >= 1");
   min_feedback_subscribers_ = static_cast<std::uint32_t>(min_subscribers);
   if (!pnh_.getParam("blocks", blocks_)) blocks_ = {"zpetc", "pmfbc", "ddob"};
-  pnh_.param<std::string>("machine_frame", machine_frame_, "machine");
-  pnh_.param<std::string>("tool_frame", tool_frame_, "tool");
+  typedParam(pnh_, "machine_frame", machine_frame_, "machine");
+  typedParam(pnh_, "tool_frame", tool_frame_, "tool");
   std::string world_frame;
-  pnh_.param<std::string>("world_frame", world_frame, "world");
+  typedParam(pnh_, "world_frame", world_frame, "world");
   geometry_msgs::TransformStamped world;
   world.header.stamp = ros::Time(0);
   world.header.frame_id = world_frame;
@@ -129,7 +130,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   world.transform.rotation.w = 1.0;
   static_tf_.sendTransform(world);
   std::string record;
-  pnh_.param<std::string>("record", record, "");
+  typedParam(pnh_, "record", record, "");
   if (!record.empty()) {
     record_ = std::fopen(record.c_str(), "wb");
     if (record_ == nullptr)
@@ -181,7 +182,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     }
   }
   std::string design_topic;
-  pnh_.param<std::string>("design_topic", design_topic, "/cell/design");
+  typedParam(pnh_, "design_topic", design_topic, "/cell/design");
   subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
       design_topic, 10, [this](const CellDesignCoefficients::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex_);

@@ -16,6 +16,7 @@
 
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/identify/commissioning.hpp"
+#include "typed_param.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -36,7 +37,7 @@ std::string coefficients(const Polynomial& p) {
 IdentifierRos::IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), service_nh_(nh) {
   if (!pnh.getParam("config", config_path_))
     throw std::invalid_argument(pnh.resolveName("config") + ": required (the machine config)");
-  pnh.param<std::string>("plot_script", plot_script_, "");
+  typedParam(pnh, "plot_script", plot_script_, "");
   cfg_ = loadMachineConfig(config_path_);
   limits_ = loadSimulationConfig(config_path_).limits;
   subs_.push_back(

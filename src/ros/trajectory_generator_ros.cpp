@@ -14,6 +14,7 @@
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/path/contours.hpp"
 #include "pmfbc_motion/path/gcode.hpp"
+#include "typed_param.hpp"
 
 namespace pmfbc_motion {
 
@@ -24,14 +25,14 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
     throw std::invalid_argument(pnh_.resolveName("config") + ": required (the machine config)");
   config_ = loadTrajectoryConfig(config);
   int preview = 8;
-  pnh_.param("max_preview", preview, 8);
+  typedParam(pnh_, "max_preview", preview, 8);
   if (preview < 0 || preview > 100)
     throw std::invalid_argument(pnh_.resolveName("max_preview") + ": must be in [0, 100], got " +
                                 std::to_string(preview));
   max_preview_ = static_cast<std::size_t>(preview);
-  pnh_.param<std::string>("frame_id", frame_id_, "machine");
+  typedParam(pnh_, "frame_id", frame_id_, "machine");
   int lead = 1;
-  pnh_.param("lead", lead, 1);
+  typedParam(pnh_, "lead", lead, 1);
   if (lead < 0 || lead > 7)
     throw std::invalid_argument(pnh_.resolveName("lead") + ": must be in [0, 7], got " +
                                 std::to_string(lead));

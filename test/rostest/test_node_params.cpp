@@ -1,0 +1,122 @@
+// A parameter set out of range, to NaN, or to a value of another type (a string where a number is
+// meant: typed_param.hpp) fails the nodelet's load, with a FATAL line on /rosout that names the
+// parameter and says what it must be; nothing of the nodelet is left running. The same nodelet with
+// its parameters right then loads: the faults, not the test's setup, are what failed.
+#include <gtest/gtest.h>
+#include <nodelet/NodeletLoad.h>
+#include <nodelet/NodeletUnload.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "spin_until.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+const char* const kManager = "/params/manager";
+
+struct Fault {
+  const char* nodelet;    // the name it is loaded as
+  const char* parameter;  // set under it, beside axis: x
+  XmlRpc::XmlRpcValue value;
+  const char* line;  // what its FATAL line must contain, after the resolved parameter name
+};
+
+class NodeParams : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    log_sub_ = nh_.subscribe<rosgraph_msgs::Log>("/rosout", 100,
+                                                 [this](const rosgraph_msgs::Log::ConstPtr& m) {
+                                                   if (m->level == rosgraph_msgs::Log::FATAL)
+                                                     fatal_.push_back(m->msg);
+                                                 });
+    ASSERT_TRUE(ros::service::waitForService(std::string(kManager) + "/load_nodelet", 20000));
+    // The manager's /rosout reaches this node once a FATAL line of a probe does (a line logged
+    // before the connection is up is lost): probes without an axis, until one's line comes.
+    bool connected = false;
+    for (int i = 0; i < 40 && !connected; ++i) {
+      const std::string probe = "/params/probe_" + std::to_string(i);
+      load(probe, "pmfbc_motion/PmfbcNodelet");
+      connected = !fatalLine(probe + "/axis: required", 0.5).empty();
+    }
+    ASSERT_TRUE(connected) << "no FATAL line of the manager's reached /rosout";
+  }
+  // Loads `type` as `name`; true if it loaded. A nodelet whose onInit throws fails the manager's
+  // service call itself (roscpp answers the exception as an error).
+  static bool load(const std::string& name, const std::string& type) {
+    nodelet::NodeletLoad load;
+    load.request.name = name;
+    load.request.type = type;
+    return ros::service::call(std::string(kManager) + "/load_nodelet", load) &&
+           load.response.success;
+  }
+  // The FATAL line that contains `text`, once it has come (or "" after `timeout` s).
+  std::string fatalLine(const std::string& text, double timeout = 10.0) {
+    std::string found;
+    test::spinUntil(
+        [&] {
+          for (const std::string& m : fatal_)
+            if (m.find(text) != std::string::npos) found = m;
+          return !found.empty();
+        },
+        timeout);
+    return found;
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber log_sub_;
+  std::vector<std::string> fatal_;
+};
+
+TEST_F(NodeParams, AControllerWithAParameterSetWrongFailsToLoadNamingTheParameter) {
+  const std::vector<Fault> faults = {
+      {"late_negative", "late_after", XmlRpc::XmlRpcValue(-1.0), ": must be > 0 [s]"},
+      {"late_nan", "late_after", XmlRpc::XmlRpcValue(std::nan("")), ": must be > 0 [s]"},
+      {"late_string", "late_after", XmlRpc::XmlRpcValue("0.5 ms"),
+       ": must be a number, got '0.5 ms'"},
+      {"state_negative", "state_rate", XmlRpc::XmlRpcValue(-1.0), ": must be >= 0 [Hz]"},
+      {"state_string", "state_rate", XmlRpc::XmlRpcValue("nan"), ": must be a number, got 'nan'"},
+      {"state_bool", "state_rate", XmlRpc::XmlRpcValue(true), ": must be a number, got '1'"},
+      {"dispatch_number", "dispatch", XmlRpc::XmlRpcValue(1), ": must be a string, got '1'"},
+  };
+  for (const Fault& f : faults) {
+    const std::string name = std::string("/params/") + f.nodelet;
+    nh_.setParam(name + "/axis", "x");
+    XmlRpc::XmlRpcValue value = f.value;
+    nh_.setParam(name + "/" + f.parameter, value);
+    EXPECT_FALSE(load(name, "pmfbc_motion/PmfbcNodelet")) << name << " loaded";
+    const std::string expected = name + "/" + f.parameter + f.line;
+    EXPECT_NE(fatalLine(expected), "") << "no FATAL line with '" << expected << "'";
+  }
+  // Without its axis, the same.
+  EXPECT_FALSE(load("/params/no_axis", "pmfbc_motion/DdobNodelet"));
+  EXPECT_NE(fatalLine("/params/no_axis/axis: required"), "");
+}
+
+TEST_F(NodeParams, TheSameControllerWithItsParametersRightLoads) {
+  const std::string name = "/params/right";
+  nh_.setParam(name + "/axis", "x");
+  nh_.setParam(name + "/late_after", 1e-3);
+  nh_.setParam(name + "/state_rate", 20);  // an integer, for a rate in Hz: taken as a number
+  ASSERT_TRUE(load(name, "pmfbc_motion/PmfbcNodelet"));
+  test::spinUntil([] { return false; }, 0.5);
+  for (const std::string& m : fatal_) EXPECT_EQ(m.find(name), std::string::npos) << m;
+  nodelet::NodeletUnload unload;
+  unload.request.name = name;
+  ASSERT_TRUE(ros::service::call(std::string(kManager) + "/unload_nodelet", unload));
+  EXPECT_TRUE(unload.response.success);
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_node_params");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
