@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Pipeline latency and lockstep throughput of the ROS stack (issue: performance).
 
-usage: bench_pipeline.py CYCLES LOCKSTEP_RUNS OUT_MARKDOWN PIPELINE_CORE
+usage: bench_pipeline.py CYCLES LOCKSTEP_RUNS OUT_MARKDOWN PIPELINE_CORE [REPEATS (1)]
 
 Realtime rows hold the drive bridge's default CPU wake-up latency request (0 us: idle CPUs poll);
 (c) and (a) with 2 axes are measured without it as well (cpu_dma_latency -1).
@@ -16,6 +16,11 @@ every command(k), wake-up jitter, overruns). Then the whole cell in lockstep, LO
 of 30,000 cycles each with the blocks and fused, inline and on the manager's workers (cycles per
 wall-clock second: mean and range, this machine's run-to-run spread being wide), and the paper's
 experiment (6 cases x 4 contours, one launch each way): its wall time. Writes markdown.
+
+The rows the targets are judged on, (c) and (a) with 2 and 3 axes, run REPEATS times each,
+interleaved ((c), (a) with 2 axes, then with 3, REPEATS times over), CYCLES cycles each
+run: such a row gives the median of its runs' percentiles, and the ratio (a) / (c) the median's
+and each repeat's against the (c) run just before it. The other rows run once.
 """
 import os
 import signal
@@ -95,40 +100,87 @@ def run(args, cycles, timeout):
     return status
 
 
+# The rows the targets are judged on, repeated (REPEATS launches each, interleaved with (c) of the
+# same axes): one launch's p50 moves by a quarter or more from the next one's on this VM.
+REPEATED = [("(a) nodelets, one manager, inline", [])]
+FUSED = "(a') fused chain nodelets, one manager, inline"
+CORE = "(c) the core library called directly, one thread"
+CONFIGS = {2: "dyna1007.yaml", 3: "dyna1007_3axis.yaml"}
+
+
+def figures(s):
+    """A run's figures (seconds) from a BridgeStatus or pipeline_core's dict; None without one."""
+    if not s:
+        return None
+    if isinstance(s, dict):
+        return {"cycles": int(s["cycles"]), "p50": s["p50"], "p99": s["p99"], "p999": s["p999"],
+                "max": s["max"], "overruns": None, "jitter_p999": s["jitter_p999"]}
+    return {"cycles": s.latency_cycles, "p50": s.latency_p50, "p99": s.latency_p99,
+            "p999": s.latency_p999, "max": s.latency_max, "overruns": s.overruns,
+            "jitter_p999": s.jitter_p999}
+
+
+def median(values):
+    """The middle value (the lower of the two middle ones for an even count)."""
+    v = sorted(values)
+    return v[(len(v) - 1) // 2]
+
+
+def pooled(runs):
+    """One row from several runs: the median of each percentile and of the jitter, the largest
+    max, the overruns summed; None when no run gave figures."""
+    got = [r for r in (figures(s) for s in runs) if r]
+    if not got:
+        return None
+    row = {k: median([r[k] for r in got]) for k in ("p50", "p99", "p999", "jitter_p999")}
+    row["max"] = max(r["max"] for r in got)
+    row["overruns"] = None if got[0]["overruns"] is None else sum(r["overruns"] for r in got)
+    row["cycles"] = " + ".join("%d" % r["cycles"] for r in got) if len(got) > 1 else got[0]["cycles"]
+    row["runs"] = got
+    return row
+
+
 def main():
     cycles, lockstep_runs, out, binary = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3], sys.argv[4]
-    limits = {}
-    for axes, config in ((2, "dyna1007.yaml"), (3, "dyna1007_3axis.yaml")):
-        limits[axes] = core(binary, "%s/config/%s" % (ROOT, config), cycles)
-        print("%d axes, (c) the core alone: %s" % (axes, limits[axes]), flush=True)
-    # The same without the bridge's CPU wake-up latency request: idle CPUs halt between cycles.
-    limits[HALTING] = core(binary, "%s/config/dyna1007.yaml" % ROOT, cycles, -1)
-    print("2 axes, (c) the core alone, %s: %s" % (HALTING_NAME, limits[HALTING]), flush=True)
+    repeats = int(sys.argv[5]) if len(sys.argv) > 5 else 1
     # One master for this script's node and every launch (roslaunch uses a running one).
     master = subprocess.Popen(["roscore"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
     time.sleep(3.0)
     rospy.init_node("bench_pipeline", anonymous=True, disable_signals=True)
-    rows = []
+    limits = {2: [], 3: []}  # (c), per repeat
+    repeated = {}  # (axes, name) -> the statuses of its launches, in repeat order
+    rows = []  # the rows run once: (key, name, status)
     three = ["z:=true", "config:=%s/config/dyna1007_3axis.yaml" % ROOT]
+    extra = {2: [], 3: three}
+    timeout = cycles / 1000.0 * 3 + 120
     try:
+        for rep in range(repeats):
+            for axes in (2, 3):
+                c = core(binary, "%s/config/%s" % (ROOT, CONFIGS[axes]), cycles)
+                limits[axes].append(c)
+                print("repeat %d, %d axes, (c) the core alone: %s" % (rep + 1, axes, c), flush=True)
+                for name, variant in REPEATED:
+                    status = run(["mode:=realtime"] + extra[axes] + variant, cycles, timeout)
+                    repeated.setdefault((axes, name), []).append(status)
+                    print("repeat %d, %d axes, %s: %s" % (rep + 1, axes, name, summary(status)),
+                          flush=True)
+        # The same without the bridge's CPU wake-up latency request: idle CPUs halt between cycles.
+        limits[HALTING] = [core(binary, "%s/config/%s" % (ROOT, CONFIGS[2]), cycles, -1)]
+        print("2 axes, (c) the core alone, %s: %s" % (HALTING_NAME, limits[HALTING][0]), flush=True)
         manager = ["dispatch:=manager"]
-        for axes, extra in ((2, []), (3, three)):
-            variants = [("(a) nodelets, one manager, inline", []),
-                        ("(a') fused chain nodelets, one manager, inline", ["fused:=true"])]
-            if axes == 2:
-                variants += [("(a) nodelets, one manager, inline, " + HALTING_NAME,
-                              ["cpu_dma_latency:=-1"]),
-                             ("(a) nodelets, the manager's workers", manager),
-                             ("(a') fused, the manager's workers", ["fused:=true"] + manager)]
-            # A plain ROS stack's nodes: callbacks on their own spinner threads, not the poll thread.
-            variants += [("(b) separate processes, TCPROS", ["standalone:=true"] + manager)]
-            for name, variant in variants:
-                status = run(["mode:=realtime"] + extra + variant, cycles,
-                             timeout=cycles / 1000.0 * 3 + 120)
-                rows.append((HALTING if "cpu_dma_latency:=-1" in variant else axes, name,
-                             status))
-                print("%d axes, %s: %s" % (axes, name, summary(status)), flush=True)
+        once = [(axes, FUSED, ["fused:=true"]) for axes in (2, 3)]
+        once += [(HALTING, "(a) nodelets, one manager, inline, " + HALTING_NAME,
+                 ["cpu_dma_latency:=-1"]),
+                (2, "(a) nodelets, the manager's workers", manager),
+                (2, "(a') fused, the manager's workers", ["fused:=true"] + manager)]
+        # A plain ROS stack's nodes: callbacks on their own spinner threads, not the poll thread.
+        once += [(axes, "(b) separate processes, TCPROS", ["standalone:=true"] + manager)
+                 for axes in (2, 3)]
+        for key, name, variant in once:
+            status = run(["mode:=realtime"] + extra[axes_of(key)] + variant, cycles, timeout)
+            rows.append((key, name, status))
+            print("%d axes, %s: %s" % (axes_of(key), name, summary(status)), flush=True)
         lock = {}
         for name, variant in (("blocks, inline", []), ("fused, inline", ["fused:=true"]),
                               ("blocks, the manager's workers", manager),
@@ -145,34 +197,46 @@ def main():
     finally:
         os.killpg(master.pid, signal.SIGINT)
         master.wait()
+    # (key, name, the runs' statuses): (c)'s runs and the repeated rows' in repeat order.
+    table = [(key, CORE + (", " + HALTING_NAME if key == HALTING else ""), runs)
+             for key, runs in limits.items()]
+    for axes in (2, 3):
+        table += [(axes, name, repeated[(axes, name)]) for name, _ in REPEATED]
+    table += [(key, name, [s]) for key, name, s in rows]
+    table.sort(key=lambda t: 2 if t[0] == HALTING else t[0])  # 2 axes, then 3 (stable)
     with open(out, "w") as f:
+        f.write("Rows of %d runs (the core alone and the stack as shipped, interleaved: (c), (a) "
+                "with 2 axes, then with 3, %d times) give the median of each run's percentiles and "
+                "jitter, the largest max and the overruns summed; each run's p50 and p99.9 are in "
+                "the last column.\n\n" % (repeats, repeats))
         f.write("| axes | blocks | cycles | latency p50 | p99 | p99.9 | max | overruns | "
-                "wake-up jitter p99.9 |\n|---|---|---|---|---|---|---|---|---|\n")
-        for key, c in limits.items():
-            name = "(c) the core library called directly, one thread"
-            if key == HALTING:
-                name += ", " + HALTING_NAME
-            f.write("| %d | %s | %d | %s | %s | %s | %s | - | %.0f us |\n" % (
-                axes_of(key), name, c["cycles"], us(c["p50"]), us(c["p99"]), us(c["p999"]),
-                us(c["max"]), c["jitter_p999"] * 1e6))
-        for key, name, s in rows:
-            axes = axes_of(key)
-            if not s:
-                f.write("| %d | %s | no status |\n" % (axes, name))
+                "wake-up jitter p99.9 | each run's p50 / p99.9 |\n"
+                "|---|---|---|---|---|---|---|---|---|---|\n")
+        for key, name, runs in table:
+            r = pooled(runs)
+            if not r:
+                f.write("| %d | %s | no status |\n" % (axes_of(key), name))
                 continue
-            f.write("| %d | %s | %d | %s | %s | %s | %s | %d | %.0f us |\n" % (
-                axes, name, s.latency_cycles, us(s.latency_p50), us(s.latency_p99),
-                us(s.latency_p999), us(s.latency_max), s.overruns, s.jitter_p999 * 1e6))
+            each = "; ".join("%s / %s" % (us(x["p50"]), us(x["p999"])) for x in r["runs"])
+            f.write("| %d | %s | %s | %s | %s | %s | %s | %s | %.0f us | %s |\n" % (
+                axes_of(key), name, r["cycles"], us(r["p50"]), us(r["p99"]), us(r["p999"]),
+                us(r["max"]), "-" if r["overruns"] is None else r["overruns"],
+                r["jitter_p999"] * 1e6, each if len(r["runs"]) > 1 else "-"))
         f.write("\nThe bridge's percentiles are the upper edges of its bins (0.1 us below "
                 "100 us, 1 us above); (c)'s are exact. "
                 "Every row holds the bridge's default CPU wake-up latency request of 0 us (idle "
                 "CPUs poll; cpu_latency_request.hpp) but those marked otherwise. p50 as a multiple "
-                "of (c)'s with the same request (target: (a) within 20 times):\n\n"
-                "| axes | blocks | p50 / (c) p50 |\n|---|---|---|\n")
-        for key, name, s in rows:
-            if s:
-                f.write("| %d | %s | %.1f |\n" % (axes_of(key), name,
-                                                   s.latency_p50 / limits[key]["p50"]))
+                "of (c)'s with the same request (target: (a) within 20 times): the medians', and "
+                "for the repeated rows each repeat's against the (c) run just before it:\n\n"
+                "| axes | blocks | p50 / (c) p50 | each repeat's |\n|---|---|---|---|\n")
+        for key, name, runs in table:
+            r, c = pooled(runs), pooled(limits[key])
+            if not r or name.startswith("(c)") or not c:
+                continue
+            each = "-"
+            if len(runs) > 1:
+                each = " / ".join(ratio(a, b) for a, b in zip(runs, limits[key]))
+            f.write("| %d | %s | %.1f | %s |\n" % (axes_of(key), name, r["p50"] / c["p50"], each))
         f.write("\n## Lockstep throughput, the whole cell (2 axes, idle), 30000 cycles per run\n\n"
                 "| controllers | runs | mean | min | max | latency p50 (mean) |\n"
                 "|---|---|---|---|---|---|\n")
@@ -188,6 +252,12 @@ def main():
                 "| controllers | wall time | reports |\n|---|---|---|\n")
         for name, (seconds, reports) in experiment.items():
             f.write("| %s | **%.0f s** | %d of 24 |\n" % (name, seconds, reports))
+
+
+def ratio(a, c):
+    """One repeat's (a) p50 / (c) p50, or "-" where a run gave no figures."""
+    a, c = figures(a), figures(c)
+    return "%.1f" % (a["p50"] / c["p50"]) if a and c else "-"
 
 
 def axes_of(key):
