@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spin_until.hpp"
@@ -95,6 +96,25 @@ TEST_F(NodeParams, AControllerWithAParameterSetWrongFailsToLoadNamingTheParamete
   // Without its axis, the same.
   EXPECT_FALSE(load("/params/no_axis", "pmfbc_motion/DdobNodelet"));
   EXPECT_NE(fatalLine("/params/no_axis/axis: required"), "");
+}
+
+// The other nodes read through the same helper: the trajectory generator, with its machine config,
+// given its lead as a word and as a fraction of a cycle too large once rounded.
+TEST_F(NodeParams, TheTrajectoryGeneratorWithItsLeadSetWrongFailsToLoadNamingIt) {
+  const std::string config = std::string(PMFBC_SOURCE_DIR) + "/config/dyna1007.yaml";
+  const std::vector<std::pair<std::string, XmlRpc::XmlRpcValue>> leads = {
+      {"lead_word", XmlRpc::XmlRpcValue("four")}, {"lead_rounded", XmlRpc::XmlRpcValue(7.6)}};
+  const std::vector<std::string> lines = {": must be an integer, got 'four'",
+                                          ": must be in [0, 7], got 8"};
+  for (std::size_t i = 0; i < leads.size(); ++i) {
+    const std::string name = "/params/" + leads[i].first;
+    nh_.setParam(name + "/config", config);
+    XmlRpc::XmlRpcValue value = leads[i].second;
+    nh_.setParam(name + "/lead", value);
+    EXPECT_FALSE(load(name, "pmfbc_motion/TrajectoryGeneratorNodelet")) << name << " loaded";
+    const std::string expected = name + "/lead" + lines[i];
+    EXPECT_NE(fatalLine(expected), "") << "no FATAL line with '" << expected << "'";
+  }
 }
 
 TEST_F(NodeParams, TheSameControllerWithItsParametersRightLoads) {
