@@ -204,6 +204,8 @@ def main():
         table += [(axes, name, repeated[(axes, name)]) for name, _ in REPEATED]
     table += [(key, name, [s]) for key, name, s in rows]
     table.sort(key=lambda t: 2 if t[0] == HALTING else t[0])  # 2 axes, then 3 (stable)
+    table = [(key, name, runs, pooled(runs)) for key, name, runs in table]  # + the row's figures
+    core_rows = {key: pooled(runs) for key, runs in limits.items()}
     with open(out, "w") as f:
         f.write("Rows of %d runs (the core alone and the stack as shipped, interleaved: (c), (a) "
                 "with 2 axes, then with 3, %d times) give the median of each run's percentiles and "
@@ -212,8 +214,7 @@ def main():
         f.write("| axes | blocks | cycles | latency p50 | p99 | p99.9 | max | overruns | "
                 "wake-up jitter p99.9 | each run's p50 / p99.9 |\n"
                 "|---|---|---|---|---|---|---|---|---|---|\n")
-        for key, name, runs in table:
-            r = pooled(runs)
+        for key, name, runs, r in table:
             if not r:
                 f.write("| %d | %s | no status |\n" % (axes_of(key), name))
                 continue
@@ -229,9 +230,9 @@ def main():
                 "of (c)'s with the same request (target: (a) within 20 times): the medians', and "
                 "for the repeated rows each repeat's against the (c) run just before it:\n\n"
                 "| axes | blocks | p50 / (c) p50 | each repeat's |\n|---|---|---|---|\n")
-        for key, name, runs in table:
-            r, c = pooled(runs), pooled(limits[key])
-            if not r or name.startswith("(c)") or not c:
+        for key, name, runs, r in table:
+            c = core_rows[key]
+            if not r or name.startswith(CORE) or not c:
                 continue
             each = "-"
             if len(runs) > 1:

@@ -20,11 +20,13 @@ struct Identity {
 };
 template <typename T>
 const char* expected() {
+  static_assert(std::is_same_v<T, bool> || std::is_same_v<T, int> || std::is_same_v<T, double> ||
+                    std::is_same_v<T, std::string>,
+                "typedParam: bool, int, double or std::string");
   if constexpr (std::is_same_v<T, bool>) return "true or false";
   if constexpr (std::is_same_v<T, int>) return "an integer";
   if constexpr (std::is_same_v<T, double>) return "a number";
-  if constexpr (std::is_same_v<T, std::string>) return "a string";
-  return "of another type";
+  return "a string";
 }
 }  // namespace detail
 
@@ -32,13 +34,12 @@ const char* expected() {
 template <typename T>
 void typedParam(const ros::NodeHandle& nh, const std::string& name, T& value,
                 const typename detail::Identity<T>::type& fallback) {
-  if (!nh.hasParam(name)) {
+  if (nh.getParam(name, value)) return;  // set, of the type (one call to the master)
+  XmlRpc::XmlRpcValue given;
+  if (!nh.getParam(name, given)) {  // not set
     value = fallback;
     return;
   }
-  if (nh.getParam(name, value)) return;
-  XmlRpc::XmlRpcValue given;
-  nh.getParam(name, given);
   std::ostringstream text;
   given.write(text);
   throw std::invalid_argument(nh.resolveName(name) + ": must be " + detail::expected<T>() +
