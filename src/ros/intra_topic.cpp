@@ -1,10 +1,42 @@
 #include "intra_topic.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "thread_state.hpp"
 
 namespace pmfbc_motion {
+
+namespace {
+
+// Every thread's DeferObservers state, for drain(). Never destroyed: threads may end after the
+// process's statics are gone.
+struct StateList {
+  std::mutex mutex;
+  std::vector<const void*> states;
+};
+StateList& stateList() {
+  static StateList* list = new StateList;
+  return *list;
+}
+
+}  // namespace
+
+DeferObservers::State::State() {
+  StateList& l = stateList();
+  std::lock_guard<std::mutex> lock(l.mutex);
+  l.states.push_back(this);
+}
+
+DeferObservers::State::~State() {
+  StateList& l = stateList();
+  std::lock_guard<std::mutex> lock(l.mutex);
+  l.states.erase(std::find(l.states.begin(), l.states.end(), this));
+}
 
 DeferObservers::State& DeferObservers::state() {
   return threadState<State>();
@@ -12,16 +44,32 @@ DeferObservers::State& DeferObservers::state() {
 
 void DeferObservers::flush() {
   State& s = state();
-  ++s.depth;  // what the publishes below publish is appended, and taken by this loop
   for (std::size_t i = 0; i < s.held.size(); ++i) {
     Held h = std::move(s.held[i]);
     if (h.run != nullptr)
       h.run(h.owner.get());
-    else if (h.pub)
-      h.publish(h.pub, h.message);  // not if its nodelet was unloaded meanwhile
+    else if (h.borrowed != nullptr)
+      h.publish(*h.borrowed, h.message);
+    else if (*h.copy)
+      h.publish(*h.copy, h.message);  // not if its nodelet was unloaded meanwhile
   }
   s.held.clear();  // keeps the capacity
-  --s.depth;
+}
+
+void DeferObservers::drain() {
+  const State* self = &state();  // made, if it must be, before the list is locked
+  StateList& l = stateList();
+  std::lock_guard<std::mutex> lock(l.mutex);
+  for (const void* p : l.states) {
+    const State* s = static_cast<const State*>(p);
+    const std::uint64_t at = s->scopes.load(std::memory_order_acquire);
+    if (at % 2 == 0) continue;  // no scope open: what it held is published
+    // The calling thread's own open scope is not waited for (it would never close): an
+    // IntraPublisher must not go inside a scope that holds its publishes.
+    if (s == self) continue;
+    while (s->scopes.load(std::memory_order_acquire) == at)
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
 }
 
 std::shared_ptr<IntraChannelBase> intraChannel(

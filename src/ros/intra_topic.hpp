@@ -32,10 +32,12 @@
 // is as without the direct links; what they cost is roscpp's delivery of that copy, after the
 // critical path.
 //
-// Lifetime: a subscriber's link is cut under its own mutex, which a delivery holds while it adds
-// to the subscriber's queue; then the queue forgets what is left (removeByID, which for
+// Lifetime: a subscriber's link is cut once no delivery is adding to the subscriber's queue (each
+// counts itself on the link); then the queue forgets what is left (removeByID, which for
 // SerialInlineQueue also waits for a callback running elsewhere). So no callback of a subscriber
-// runs once shutdown() (or its destructor) has returned.
+// runs once shutdown() (or its destructor) has returned. A publisher's ROS publishes held in a
+// scope use it in place (no copy of the ros::Publisher): its destructor waits until the scopes
+// open then have closed (DeferObservers::drain).
 #pragma once
 
 #include <ros/callback_queue.h>
@@ -47,11 +49,14 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -64,30 +69,36 @@ namespace pmfbc_motion {
 // list has grown to the cycle's size.
 class DeferObservers {
  public:
-  DeferObservers() { ++state().depth; }
+  DeferObservers() {
+    State& s = state();
+    if (s.depth++ == 0) s.count();
+  }
   ~DeferObservers() {
-    if (--state().depth == 0) flush();
+    State& s = state();
+    if (s.depth == 1) flush();
+    if (--s.depth == 0) s.count();
   }
   DeferObservers(const DeferObservers&) = delete;
   DeferObservers& operator=(const DeferObservers&) = delete;
 
-  // Publishes `m` on `pub` now, or at the end of the calling thread's scope.
+  // Publishes `m` on `pub` now, or at the end of the calling thread's scope (on a copy of `pub`).
   template <typename M>
   static void publish(const ros::Publisher& pub, const boost::shared_ptr<const M>& m) {
-    publish(pub, m, [](const boost::shared_ptr<const M>&) {});
+    State& s = state();
+    if (s.depth == 0) return pub.publish(m);
+    s.held.emplace_back(pub, m, &publishAs<M>);
   }
-  // The same, and within a scope deliver(m) first, at once (IntraPublisher): one look at the
-  // thread's state for both.
+  // The same for an IntraPublisher's `pub`, and within a scope deliver(m) first, at once: one
+  // look at the thread's state for both. The held publish borrows `pub` (no copy: a call into
+  // roscpp and a cold reference count per hop, 7 % of the realtime window at 524bcdc), which
+  // stays until the publish is done: its IntraPublisher waits for drain() before it goes.
   template <typename M, typename Deliver>
-  static void publish(const ros::Publisher& pub, const boost::shared_ptr<const M>& m,
-                      const Deliver& deliver) {
+  static void publishBorrowed(const ros::Publisher& pub, const boost::shared_ptr<const M>& m,
+                              const Deliver& deliver) {
     State& s = state();
     if (s.depth == 0) return pub.publish(m);
     deliver(m);  // may add held publishes of its own (the blocks computed inline): before this one
-    s.held.emplace_back(pub, m,
-                        [](const ros::Publisher& p, const boost::shared_ptr<const void>& v) {
-                          p.publish(boost::static_pointer_cast<const M>(v));
-                        });
+    s.held.emplace_back(&pub, m, &publishAs<M>);
   }
   // Runs run(owner.get()) now, or at the end of the calling thread's scope, keeping `owner` alive
   // until then: for observers' messages built from values their owner keeps, so that neither the
@@ -97,27 +108,48 @@ class DeferObservers {
     if (s.depth == 0) return run(owner.get());
     s.held.emplace_back(owner, run);
   }
+  // Returns once no scope open when it was called, on any thread, still holds publishes: the
+  // borrowed publishers of those scopes may go then (an IntraPublisher's destructor; its owner
+  // publishes nothing more by then).
+  static void drain();
 
  private:
-  // Publishes what this thread holds, and what those publishes add meanwhile (the depth is kept
-  // above 0 while it runs, so they are appended, not flushed again).
+  // Publishes what this thread holds, and what those publishes add meanwhile (called at depth 1,
+  // so they are appended, not flushed again).
   static void flush();
-  // A message to publish, or work to run (later()). Made in place: ros::Publisher has no move
-  // constructor, so a Held moved into the list copied it (a call into roscpp and two atomic counts
-  // more per held publish).
+  template <typename M>
+  static void publishAs(const ros::Publisher& p, const boost::shared_ptr<const void>& v) {
+    p.publish(boost::static_pointer_cast<const M>(v));
+  }
+  // A message to publish, on a borrowed publisher or a copy of one, or work to run (later()).
+  // Made in place: ros::Publisher has no move constructor.
   struct Held {
     using Publish = void (*)(const ros::Publisher&, const boost::shared_ptr<const void>&);
+    Held(const ros::Publisher* p, const boost::shared_ptr<const void>& m, Publish f)
+        : borrowed(p), message(m), publish(f) {}
     Held(const ros::Publisher& p, const boost::shared_ptr<const void>& m, Publish f)
-        : pub(p), message(m), publish(f) {}
+        : copy(p), message(m), publish(f) {}
     Held(const std::shared_ptr<void>& o, void (*r)(void*)) : owner(o), run(r) {}
-    ros::Publisher pub;
+    const ros::Publisher* borrowed = nullptr;
+    std::optional<ros::Publisher> copy;
     boost::shared_ptr<const void> message;
     Publish publish = nullptr;
     std::shared_ptr<void> owner;
     void (*run)(void*) = nullptr;
   };
+  // A thread's scopes. `scopes` counts the openings and closings of its outermost scope (odd while
+  // one is open), for drain() on other threads; written by this thread only, a plain store on
+  // x86. Every State is listed (intra_topic.cpp) while its thread lives.
   struct State {
+    State();
+    ~State();
+    State(const State&) = delete;
+    State& operator=(const State&) = delete;
+    void count() {  // the outermost scope opens or closes
+      scopes.store(scopes.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+    }
     int depth = 0;
+    std::atomic<std::uint64_t> scopes{0};
     std::vector<Held> held;
   };
   // The calling thread's state: a function call and one initial-exec TLS load (thread_state.hpp).
@@ -146,9 +178,13 @@ template <typename M>
 class IntraChannel : public IntraChannelBase {
  public:
   using Callback = std::function<void(const boost::shared_ptr<const M>&)>;
+  // A subscriber's link. A delivery counts itself in `deliveries` while it adds to `queue`, and
+  // adds nothing once `alive` is false; unlink() clears `alive`, then waits for the count to be 0.
+  // (A mutex held by each delivery took two calls into libc per hop; each side here stores, then
+  // loads the other's word, sequentially consistent, so one of them sees the other.)
   struct Link {
-    std::mutex mutex;  // held by a delivery while it adds to `queue`; shutdown takes it to cut
-    bool alive = true;
+    std::atomic<int> deliveries{0};
+    std::atomic<bool> alive{true};
     ros::CallbackQueueInterface* queue = nullptr;
     DirectCallQueue* direct = nullptr;  // `queue`, where it can run the callback at once
     Callback callback;
@@ -178,18 +214,21 @@ class IntraChannel : public IntraChannelBase {
         if (other != l) next->push_back(other);
       publishList(std::move(next));
     }
-    std::lock_guard<std::mutex> lock(l->mutex);  // waits for a delivery adding to its queue
-    l->alive = false;
+    l->alive.store(false);
+    while (l->deliveries.load() != 0)  // a delivery adding to its queue: sleeps, never spins (a
+      std::this_thread::sleep_for(std::chrono::microseconds(100));  // realtime one may wait)
   }
 
   void deliver(const boost::shared_ptr<const M>& m) const {
     for (const auto& l : *links_.load(std::memory_order_acquire)) {
-      std::lock_guard<std::mutex> lock(l->mutex);
-      if (!l->alive) continue;
-      const auto owner = reinterpret_cast<std::uint64_t>(l.get());
-      DirectCall call{l.get(), &m};
-      if (l->direct != nullptr && l->direct->callNow(owner, &DirectCall::run, &call)) continue;
-      l->queue->addCallback(boost::make_shared<Delivery>(l, m), owner);
+      l->deliveries.fetch_add(1);
+      if (l->alive.load()) {
+        const auto owner = reinterpret_cast<std::uint64_t>(l.get());
+        DirectCall call{l.get(), &m};
+        if (l->direct == nullptr || !l->direct->callNow(owner, &DirectCall::run, &call))
+          l->queue->addCallback(boost::make_shared<Delivery>(l, m), owner);
+      }
+      l->deliveries.fetch_sub(1);
     }
   }
 
@@ -239,12 +278,23 @@ class IntraPublisher {
   IntraPublisher() = default;
   IntraPublisher(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue_size)
       : pub_(nh.advertise<M>(topic, queue_size)), channel_(IntraChannel<M>::of(pub_.getTopic())) {}
+  IntraPublisher(const IntraPublisher&) = default;
+  IntraPublisher& operator=(const IntraPublisher& other) {
+    if (pub_) DeferObservers::drain();  // publishes still held borrow this pub_
+    pub_ = other.pub_;
+    channel_ = other.channel_;
+    return *this;
+  }
+  // Its publishes held in open scopes borrow pub_ (DeferObservers::publishBorrowed).
+  ~IntraPublisher() {
+    if (pub_) DeferObservers::drain();
+  }
 
   // Within a DeferObservers scope: to the direct subscribers at once, through ROS at its end.
   // Outside: through ROS only.
   void publish(const boost::shared_ptr<const M>& m) const {
-    DeferObservers::publish(pub_, m,
-                            [this](const boost::shared_ptr<const M>& d) { channel_->deliver(d); });
+    DeferObservers::publishBorrowed(
+        pub_, m, [this](const boost::shared_ptr<const M>& d) { channel_->deliver(d); });
   }
   // Through ROS (every direct subscriber is one there too).
   std::uint32_t getNumSubscribers() const { return pub_.getNumSubscribers(); }

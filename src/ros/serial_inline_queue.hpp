@@ -18,6 +18,7 @@
 #include <ros/callback_queue_interface.h>
 #include <ros/console.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -38,34 +39,41 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
   SerialInlineQueue& operator=(const SerialInlineQueue&) = delete;
 
   void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
-    std::unique_lock<std::mutex> lock(mutex_);
-    pending_.push_back(Item{callback, owner_id});
-    if (running_) {  // the running thread takes it (it empties pending_ before it leaves)
-      if (runner_ != std::this_thread::get_id()) ++handed_over_;
-      return;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      pending_.push_back(Item{callback, owner_id});
+      pending_count_.store(pending_.size());
+      if (!acquire()) {  // the running thread takes it (it empties pending_ before it leaves)
+        if (runner_.load() != std::this_thread::get_id()) ++handed_over_;
+        return;
+      }
+      if (!runPending(lock)) return release(false);
     }
-    running_ = true;
-    runner_ = std::this_thread::get_id();
-    runPending(lock);
+    release(true);
   }
 
   // A direct link's delivery (direct_call_queue.hpp): at once when the queue is idle (nothing
   // pending, no thread running it), with no callback object or queue entry; then what other
-  // threads added meanwhile, as addCallback() would.
+  // threads added meanwhile, as addCallback() would. The idle case takes no lock: it is every
+  // hop of the realtime window (four per axis and cycle), where the two lock/unlock pairs it took
+  // were part of the tenth of the window the mutexes cost (perf, at fba0222).
   bool callNow(std::uint64_t owner_id, void (*call)(void*), void* context) override {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (running_ || !pending_.empty()) return false;  // queued behind what runs or waits
-    running_ = true;
-    runner_ = std::this_thread::get_id();
-    running_owner_ = owner_id;
-    lock.unlock();
+    if (pending_count_.load() != 0 || !acquire()) return false;  // queued behind what runs or waits
+    if (pending_count_.load() != 0) {  // added between the two looks: it goes first
+      release(true);
+      return false;
+    }
+    running_owner_.store(owner_id);
     invoke([&] {
       call(context);
       return ros::CallbackInterface::Success;
     });
-    lock.lock();
-    finished();
-    runPending(lock);
+    running_owner_.store(kNone);
+    if (removers_.load() > 0) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      idle_.notify_all();
+    }
+    release(true);
     return true;
   }
 
@@ -87,33 +95,58 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
     std::unique_lock<std::mutex> lock(mutex_);
     for (auto it = pending_.begin(); it != pending_.end();)
       it = it->owner_id == owner_id ? pending_.erase(it) : std::next(it);
-    if (running_ && runner_ == std::this_thread::get_id()) return;  // from inside a callback
+    pending_count_.store(pending_.size());
+    if (running_.load() && runner_.load() == std::this_thread::get_id()) return;  // from inside
     ++removers_;
-    idle_.wait(lock, [&] { return running_owner_ != owner_id; });
+    idle_.wait(lock, [&] { return running_owner_.load() != owner_id; });
     --removers_;
   }
 
  private:
-  // With `lock` held and running_ set: runs pending_ until it is empty (other threads' additions
-  // meanwhile too), then leaves the queue idle.
-  void runPending(std::unique_lock<std::mutex>& lock) {
+  // The queue is the calling thread's to run (running_ was false), or false: another thread runs
+  // it.
+  bool acquire() {
+    bool idle = false;
+    if (!running_.compare_exchange_strong(idle, true)) return false;
+    runner_.store(std::this_thread::get_id());
+    return true;
+  }
+  // Leaves the queue idle; then, if `recheck`, takes it again for what was added meanwhile by
+  // threads that saw it running (and left their callbacks to this one). Sequentially consistent:
+  // either this thread sees their pending_count_, or they see running_ false and run it
+  // themselves.
+  void release(bool recheck) {
+    for (;;) {
+      runner_.store(std::thread::id());
+      running_.store(false);
+      if (!recheck || pending_count_.load() == 0 || !acquire()) return;
+      std::unique_lock<std::mutex> lock(mutex_);
+      recheck = runPending(lock);
+    }
+  }
+  // With `lock` held and the queue acquired: runs pending_ until it is empty (other threads'
+  // additions meanwhile too). False when a callback asked to be run again: it is kept, first,
+  // for the next arrival rather than spun on.
+  bool runPending(std::unique_lock<std::mutex>& lock) {
     while (!pending_.empty()) {
       Item item = std::move(pending_.front());
       pending_.pop_front();
-      running_owner_ = item.owner_id;
+      pending_count_.store(pending_.size());
+      running_owner_.store(item.owner_id);
       lock.unlock();
       const ros::CallbackInterface::CallResult result =
           invoke([&] { return item.callback->call(); });
       lock.lock();
-      finished();
+      running_owner_.store(kNone);
+      if (removers_.load() > 0) idle_.notify_all();
       if (result == ros::CallbackInterface::TryAgain) {
-        // Only a callback running elsewhere says so, which this queue's serial order rules out;
-        // kept for the next arrival rather than spun on.
+        // Only a callback running elsewhere says so, which this queue's serial order rules out.
         pending_.push_front(std::move(item));
-        break;
+        pending_count_.store(pending_.size());
+        return false;
       }
     }
-    running_ = false;
+    return true;
   }
   // Runs a callback without the lock; one that throws is logged and answers Invalid.
   template <typename Call>
@@ -125,25 +158,23 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
       return ros::CallbackInterface::Invalid;
     }
   }
-  // A callback has returned (mutex_ held): wakes a removeByID() waiting for its owner.
-  void finished() {
-    running_owner_ = kNone;
-    if (removers_ > 0) idle_.notify_all();
-  }
 
   static constexpr std::uint64_t kNone = UINT64_MAX;
   struct Item {
     ros::CallbackInterfacePtr callback;
     std::uint64_t owner_id = 0;
   };
-  std::mutex mutex_;
-  std::condition_variable idle_;
+  // What the idle direct call reads and writes, on one line, lock-free (sequentially consistent
+  // throughout: the hand-over between release() and an adder is a store-then-load on each side).
+  std::atomic<bool> running_{false};                 // a thread runs this queue's callbacks
+  std::atomic<std::size_t> pending_count_{0};        // pending_.size(), written under mutex_
+  std::atomic<std::thread::id> runner_{};            // that thread (none between runs)
+  std::atomic<std::uint64_t> running_owner_{kNone};  // whose callback runs now
+  std::atomic<int> removers_{0};                     // threads waiting in removeByID()
+  std::mutex mutex_;                                 // guards pending_ and handed_over_
+  std::condition_variable idle_;                     // a callback returned, for removeByID()
   std::deque<Item> pending_;
-  bool running_ = false;
-  std::thread::id runner_;
-  std::uint64_t running_owner_ = kNone;
   std::uint64_t handed_over_ = 0;
-  int removers_ = 0;  // threads waiting in removeByID()
 };
 
 }  // namespace pmfbc_motion

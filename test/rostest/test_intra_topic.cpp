@@ -3,7 +3,7 @@
 // runs at once on the publishing thread (inline queue) and is taken once although roscpp delivers
 // it too; outside a scope and from a plain publisher messages come through ROS; observers'
 // publishes wait for the scope's end; no callback runs after shutdown(), which waits for one
-// running on another thread.
+// running on another thread; a publisher goes only after the scopes holding its publishes end.
 #include <gtest/gtest.h>
 #include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/AxisFeedback.h>
@@ -264,6 +264,56 @@ TEST_F(IntraTopic, ShutdownWaitsForACallbackRunningOnAnotherThread) {
   closer.join();
   publisher.join();
   EXPECT_TRUE(shut);
+}
+
+// A held publish borrows its IntraPublisher's ros::Publisher: the IntraPublisher, going while
+// another thread's scope holds one of its messages, waits for that scope's end, where the message
+// is published through ROS (to an observer in this process, on an inline queue).
+TEST_F(IntraTopic, APublisherGoingWaitsForTheScopesThatHoldItsPublishes) {
+  auto pub = std::make_unique<IntraPublisher<Command>>(nh_, "borrowed", 10);
+  Taken observed;
+  SerialInlineQueue observer_queue;
+  ros::Subscriber observer = observe("borrowed", 10, observed, &observer_queue);
+  ASSERT_TRUE(waitFor([&] { return pub->getNumSubscribers() > 0; })) << "no ROS link";
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool held = false;
+  bool release = false;
+  std::thread publisher([&] {
+    DeferObservers scope;
+    pub->publish(command(3));
+    std::unique_lock<std::mutex> lock(mutex);
+    held = true;
+    cv.notify_all();
+    cv.wait(lock, [&] { return release; });
+  });  // the scope ends: the held publish
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    cv.wait(lock, [&] { return held; });
+  }
+  std::atomic<bool> gone{false};
+  std::thread closer([&] {
+    pub.reset();
+    gone = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(gone) << "the IntraPublisher went while a scope held its publish";
+  EXPECT_EQ(observed.size(), 0u);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    release = true;
+  }
+  cv.notify_all();
+  publisher.join();
+  closer.join();
+  EXPECT_TRUE(gone);
+  ASSERT_EQ(observed.size(), 1u) << "the held publish was not made";
+  EXPECT_EQ(observed.cycles[0], 3u);
+  // With no scope open, it goes at once.
+  auto idle = std::make_unique<IntraPublisher<Command>>(nh_, "borrowed", 10);
+  const auto before = std::chrono::steady_clock::now();
+  idle.reset();
+  EXPECT_LT(std::chrono::steady_clock::now() - before, std::chrono::seconds(1));
 }
 
 }  // namespace

@@ -237,6 +237,92 @@ TEST(SerialInlineQueue, CallNowRunsNothingWhileAnotherThreadRunsTheQueueOrACallb
   EXPECT_EQ(ran_on, std::this_thread::get_id());
 }
 
+// Direct calls and queued callbacks from several threads at once, as a link delivers (callNow,
+// else addCallback): one at a time, none lost, each thread's in its order. The idle direct call
+// takes no lock, so this is the race between its release and another thread's addition.
+struct Mixed {
+  SerialInlineQueue* q;
+  std::atomic<int>* inside;
+  std::atomic<int>* most_inside;
+  std::vector<int>* seen;
+  int i;
+  static void run(void* p) {
+    auto* m = static_cast<Mixed*>(p);
+    const int now = ++*m->inside;
+    int most = m->most_inside->load();
+    while (now > most && !m->most_inside->compare_exchange_weak(most, now)) {
+    }
+    m->seen->push_back(m->i);
+    --*m->inside;
+  }
+};
+
+TEST(SerialInlineQueue, DirectCallsAndQueuedCallbacksFromManyThreadsRunOneAtATimeInOrder) {
+  SerialInlineQueue q;
+  constexpr int kThreads = 4;
+  constexpr int kEach = 20000;
+  std::atomic<int> inside{0};
+  std::atomic<int> most_inside{0};
+  std::atomic<int> direct{0};
+  std::vector<std::vector<int>> seen(kThreads);  // written only inside callbacks (serialised)
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < kEach; ++i) {
+        Mixed m{&q, &inside, &most_inside, &seen[t], i};
+        const auto owner = static_cast<std::uint64_t>(t + 1);
+        if (i % 3 != 0 && q.callNow(owner, &Mixed::run, &m)) {
+          ++direct;
+          continue;
+        }
+        q.addCallback(FunctionCallback::of([m]() mutable { Mixed::run(&m); }), owner);
+      }
+    });
+  for (std::thread& th : threads) th.join();
+  EXPECT_EQ(most_inside.load(), 1) << "two callbacks ran at once";
+  EXPECT_GT(direct.load(), 0) << "no direct call ran: the test did not test them";
+  for (int t = 0; t < kThreads; ++t) {
+    ASSERT_EQ(seen[t].size(), static_cast<std::size_t>(kEach)) << "callbacks lost, thread " << t;
+    for (int i = 0; i < kEach; ++i) ASSERT_EQ(seen[t][i], i) << "out of order, thread " << t;
+  }
+  std::thread::id ran_on;
+  EXPECT_TRUE(q.callNow(9, &record, &ran_on)) << "the queue was left busy";
+}
+
+// removeByID() waits for a direct call of its owner running on another thread, and returns at once
+// from inside one.
+TEST(SerialInlineQueue, RemoveByIdWaitsForADirectCallRunningElsewhere) {
+  SerialInlineQueue q;
+  struct Context {
+    SerialInlineQueue* q;
+    std::promise<void> started;
+    std::shared_future<void> released;
+    std::atomic<bool> done{false};
+    bool removed_inside = false;
+  } c;
+  c.q = &q;
+  std::promise<void> release;
+  c.released = release.get_future().share();
+  auto call = [](void* p) {
+    auto* c = static_cast<Context*>(p);
+    c->q->removeByID(5);  // from inside its own call: returns
+    c->removed_inside = true;
+    c->started.set_value();
+    c->released.wait();
+    c->done = true;
+  };
+  std::thread runner([&] { EXPECT_TRUE(q.callNow(5, call, &c)); });
+  c.started.get_future().wait();
+  auto removed = std::async(std::launch::async, [&] { q.removeByID(5); });
+  EXPECT_EQ(removed.wait_for(100ms), std::future_status::timeout)
+      << "removeByID returned while its owner's direct call still ran";
+  release.set_value();
+  ASSERT_EQ(removed.wait_for(5s), std::future_status::ready);
+  EXPECT_TRUE(c.done);
+  EXPECT_TRUE(c.removed_inside);
+  runner.join();
+}
+
 TEST(CycleThreadQueue, CallNowRunsAtOnceOnTheCycleThreadOnly) {
   SerialInlineQueue others;
   CycleThreadQueue q(others);
