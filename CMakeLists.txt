@@ -90,6 +90,7 @@ add_library(${PROJECT_NAME}_ros
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_ros PUBLIC pmfbc_config pmfbc_hal ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_ros PRIVATE ${PMFBC_WARNINGS})
+pmfbc_bind_locally(${PROJECT_NAME}_ros)
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_library(${PROJECT_NAME}_nodelets src/nodelets/axis_block_nodelets.cpp

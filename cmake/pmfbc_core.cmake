@@ -14,6 +14,16 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
+# A shared library's calls to its own functions, bound inside it (issue: performance). By default
+# each one goes through the library's PLT, so that another library could interpose the function:
+# a jump through a GOT entry, two cold lines more per call after each period's sleep, a dozen calls
+# per hop of the realtime window (AxisBlockRos::acceptPosition, DeferObservers::state, ...). No
+# library of the stack is meant to be interposed.
+function(pmfbc_bind_locally target)
+  target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  target_link_options(${target} PRIVATE -Wl,-Bsymbolic-functions)
+endfunction()
+
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
@@ -63,6 +73,7 @@ target_include_directories(pmfbc_core PUBLIC ${PMFBC_ROOT}/include)
 target_link_libraries(pmfbc_core PUBLIC Eigen3::Eigen)
 target_compile_features(pmfbc_core PUBLIC cxx_std_17)
 target_compile_options(pmfbc_core PRIVATE ${PMFBC_WARNINGS})
+pmfbc_bind_locally(pmfbc_core)
 set_target_properties(pmfbc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(pmfbc_config
