@@ -110,7 +110,9 @@ class DeferObservers {
   }
   // Returns once no scope open when it was called, on any thread, still holds publishes: the
   // borrowed publishers of those scopes may go then (an IntraPublisher's destructor; its owner
-  // publishes nothing more by then).
+  // publishes nothing more by then). Not to be called inside a scope: it waits holding the list
+  // of threads, and another thread draining meanwhile would wait for this one's scope. (The
+  // publishers go with their nodelets, on the manager's threads, which open no scope.)
   static void drain();
 
  private:
