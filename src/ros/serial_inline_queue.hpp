@@ -68,11 +68,7 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
       call(context);
       return ros::CallbackInterface::Success;
     });
-    running_owner_.store(kNone);
-    if (removers_.load() > 0) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      idle_.notify_all();
-    }
+    finished(false);
     release(true);
     return true;
   }
@@ -137,8 +133,7 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
       const ros::CallbackInterface::CallResult result =
           invoke([&] { return item.callback->call(); });
       lock.lock();
-      running_owner_.store(kNone);
-      if (removers_.load() > 0) idle_.notify_all();
+      finished(true);
       if (result == ros::CallbackInterface::TryAgain) {
         // Only a callback running elsewhere says so, which this queue's serial order rules out.
         pending_.push_front(std::move(item));
@@ -157,6 +152,17 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
       ROS_ERROR("serial inline queue: a callback threw: %s", e.what());
       return ros::CallbackInterface::Invalid;
     }
+  }
+
+  // A callback has returned: wakes a removeByID() waiting for its owner. With mutex_ held
+  // (`locked`), or, after a direct call, taken for the notify only when a remover waits, so that
+  // one between its look at running_owner_ and its wait is not missed.
+  void finished(bool locked) {
+    running_owner_.store(kNone);
+    if (removers_.load() == 0) return;
+    if (locked) return idle_.notify_all();
+    std::lock_guard<std::mutex> lock(mutex_);
+    idle_.notify_all();
   }
 
   static constexpr std::uint64_t kNone = UINT64_MAX;

@@ -61,6 +61,32 @@ struct Taken {
   }
 };
 
+// Holds one thread at a point until the test lets it go: the thread arrive()s and waits, the test
+// waits until it has arrived, checks, then open()s.
+struct Gate {
+  void arrive() {
+    std::unique_lock<std::mutex> lock(mutex);
+    arrived = true;
+    cv.notify_all();
+    cv.wait(lock, [&] { return opened; });
+  }
+  void waitArrived() {
+    std::unique_lock<std::mutex> lock(mutex);
+    cv.wait(lock, [&] { return arrived; });
+  }
+  void open() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      opened = true;
+    }
+    cv.notify_all();
+  }
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool arrived = false;
+  bool opened = false;
+};
+
 class IntraTopic : public ::testing::Test {
  protected:
   // `sub` takes `topic` directly and through ROS into `taken`, on queue_.
@@ -227,28 +253,16 @@ TEST_F(IntraTopic, NoCallbackAfterShutdown) {
 
 TEST_F(IntraTopic, ShutdownWaitsForACallbackRunningOnAnotherThread) {
   IntraPublisher<Command> pub(nh_, "busy", 10);
-  std::mutex mutex;
-  std::condition_variable cv;
-  bool running = false;
-  bool release = false;
+  Gate running;
   Sub sub;
   sub.subscribe(
-      nh_, "busy", 10,
-      [&](const Command::ConstPtr&) {
-        std::unique_lock<std::mutex> lock(mutex);
-        running = true;
-        cv.notify_all();
-        cv.wait(lock, [&] { return release; });
-      },
+      nh_, "busy", 10, [&](const Command::ConstPtr&) { running.arrive(); },
       IntraLinks::kDirectAndRos, ros::TransportHints(), &queue_);
   std::thread publisher([&] {
     DeferObservers scope;
     pub.publish(command(1));
   });
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    cv.wait(lock, [&] { return running; });
-  }
+  running.waitArrived();
   std::atomic<bool> shut{false};
   std::thread closer([&] {
     sub.shutdown();
@@ -256,11 +270,7 @@ TEST_F(IntraTopic, ShutdownWaitsForACallbackRunningOnAnotherThread) {
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_FALSE(shut) << "shutdown() returned while the callback ran";
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    release = true;
-  }
-  cv.notify_all();
+  running.open();
   closer.join();
   publisher.join();
   EXPECT_TRUE(shut);
@@ -275,22 +285,13 @@ TEST_F(IntraTopic, APublisherGoingWaitsForTheScopesThatHoldItsPublishes) {
   SerialInlineQueue observer_queue;
   ros::Subscriber observer = observe("borrowed", 10, observed, &observer_queue);
   ASSERT_TRUE(waitFor([&] { return pub->getNumSubscribers() > 0; })) << "no ROS link";
-  std::mutex mutex;
-  std::condition_variable cv;
-  bool held = false;
-  bool release = false;
+  Gate held;
   std::thread publisher([&] {
     DeferObservers scope;
     pub->publish(command(3));
-    std::unique_lock<std::mutex> lock(mutex);
-    held = true;
-    cv.notify_all();
-    cv.wait(lock, [&] { return release; });
+    held.arrive();
   });  // the scope ends: the held publish
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    cv.wait(lock, [&] { return held; });
-  }
+  held.waitArrived();
   std::atomic<bool> gone{false};
   std::thread closer([&] {
     pub.reset();
@@ -299,11 +300,7 @@ TEST_F(IntraTopic, APublisherGoingWaitsForTheScopesThatHoldItsPublishes) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_FALSE(gone) << "the IntraPublisher went while a scope held its publish";
   EXPECT_EQ(observed.size(), 0u);
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    release = true;
-  }
-  cv.notify_all();
+  held.open();
   publisher.join();
   closer.join();
   EXPECT_TRUE(gone);

@@ -77,33 +77,45 @@ TEST(SerialInlineQueue, ACallbackAddedFromInsideACallbackIsNotCountedAsHandedOve
   EXPECT_EQ(q.handedOver(), 0u) << "the same thread ran it";
 }
 
+// What the callbacks of several threads saw: how many ran at once at most, and each thread's in
+// the order they ran (written only inside callbacks, which the queue serialises).
+struct Serialised {
+  explicit Serialised(int threads) : seen(threads) {}
+  void take(int thread, int i) {
+    const int now = ++inside;
+    int m = most_inside.load();
+    while (now > m && !most_inside.compare_exchange_weak(m, now)) {
+    }
+    seen[thread].push_back(i);
+    --inside;
+  }
+  // One at a time, none lost, each thread's `each` in its order.
+  void check(int each) {
+    EXPECT_EQ(most_inside.load(), 1) << "two callbacks ran at once";
+    for (std::size_t t = 0; t < seen.size(); ++t) {
+      ASSERT_EQ(seen[t].size(), static_cast<std::size_t>(each)) << "callbacks lost, thread " << t;
+      for (int i = 0; i < each; ++i) ASSERT_EQ(seen[t][i], i) << "out of order, thread " << t;
+    }
+  }
+  std::atomic<int> inside{0};
+  std::atomic<int> most_inside{0};
+  std::vector<std::vector<int>> seen;
+};
+
 TEST(SerialInlineQueue, RunsCallbacksOneAtATimeAndEachThreadsInItsOrder) {
   SerialInlineQueue q;
   constexpr int kThreads = 4;
   constexpr int kEach = 5000;
-  std::atomic<int> inside{0};
-  std::atomic<int> most_inside{0};
-  std::vector<std::vector<int>> seen(kThreads);  // written only inside callbacks (serialised)
+  Serialised ran(kThreads);
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t)
     threads.emplace_back([&, t] {
       for (int i = 0; i < kEach; ++i)
-        q.addCallback(FunctionCallback::of([&, t, i] {
-                        const int now = ++inside;
-                        int m = most_inside.load();
-                        while (now > m && !most_inside.compare_exchange_weak(m, now)) {
-                        }
-                        seen[t].push_back(i);
-                        --inside;
-                      }),
+        q.addCallback(FunctionCallback::of([&, t, i] { ran.take(t, i); }),
                       static_cast<std::uint64_t>(t + 1));
     });
   for (std::thread& th : threads) th.join();
-  EXPECT_EQ(most_inside.load(), 1) << "two callbacks ran at once";
-  for (int t = 0; t < kThreads; ++t) {
-    ASSERT_EQ(seen[t].size(), static_cast<std::size_t>(kEach)) << "callbacks lost, thread " << t;
-    for (int i = 0; i < kEach; ++i) ASSERT_EQ(seen[t][i], i) << "out of order, thread " << t;
-  }
+  ran.check(kEach);
 }
 
 TEST(SerialInlineQueue, RemoveByIdForgetsWhatWaitsAndWaitsForWhatRuns) {
@@ -241,19 +253,11 @@ TEST(SerialInlineQueue, CallNowRunsNothingWhileAnotherThreadRunsTheQueueOrACallb
 // else addCallback): one at a time, none lost, each thread's in its order. The idle direct call
 // takes no lock, so this is the race between its release and another thread's addition.
 struct Mixed {
-  SerialInlineQueue* q;
-  std::atomic<int>* inside;
-  std::atomic<int>* most_inside;
-  std::vector<int>* seen;
-  int i;
+  Serialised* ran;
+  int t, i;
   static void run(void* p) {
     auto* m = static_cast<Mixed*>(p);
-    const int now = ++*m->inside;
-    int most = m->most_inside->load();
-    while (now > most && !m->most_inside->compare_exchange_weak(most, now)) {
-    }
-    m->seen->push_back(m->i);
-    --*m->inside;
+    m->ran->take(m->t, m->i);
   }
 };
 
@@ -261,15 +265,13 @@ TEST(SerialInlineQueue, DirectCallsAndQueuedCallbacksFromManyThreadsRunOneAtATim
   SerialInlineQueue q;
   constexpr int kThreads = 4;
   constexpr int kEach = 20000;
-  std::atomic<int> inside{0};
-  std::atomic<int> most_inside{0};
+  Serialised ran(kThreads);
   std::atomic<int> direct{0};
-  std::vector<std::vector<int>> seen(kThreads);  // written only inside callbacks (serialised)
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t)
     threads.emplace_back([&, t] {
       for (int i = 0; i < kEach; ++i) {
-        Mixed m{&q, &inside, &most_inside, &seen[t], i};
+        Mixed m{&ran, t, i};
         const auto owner = static_cast<std::uint64_t>(t + 1);
         if (i % 3 != 0 && q.callNow(owner, &Mixed::run, &m)) {
           ++direct;
@@ -279,12 +281,8 @@ TEST(SerialInlineQueue, DirectCallsAndQueuedCallbacksFromManyThreadsRunOneAtATim
       }
     });
   for (std::thread& th : threads) th.join();
-  EXPECT_EQ(most_inside.load(), 1) << "two callbacks ran at once";
+  ran.check(kEach);
   EXPECT_GT(direct.load(), 0) << "no direct call ran: the test did not test them";
-  for (int t = 0; t < kThreads; ++t) {
-    ASSERT_EQ(seen[t].size(), static_cast<std::size_t>(kEach)) << "callbacks lost, thread " << t;
-    for (int i = 0; i < kEach; ++i) ASSERT_EQ(seen[t][i], i) << "out of order, thread " << t;
-  }
   std::thread::id ran_on;
   EXPECT_TRUE(q.callNow(9, &record, &ran_on)) << "the queue was left busy";
 }
