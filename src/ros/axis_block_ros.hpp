@@ -209,8 +209,8 @@ class JoinedInputsRos : public AxisBlockRos {
       ahead_.clear();  // inputs held of the old numbering
       r = join_.offer(slot, cycle, value);
     }
-    if (r == JoinResult::kStale && cycle == join_.cycle() && output_pool_.taken())
-      output_pub_.publish(output_pool_.taken());  // the cycle's output again
+    if (r == JoinResult::kStale && cycle == join_.cycle() && last_output_)
+      output_pub_.publish(last_output_);
     return r == JoinResult::kComplete;
   }
   // Marks the input `slot` as one sent ahead of its cycle (the references): it starts no late
@@ -223,10 +223,12 @@ class JoinedInputsRos : public AxisBlockRos {
     return ahead_.hold(join_, slot, cycle, value);
   }
   bool takeHeld(std::uint64_t cycle, Value* value) { return ahead_.take(cycle, value); }
-  // The message for the next output, to fill in, then publishOutput() (message_pool.hpp: reused
-  // once its subscribers let it go; no reference count on the way).
-  Output& newOutput() { return output_pool_.take(); }
-  void publishOutput() { output_pub_.publish(output_pool_.taken()); }
+  // The message for the next output (message_pool.hpp: reused once its subscribers let it go).
+  boost::shared_ptr<Output> newOutput() { return output_pool_.take(); }
+  void publishOutput(const boost::shared_ptr<Output>& out) {
+    last_output_ = out;
+    output_pub_.publish(out);
+  }
 
   IntraPublisher<Output> output_pub_;  // directly to the next block (or the bridge) in-process
   CycleJoin<Inputs, Value> join_;
@@ -234,6 +236,7 @@ class JoinedInputsRos : public AxisBlockRos {
  private:
   HeldAhead<Value> ahead_;
   std::array<bool, Inputs> ahead_slot_{};
+  boost::shared_ptr<const Output> last_output_;
   MessagePool<Output> output_pool_;
 };
 

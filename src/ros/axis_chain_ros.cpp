@@ -83,10 +83,10 @@ void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput
   const double ts = sample_time_;
   if (cycle > 0) controller_->applied(fb.applied_command * ts);  // e(k - 1) as applied
   const AxisStep s = controller_->stepTraced(r.position, fb.position, fb.velocity * ts);
-  auto& out = newOutput();
-  out.cycle = cycle;
-  out.velocity = s.command / ts;
-  publishOutput();
+  auto out = newOutput();
+  out->cycle = cycle;
+  out->velocity = s.command / ts;
+  publishOutput(out);
   cycleDone(cycle);
   publishObservers(cycle, s, fb);
   ChainInput next;

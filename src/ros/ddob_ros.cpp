@@ -32,13 +32,13 @@ void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& valu
   const double u = join_.value(0).velocity;
   const DdobInput& fb = join_.value(1);
   if (cycle > 0) block_->applied(fb.applied_command * sample_time_);  // e(k - 1) as applied
-  auto& out = newOutput();
-  out.cycle = cycle;
-  out.velocity = block_->step(u * sample_time_, fb.velocity * sample_time_) / sample_time_;
-  publishOutput();
+  auto out = newOutput();
+  out->cycle = cycle;
+  out->velocity = block_->step(u * sample_time_, fb.velocity * sample_time_) / sample_time_;
+  publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle))
-    publishObserved(state_pub_, ddobState(cycle, design_id_, block_->current(), u, out.velocity,
+    publishObserved(state_pub_, ddobState(cycle, design_id_, block_->current(), u, out->velocity,
                                           sample_time_));
 }
 

@@ -311,16 +311,16 @@ void DriveBridgeRos::publishFeedback(std::uint64_t k, bool record) {
   std::optional<DeferObservers> observers;
   if (!lockstep_) observers.emplace();
   for (std::size_t i = 0; i < axes_.size(); ++i) {
-    AxisFeedback& f = feedback_pool_[i].take();
-    f.cycle = k;
-    f.position = readings_[i].position;
-    f.velocity = readings_[i].velocity;
-    f.applied_command = commands_[i];  // still the commands applied in cycle k - 1
-    feedback_pub_[i].publish(feedback_pool_[i].taken());
+    auto f = feedback_pool_[i].take();
+    f->cycle = k;
+    f->position = readings_[i].position;
+    f->velocity = readings_[i].velocity;
+    f->applied_command = commands_[i];  // still the commands applied in cycle k - 1
+    feedback_pub_[i].publish(f);
     if (record && record_ != nullptr) {
-      std::fwrite(&f.cycle, sizeof(f.cycle), 1, record_);
-      std::fwrite(&f.position, sizeof(double), 1, record_);
-      std::fwrite(&f.velocity, sizeof(double), 1, record_);
+      std::fwrite(&f->cycle, sizeof(f->cycle), 1, record_);
+      std::fwrite(&f->position, sizeof(double), 1, record_);
+      std::fwrite(&f->velocity, sizeof(double), 1, record_);
     }
   }
   // A test and debugging aid: readable up to this cycle while the bridge runs (hal.test reads it).

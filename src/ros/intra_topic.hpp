@@ -27,13 +27,13 @@
 // An IntraSubscriber takes its topic through ROS as usual (IntraLinks::kRos), or directly from the
 // IntraPublishers in this process and through ROS from everyone else (kDirectAndRos: a controller
 // dispatched inline, the drive bridge's commands). The copy roscpp then delivers of a message the
-// subscriber already had directly (the same message object, of the same cycle) is dropped, so each message is taken
+// subscriber already had directly (the same message object) is dropped, so each message is taken
 // once, whoever publishes it (a relay, rostopic pub, a test, a process of its own). The ROS graph
 // is as without the direct links; what they cost is roscpp's delivery of that copy, after the
 // critical path.
 //
-// Lifetime: a subscriber's link is cut once no delivery is adding to the subscriber's queue (it
-// waits for the scopes open, in which alone deliveries happen); then the queue forgets what is left (removeByID, which for
+// Lifetime: a subscriber's link is cut once no delivery is adding to the subscriber's queue (each
+// counts itself on the link); then the queue forgets what is left (removeByID, which for
 // SerialInlineQueue also waits for a callback running elsewhere). So no callback of a subscriber
 // runs once shutdown() (or its destructor) has returned. A publisher's ROS publishes held in a
 // scope use it in place (no copy of the ros::Publisher): its destructor waits until the scopes
@@ -71,7 +71,7 @@ class DeferObservers {
  public:
   DeferObservers() {
     State& s = state();
-    if (s.depth++ == 0) s.open();
+    if (s.depth++ == 0) s.count();
   }
   ~DeferObservers() {
     State& s = state();
@@ -108,12 +108,11 @@ class DeferObservers {
     if (s.depth == 0) return run(owner.get());
     s.held.emplace_back(owner, run);
   }
-  // Returns once every scope open when it was called, on any thread, has closed: the borrowed
-  // publishers of those scopes may go then (an IntraPublisher's destructor; its owner publishes
-  // nothing more by then), and their deliveries are over (IntraChannel::unlink). Not to be called
-  // inside a scope: it waits holding the list of threads, and another thread draining meanwhile
-  // would wait for this one's scope. (Publishers and subscribers go with their nodelets, on the
-  // manager's threads, which open no scope.)
+  // Returns once no scope open when it was called, on any thread, still holds publishes: the
+  // borrowed publishers of those scopes may go then (an IntraPublisher's destructor; its owner
+  // publishes nothing more by then). Not to be called inside a scope: it waits holding the list
+  // of threads, and another thread draining meanwhile would wait for this one's scope. (The
+  // publishers go with their nodelets, on the manager's threads, which open no scope.)
   static void drain();
 
  private:
@@ -151,14 +150,6 @@ class DeferObservers {
     void count() {  // the outermost scope opens or closes
       scopes.store(scopes.load(std::memory_order_relaxed) + 1, std::memory_order_release);
     }
-    // The outermost scope opens: its count is seen by other threads before any link's `alive`
-    // is read in it. With the fence after `alive` in IntraChannel::unlink(), either unlink() sees
-    // the scope open and waits for it, or the scope's deliveries see the link cut. One fence per
-    // scope (per cycle), not two locked counts per delivery.
-    void open() {
-      count();
-      std::atomic_thread_fence(std::memory_order_seq_cst);
-    }
     int depth = 0;
     std::atomic<std::uint64_t> scopes{0};
     std::vector<Held> held;
@@ -189,13 +180,12 @@ template <typename M>
 class IntraChannel : public IntraChannelBase {
  public:
   using Callback = std::function<void(const boost::shared_ptr<const M>&)>;
-  // A subscriber's link. A delivery adds nothing to `queue` once `alive` is false. Deliveries
-  // happen only inside a DeferObservers scope (publishBorrowed); unlink() clears `alive`, then
-  // waits for the scopes open then (DeferObservers::drain). (A mutex held by each delivery took
-  // two calls into libc per hop; then a count of deliveries on the link, two locked instructions
-  // per hop, at bde68c9. Each side stores, fences, then loads the other's word: one of them sees
-  // the other. DeferObservers::State::open.)
+  // A subscriber's link. A delivery counts itself in `deliveries` while it adds to `queue`, and
+  // adds nothing once `alive` is false; unlink() clears `alive`, then waits for the count to be 0.
+  // (A mutex held by each delivery took two calls into libc per hop; each side here stores, then
+  // loads the other's word, sequentially consistent, so one of them sees the other.)
   struct Link {
+    std::atomic<int> deliveries{0};
     std::atomic<bool> alive{true};
     ros::CallbackQueueInterface* queue = nullptr;
     DirectCallQueue* direct = nullptr;  // `queue`, where it can run the callback at once
@@ -226,18 +216,21 @@ class IntraChannel : public IntraChannelBase {
         if (other != l) next->push_back(other);
       publishList(std::move(next));
     }
-    l->alive.store(false, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_seq_cst);
-    DeferObservers::drain();  // a delivery adding to its queue: sleeps, never spins
+    l->alive.store(false);
+    while (l->deliveries.load() != 0)  // a delivery adding to its queue: sleeps, never spins (a
+      std::this_thread::sleep_for(std::chrono::microseconds(100));  // realtime one may wait)
   }
 
   void deliver(const boost::shared_ptr<const M>& m) const {
     for (const auto& l : *links_.load(std::memory_order_acquire)) {
-      if (!l->alive.load(std::memory_order_relaxed)) continue;  // the scope's fence orders it
-      const auto owner = reinterpret_cast<std::uint64_t>(l.get());
-      DirectCall call{l.get(), &m};
-      if (l->direct == nullptr || !l->direct->callNow(owner, &DirectCall::run, &call))
-        l->queue->addCallback(boost::make_shared<Delivery>(l, m), owner);
+      l->deliveries.fetch_add(1);
+      if (l->alive.load()) {
+        const auto owner = reinterpret_cast<std::uint64_t>(l.get());
+        DirectCall call{l.get(), &m};
+        if (l->direct == nullptr || !l->direct->callNow(owner, &DirectCall::run, &call))
+          l->queue->addCallback(boost::make_shared<Delivery>(l, m), owner);
+      }
+      l->deliveries.fetch_sub(1);
     }
   }
 
@@ -344,7 +337,7 @@ class IntraSubscriber {
     const std::shared_ptr<State> s = state_;
     o.initByFullCallbackType<const boost::shared_ptr<const M>&>(
         topic, queue_size, [s, direct](const boost::shared_ptr<const M>& m) {
-          if (!direct || !s->tookDirectly(*m)) s->callback(m);
+          if (!direct || !s->tookDirectly(m)) s->callback(m);
         });
     o.transport_hints = hints;
     o.callback_queue = queue;
@@ -356,7 +349,7 @@ class IntraSubscriber {
       link_->direct = dynamic_cast<DirectCallQueue*>(link_->queue);
       const std::shared_ptr<State> s = state_;
       link_->callback = [s](const boost::shared_ptr<const M>& m) {
-        s->noteDirect(*m);
+        s->noteDirect(m);
         s->callback(m);
       };
       channel_->link(link_);
@@ -382,34 +375,22 @@ class IntraSubscriber {
  private:
   // The callback and the messages taken directly that roscpp may deliver again. Both deliveries
   // run on the subscriber's queue, one at a time: no lock.
-  //
-  // A message is known by its address and its cycle, without holding it: a shared_ptr in the ring
-  // took two locked reference counts per delivery, one on a message 16 deliveries old, cold
-  // (perf, at bde68c9). While roscpp's copy is on its way it holds the message, so nobody reuses
-  // it (message_pool.hpp) or frees it, and the copy finds its entry. An entry whose copy never
-  // came (roscpp dropped it, or was not connected yet) stays until 16 deliveries later; a message
-  // at the same address again within them and through ROS only (not directly) would be dropped
-  // only if it also had the same cycle.
   struct State {
     static constexpr std::size_t kRecent = 16;
-    struct Taken {
-      const M* message = nullptr;
-      std::uint64_t cycle = 0;
-    };
     Callback callback;
-    std::array<Taken, kRecent> recent;
+    std::array<boost::shared_ptr<const M>, kRecent> recent;
     std::size_t next = 0;
     std::uint64_t direct = 0;
     std::uint64_t dropped = 0;
-    void noteDirect(const M& m) {
+    void noteDirect(const boost::shared_ptr<const M>& m) {
       ++direct;
-      recent[next] = Taken{&m, m.cycle};
+      recent[next] = m;
       next = (next + 1) % kRecent;
     }
-    bool tookDirectly(const M& m) {
-      for (Taken& r : recent)
-        if (r.message == &m && r.cycle == m.cycle) {
-          r.message = nullptr;
+    bool tookDirectly(const boost::shared_ptr<const M>& m) {
+      for (auto& r : recent)
+        if (r == m) {
+          r.reset();
           ++dropped;
           return true;
         }

@@ -34,14 +34,14 @@ void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
   if (takeRestart()) block_->reset();              // at rest: no error history, no command
   const double rf = join_.value(0);
   const double a = join_.value(1);
-  auto& out = newOutput();
-  out.cycle = cycle;
-  out.velocity = block_->step(rf, a) / sample_time_;
-  publishOutput();
+  auto out = newOutput();
+  out->cycle = cycle;
+  out->velocity = block_->step(rf, a) / sample_time_;
+  publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle))
     publishObserved(state_pub_,
-                    pmfbcState(cycle, design_id_, block_->current(), rf, a, out.velocity));
+                    pmfbcState(cycle, design_id_, block_->current(), rf, a, out->velocity));
   double next = 0.0;
   if (takeHeld(cycle + 1, &next)) offer(0, cycle + 1, next);
 }

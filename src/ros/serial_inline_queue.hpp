@@ -63,10 +63,7 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
       release(true);
       return false;
     }
-    // Relaxed: a direct call never starts for an owner being removed (IntraSubscriber::shutdown()
-    // unlinks, which waits for the link's deliveries, before removeByID()); the store that counts
-    // is finished()'s.
-    running_owner_.store(owner_id, std::memory_order_relaxed);
+    running_owner_.store(owner_id);
     invoke([&] {
       call(context);
       return ros::CallbackInterface::Success;
@@ -107,8 +104,7 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
   bool acquire() {
     bool idle = false;
     if (!running_.compare_exchange_strong(idle, true)) return false;
-    // Relaxed: compared with the reader's own id only, and a thread sees its own stores in order.
-    runner_.store(std::this_thread::get_id(), std::memory_order_relaxed);
+    runner_.store(std::this_thread::get_id());
     return true;
   }
   // Leaves the queue idle; then, if `recheck`, takes it again for what was added meanwhile by
@@ -117,7 +113,7 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
   // themselves.
   void release(bool recheck) {
     for (;;) {
-      runner_.store(std::thread::id(), std::memory_order_relaxed);
+      runner_.store(std::thread::id());
       running_.store(false);
       if (!recheck || pending_count_.load() == 0 || !acquire()) return;
       std::unique_lock<std::mutex> lock(mutex_);

@@ -41,13 +41,13 @@ void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
     block_->current().prime(msg->position);
     primed_ = true;
   }
-  auto& out = newOutput();
-  out.cycle = k;
-  out.position = block_->step(msg->position);
-  publishOutput();
+  auto out = newOutput();
+  out->cycle = k;
+  out->position = block_->step(msg->position);
+  publishOutput(out);
   cycleDone(msg->cycle);
   if (stateDue(k))
-    publishObserved(state_pub_, zpetcState(k, design_id_, block_->current(), out.position));
+    publishObserved(state_pub_, zpetcState(k, design_id_, block_->current(), out->position));
 }
 
 }  // namespace pmfbc_motion
