@@ -9,8 +9,10 @@
 // Google Benchmark's hot loop (bench_cycle) is the other bound.
 //   pipeline_core CONFIG CASE [CYCLES (100000)] [CPU_DMA_LATENCY (0 us; -1: no request)]
 // Prints one line of key=value pairs (seconds): cycles, p50, p99, p999, max, jitter_p999, fifo,
-// cpu_dma_latency (the request held [us], -1 for none).
-// Percentiles are exact (every sample kept, sorted at the end), not the bridge's bins (0.1 us below 100 us).
+// cpu_dma_latency (the request held [us], -1 for none), then axis0_p50, axis1_p50, ...: to each
+// axis's command, as the bridge's axis_latency_p50.
+// Percentiles are exact (every sample kept, sorted at the end), not the bridge's bins (0.1 us below
+// 100 us).
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -68,6 +70,9 @@ int run(const std::string& config, const std::string& case_name, std::uint64_t c
   std::vector<double> references(n, 0.0);
   std::vector<double> latency;
   latency.reserve(cycles);
+  std::vector<std::vector<double>> axis_latency(n);
+  for (auto& a : axis_latency) a.reserve(cycles);
+  std::vector<double> axis_held(n, 0.0);
   CycleStatistics jitter;
   for (AxisController& a : axes) a.prime(0.0);
   double next = monotonicNow() + ts;
@@ -87,17 +92,26 @@ int run(const std::string& config, const std::string& case_name, std::uint64_t c
       commands[i] =
           axes[i].step(references[i], readings[i].position, readings[i].velocity * ts) / ts;
       held_at = monotonicNow();  // the bridge stamps each command's arrival
+      axis_held[i] = held_at;
     }
-    if (k >= kWarmup) latency.push_back(held_at - published_at);
+    if (k >= kWarmup) {
+      latency.push_back(held_at - published_at);
+      for (std::size_t i = 0; i < n; ++i) axis_latency[i].push_back(axis_held[i] - published_at);
+    }
     if (monotonicNow() > next) next = monotonicNow() + ts;  // fell behind: do not burst
   }
   std::sort(latency.begin(), latency.end());
   std::printf(
       "cycles=%zu p50=%.9f p99=%.9f p999=%.9f max=%.9f jitter_p999=%.9f fifo=%d "
-      "cpu_dma_latency=%d\n",
+      "cpu_dma_latency=%d",
       latency.size(), quantile(latency, 0.5), quantile(latency, 0.99), quantile(latency, 0.999),
       latency.back(), jitter.quantile(0.999), fifo ? 1 : 0,
       request.held() ? request.microseconds() : -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::sort(axis_latency[i].begin(), axis_latency[i].end());
+    std::printf(" axis%zu_p50=%.9f", i, quantile(axis_latency[i], 0.5));
+  }
+  std::printf("\n");
   return 0;
 }
 

@@ -18,4 +18,6 @@ float64 latency_p99               #     held (0.1 us bins below 100 us; after th
 float64 latency_p999
 float64 latency_max
 uint64 latency_cycles             # cycles counted in the latency figures
+float64[] axis_latency_p50        # [s] per axis (~axes order): feedback(k) published -> that axis's
+                                  #     command(k); the axes compute in turn, each after those before
 float64 cycle_rate                # cycles per wall-clock second since cycle 0 (lockstep: throughput)

@@ -113,11 +113,15 @@ def figures(s):
     if not s:
         return None
     if isinstance(s, dict):
+        axis = []
+        while "axis%d_p50" % len(axis) in s:
+            axis.append(s["axis%d_p50" % len(axis)])
         return {"cycles": int(s["cycles"]), "p50": s["p50"], "p99": s["p99"], "p999": s["p999"],
-                "max": s["max"], "overruns": None, "jitter_p999": s["jitter_p999"]}
+                "max": s["max"], "overruns": None, "jitter_p999": s["jitter_p999"],
+                "axis_p50": axis}
     return {"cycles": s.latency_cycles, "p50": s.latency_p50, "p99": s.latency_p99,
             "p999": s.latency_p999, "max": s.latency_max, "overruns": s.overruns,
-            "jitter_p999": s.jitter_p999}
+            "jitter_p999": s.jitter_p999, "axis_p50": list(getattr(s, "axis_latency_p50", []))}
 
 
 def median(values):
@@ -136,6 +140,10 @@ def pooled(runs):
     row["max"] = max(r["max"] for r in got)
     row["overruns"] = None if got[0]["overruns"] is None else sum(r["overruns"] for r in got)
     row["cycles"] = " + ".join("%d" % r["cycles"] for r in got) if len(got) > 1 else got[0]["cycles"]
+    # Each axis's p50 (feedback(k) to that axis's command(k)), the median over the runs.
+    n = len(got[0]["axis_p50"])
+    row["axis_p50"] = ([median([r["axis_p50"][i] for r in got]) for i in range(n)]
+                       if n and all(len(r["axis_p50"]) == n for r in got) else [])
     row["runs"] = got
     return row
 
@@ -210,17 +218,20 @@ def main():
         f.write("Rows of %d runs (the core alone and the stack as shipped, interleaved: (c), (a) "
                 "with 2 axes, then with 3, %d times) give the median of each run's percentiles and "
                 "jitter, the largest max and the overruns summed; each run's p50 and p99.9 are in "
-                "the last column.\n\n" % (repeats, repeats))
-        f.write("| axes | blocks | cycles | latency p50 | p99 | p99.9 | max | overruns | "
-                "wake-up jitter p99.9 | each run's p50 / p99.9 |\n"
-                "|---|---|---|---|---|---|---|---|---|---|\n")
+                "the last column. The column after the p50 splits it by axis: from feedback(k) to "
+                "each axis's command(k), in the axes' order (they compute in turn, so each "
+                "includes those before it; the median of the runs).\n\n" % (repeats, repeats))
+        f.write("| axes | blocks | cycles | latency p50 | to each axis's command, p50 | p99 | p99.9 | "
+                "max | overruns | wake-up jitter p99.9 | each run's p50 / p99.9 |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n")
         for key, name, runs, r in table:
             if not r:
                 f.write("| %d | %s | no status |\n" % (axes_of(key), name))
                 continue
             each = "; ".join("%s / %s" % (us(x["p50"]), us(x["p999"])) for x in r["runs"])
-            f.write("| %d | %s | %s | %s | %s | %s | %s | %s | %.0f us | %s |\n" % (
-                axes_of(key), name, r["cycles"], us(r["p50"]), us(r["p99"]), us(r["p999"]),
+            by_axis = " / ".join(us(v) for v in r["axis_p50"]) or "-"
+            f.write("| %d | %s | %s | %s | %s | %s | %s | %s | %s | %.0f us | %s |\n" % (
+                axes_of(key), name, r["cycles"], us(r["p50"]), by_axis, us(r["p99"]), us(r["p999"]),
                 us(r["max"]), "-" if r["overruns"] is None else r["overruns"],
                 r["jitter_p999"] * 1e6, each if len(r["runs"]) > 1 else "-"))
         f.write("\nThe bridge's percentiles are the upper edges of its bins (0.1 us below "
@@ -268,8 +279,9 @@ def axes_of(key):
 def summary(s):
     if not s:
         return "no status"
-    return "latency p50 %.1f us, p99.9 %.0f us, max %.0f us, overruns %d (%d cycles)" % (
-        s.latency_p50 * 1e6, s.latency_p999 * 1e6, s.latency_max * 1e6, s.overruns,
+    by_axis = " / ".join("%.1f" % (v * 1e6) for v in getattr(s, "axis_latency_p50", []))
+    return "latency p50 %.1f us (by axis %s), p99.9 %.0f us, max %.0f us, overruns %d (%d cycles)" % (
+        s.latency_p50 * 1e6, by_axis or "-", s.latency_p999 * 1e6, s.latency_max * 1e6, s.overruns,
         s.latency_cycles)
 
 

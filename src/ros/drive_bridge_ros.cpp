@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "deferred_wakes.hpp"
@@ -144,6 +145,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   pending_.assign(n, 0.0);
   have_.assign(n, false);
   arrival_.assign(n, 0.0);
+  axis_latency_stats_.resize(n);
   reference_now_.assign(n, NAN);
   references_.resize(n);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -501,8 +503,7 @@ void DriveBridgeRos::lockstepLoop() {
         timeout = 0.0;
       }
       complete = awaitCommands(lock, timeout, all_in);
-      if (complete && !stop_ && k > startup_grace_)
-        latency_stats_.add(*std::max_element(arrival_.begin(), arrival_.end()) - published_at);
+      if (complete && !stop_ && k > startup_grace_) addLatency(published_at);
       last_missing_.clear();
       for (std::size_t i = 0; i < axes_.size(); ++i) {
         commands_[i] = have_[i] ? pending_[i] : 0.0;
@@ -608,7 +609,7 @@ void DriveBridgeRos::realtimeLoop() {
         const bool all = std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
         const double last = *std::max_element(arrival_.begin(), arrival_.end());
         complete = all && last <= published_at + deadline_;
-        if (all && k > startup_grace_) latency_stats_.add(last - published_at);
+        if (all && k > startup_grace_) addLatency(published_at);
         if (complete) held = pending_;
       }
       countOverrun(complete, consecutive_overruns, k - 1);
@@ -686,8 +687,7 @@ void DriveBridgeRos::halLoop() {
         return stop_ || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
       };
       complete = awaitCommands(lock, deadline_, all_in) && !stop_;
-      if (complete && k > startup_grace_)
-        latency_stats_.add(*std::max_element(arrival_.begin(), arrival_.end()) - published_at);
+      if (complete && k > startup_grace_) addLatency(published_at);
       if (complete) held = pending_;
     }
     countOverrun(complete, consecutive_overruns, k);
@@ -714,7 +714,15 @@ DriveBridgeRos::CycleFigures DriveBridgeRos::takeFigures(std::uint64_t k) const 
   f.latency_p999 = latency_stats_.quantile(0.999);
   f.latency_max = latency_stats_.max();
   f.latency_cycles = latency_stats_.count();
+  for (const CycleStatistics& a : axis_latency_stats_)
+    f.axis_latency_p50.push_back(a.quantile(0.5));
   return f;
+}
+
+void DriveBridgeRos::addLatency(double published_at) {
+  latency_stats_.add(*std::max_element(arrival_.begin(), arrival_.end()) - published_at);
+  for (std::size_t i = 0; i < arrival_.size(); ++i)
+    axis_latency_stats_[i].add(arrival_[i] - published_at);
 }
 
 void DriveBridgeRos::publishStatus(std::uint64_t k) {
@@ -747,6 +755,7 @@ void DriveBridgeRos::publishStatus(std::uint64_t k) {
   s->latency_p999 = f.latency_p999;
   s->latency_max = f.latency_max;
   s->latency_cycles = f.latency_cycles;
+  s->axis_latency_p50 = f.axis_latency_p50;
   const double wall = monotonicNow() - start_wall_.load();
   s->cycle_rate = start_wall_.load() > 0.0 && wall > 0.0 ? static_cast<double>(k) / wall : 0.0;
   status_pub_.publish(s);
@@ -875,6 +884,14 @@ void DriveBridgeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("latency p50 [us]", f.latency_p50 * 1e6);
   stat.add("latency p99.9 [us]", f.latency_p999 * 1e6);
   stat.add("latency max [us]", f.latency_max * 1e6);
+  std::string by_axis;
+  for (std::size_t i = 0; i < f.axis_latency_p50.size() && i < axes_.size(); ++i) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%s%s %.1f", i == 0 ? "" : ", ", axes_[i].c_str(),
+                  f.axis_latency_p50[i] * 1e6);
+    by_axis += buf;
+  }
+  stat.add("latency p50 by axis [us]", by_axis);
 }
 
 }  // namespace pmfbc_motion

@@ -130,6 +130,7 @@ class DriveBridgeRos {
     double jitter_p99 = 0.0, jitter_p999 = 0.0, jitter_max = 0.0;
     double latency_p50 = 0.0, latency_p99 = 0.0, latency_p999 = 0.0, latency_max = 0.0;
     std::uint64_t latency_cycles = 0;
+    std::vector<double> axis_latency_p50;  // per axis, ~axes order
   };
   CycleFigures takeFigures(std::uint64_t k) const;  // on the cycle thread
   void publishStatus(std::uint64_t k);
@@ -232,6 +233,10 @@ class DriveBridgeRos {
   // Pipeline latency: from publishing feedback(k) to holding every axis's command(k) (cycles whose
   // commands all came; after the first ~startup_grace cycles).
   CycleStatistics latency_stats_;
+  // The same to each axis's command(k): the axes compute in turn, so each includes those before
+  // it (where the window's time goes: the first axis's share, then each next one's).
+  std::vector<CycleStatistics> axis_latency_stats_;
+  void addLatency(double published_at);  // mutex_ held: arrival_ of a complete cycle
   std::atomic<double> start_wall_{0.0};  // CLOCK_MONOTONIC [s] of cycle 0
   bool realtime_scheduling_ = false;
   bool memory_locked_ = false;

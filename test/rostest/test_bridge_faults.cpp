@@ -281,6 +281,20 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
         << "no drive bridge diagnostics of cycle 10000 or later";
     EXPECT_GT(figure("latency p50 [us]"), 0.0);
     EXPECT_GE(figure("latency p99.9 [us]"), figure("latency p50 [us]"));
+    // Each axis's share: counted in the same cycles as the whole window, and each at most the
+    // latest of the axes' commands, so none above the window's p50; in the diagnostics by name.
+    ASSERT_EQ(o.status_.axis_latency_p50.size(), 2u);
+    for (const double a : o.status_.axis_latency_p50) {
+      EXPECT_GT(a, 0.0);
+      EXPECT_LE(a, o.status_.latency_p50 + 1e-12);
+    }
+    const auto by_axis = [&] {
+      for (const auto& [name, values] : o.diagnostics_)
+        if (values.count("latency p50 by axis [us]")) return values.at("latency p50 by axis [us]");
+      return std::string();
+    }();
+    EXPECT_EQ(by_axis.rfind("x ", 0), 0u) << by_axis;
+    EXPECT_NE(by_axis.find(", y "), std::string::npos) << by_axis;
     EXPECT_GE(figure("jitter p99.9 [us]"), figure("jitter p99 [us]"));
     EXPECT_GT(figure("period mean [us]"), 950.0);
     // Each block's late cycles (a paced input waiting longer than ~late_after for the others): in
