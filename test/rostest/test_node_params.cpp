@@ -1,7 +1,9 @@
 // A parameter set out of range, to NaN, or to a value of another type (a string where a number is
 // meant: typed_param.hpp) fails the nodelet's load, with a FATAL line on /rosout that names the
-// parameter and says what it must be; nothing of the nodelet is left running. The same nodelet with
-// its parameters right then loads: the faults, not the test's setup, are what failed.
+// parameter and says what it must be; nothing of the nodelet is left running. Checked for the
+// controllers, the trajectory generator, the drive bridge and the contour monitor. The same
+// controller with its parameters right then loads: the faults, not the test's setup, are what
+// failed.
 #include <gtest/gtest.h>
 #include <nodelet/NodeletLoad.h>
 #include <nodelet/NodeletUnload.h>
@@ -113,6 +115,41 @@ TEST_F(NodeParams, TheTrajectoryGeneratorWithItsLeadSetWrongFailsToLoadNamingIt)
     nh_.setParam(name + "/lead", value);
     EXPECT_FALSE(load(name, "pmfbc_motion/TrajectoryGeneratorNodelet")) << name << " loaded";
     const std::string expected = name + "/lead" + lines[i];
+    EXPECT_NE(fatalLine(expected), "") << "no FATAL line with '" << expected << "'";
+  }
+}
+
+// The drive bridge and the contour monitor, with their machine config, each given a parameter of
+// another type: a number as a word, an integer as a word, a string as a number.
+TEST_F(NodeParams, TheBridgeAndTheMonitorWithAParameterOfAnotherTypeFailToLoadNamingIt) {
+  struct Wrong {
+    const char* nodelet;
+    const char* type;
+    const char* parameter;
+    XmlRpc::XmlRpcValue value;
+    const char* line;
+  };
+  const char* const bridge = "pmfbc_motion/DriveBridgeNodelet";
+  const char* const monitor = "pmfbc_motion/ContourMonitorNodelet";
+  const std::vector<Wrong> faults = {
+      {"bridge_period", bridge, "period", XmlRpc::XmlRpcValue("1 ms"),
+       ": must be a number, got '1 ms'"},
+      {"bridge_hold", bridge, "overrun_hold", XmlRpc::XmlRpcValue("three"),
+       ": must be an integer, got 'three'"},
+      {"bridge_mode", bridge, "mode", XmlRpc::XmlRpcValue(1), ": must be a string, got '1'"},
+      {"monitor_rate", monitor, "marker_rate", XmlRpc::XmlRpcValue("fast"),
+       ": must be a number, got 'fast'"},
+      {"monitor_frame", monitor, "frame_id", XmlRpc::XmlRpcValue(3),
+       ": must be a string, got '3'"},
+  };
+  const std::string config = std::string(PMFBC_SOURCE_DIR) + "/config/dyna1007.yaml";
+  for (const Wrong& f : faults) {
+    const std::string name = std::string("/params/") + f.nodelet;
+    nh_.setParam(name + "/config", config);
+    XmlRpc::XmlRpcValue value = f.value;
+    nh_.setParam(name + "/" + f.parameter, value);
+    EXPECT_FALSE(load(name, f.type)) << name << " loaded";
+    const std::string expected = name + "/" + f.parameter + f.line;
     EXPECT_NE(fatalLine(expected), "") << "no FATAL line with '" << expected << "'";
   }
 }
