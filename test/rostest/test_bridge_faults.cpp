@@ -270,12 +270,16 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     EXPECT_LT(o.status_.jitter_p99, 5e-3);
     // The bridge's diagnostics carry the cycle thread's figures of its last status (taken there,
     // formatted on the timer's thread without the cycle's lock).
-    const auto figure = [&](const std::string& key) {
+    const auto text = [&](const std::string& key) {
       for (const auto& [name, values] : o.diagnostics_)
         if (name.size() >= 12 && name.compare(name.size() - 12, 12, "drive bridge") == 0 &&
             values.count(key))
-          return std::stod(values.at(key));
-      return -1.0;
+          return values.at(key);
+      return std::string();
+    };
+    const auto figure = [&](const std::string& key) {
+      const std::string t = text(key);
+      return t.empty() ? -1.0 : std::stod(t);
     };
     ASSERT_TRUE(o.spinUntil([&] { return figure("cycle") >= 10000; }, 5.0))
         << "no drive bridge diagnostics of cycle 10000 or later";
@@ -288,11 +292,7 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
       EXPECT_GT(a, 0.0);
       EXPECT_LE(a, o.status_.latency_p50 + 1e-12);
     }
-    const auto by_axis = [&] {
-      for (const auto& [name, values] : o.diagnostics_)
-        if (values.count("latency p50 by axis [us]")) return values.at("latency p50 by axis [us]");
-      return std::string();
-    }();
+    const std::string by_axis = text("latency p50 by axis [us]");
     EXPECT_EQ(by_axis.rfind("x ", 0), 0u) << by_axis;
     EXPECT_NE(by_axis.find(", y "), std::string::npos) << by_axis;
     EXPECT_GE(figure("jitter p99.9 [us]"), figure("jitter p99 [us]"));

@@ -57,6 +57,15 @@ class NodeParams : public ::testing::Test {
     return ros::service::call(std::string(kManager) + "/load_nodelet", load) &&
            load.response.success;
   }
+  // `parameter` of the nodelet `name` set to `value` (beside what the caller set): its load fails,
+  // with a FATAL line of the resolved parameter name followed by `line`.
+  void expectRefused(const std::string& name, const std::string& type, const std::string& parameter,
+                     XmlRpc::XmlRpcValue value, const std::string& line) {
+    nh_.setParam(name + "/" + parameter, value);
+    EXPECT_FALSE(load(name, type)) << name << " loaded";
+    const std::string expected = name + "/" + parameter + line;
+    EXPECT_NE(fatalLine(expected), "") << "no FATAL line with '" << expected << "'";
+  }
   // The FATAL line that contains `text`, once it has come (or "" after `timeout` s).
   std::string fatalLine(const std::string& text, double timeout = 10.0) {
     std::string found;
@@ -89,11 +98,7 @@ TEST_F(NodeParams, AControllerWithAParameterSetWrongFailsToLoadNamingTheParamete
   for (const Fault& f : faults) {
     const std::string name = std::string("/params/") + f.nodelet;
     nh_.setParam(name + "/axis", "x");
-    XmlRpc::XmlRpcValue value = f.value;
-    nh_.setParam(name + "/" + f.parameter, value);
-    EXPECT_FALSE(load(name, "pmfbc_motion/PmfbcNodelet")) << name << " loaded";
-    const std::string expected = name + "/" + f.parameter + f.line;
-    EXPECT_NE(fatalLine(expected), "") << "no FATAL line with '" << expected << "'";
+    expectRefused(name, "pmfbc_motion/PmfbcNodelet", f.parameter, f.value, f.line);
   }
   // Without its axis, the same.
   EXPECT_FALSE(load("/params/no_axis", "pmfbc_motion/DdobNodelet"));
@@ -111,11 +116,8 @@ TEST_F(NodeParams, TheTrajectoryGeneratorWithItsLeadSetWrongFailsToLoadNamingIt)
   for (std::size_t i = 0; i < leads.size(); ++i) {
     const std::string name = "/params/" + leads[i].first;
     nh_.setParam(name + "/config", config);
-    XmlRpc::XmlRpcValue value = leads[i].second;
-    nh_.setParam(name + "/lead", value);
-    EXPECT_FALSE(load(name, "pmfbc_motion/TrajectoryGeneratorNodelet")) << name << " loaded";
-    const std::string expected = name + "/lead" + lines[i];
-    EXPECT_NE(fatalLine(expected), "") << "no FATAL line with '" << expected << "'";
+    expectRefused(name, "pmfbc_motion/TrajectoryGeneratorNodelet", "lead", leads[i].second,
+                  lines[i]);
   }
 }
 
@@ -139,18 +141,13 @@ TEST_F(NodeParams, TheBridgeAndTheMonitorWithAParameterOfAnotherTypeFailToLoadNa
       {"bridge_mode", bridge, "mode", XmlRpc::XmlRpcValue(1), ": must be a string, got '1'"},
       {"monitor_rate", monitor, "marker_rate", XmlRpc::XmlRpcValue("fast"),
        ": must be a number, got 'fast'"},
-      {"monitor_frame", monitor, "frame_id", XmlRpc::XmlRpcValue(3),
-       ": must be a string, got '3'"},
+      {"monitor_frame", monitor, "frame_id", XmlRpc::XmlRpcValue(3), ": must be a string, got '3'"},
   };
   const std::string config = std::string(PMFBC_SOURCE_DIR) + "/config/dyna1007.yaml";
   for (const Wrong& f : faults) {
     const std::string name = std::string("/params/") + f.nodelet;
     nh_.setParam(name + "/config", config);
-    XmlRpc::XmlRpcValue value = f.value;
-    nh_.setParam(name + "/" + f.parameter, value);
-    EXPECT_FALSE(load(name, f.type)) << name << " loaded";
-    const std::string expected = name + "/" + f.parameter + f.line;
-    EXPECT_NE(fatalLine(expected), "") << "no FATAL line with '" << expected << "'";
+    expectRefused(name, f.type, f.parameter, f.value, f.line);
   }
 }
 
