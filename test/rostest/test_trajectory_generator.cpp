@@ -99,6 +99,16 @@ class Cell {
         timeout);
   }
 
+  // Every subscription has a link to its publisher (the TCP connection is being made: what is
+  // published from here on reaches this node, or its latched last message does).
+  bool linked() const { return unlinked().empty(); }
+  std::string unlinked() const {
+    std::string topics;
+    for (const ros::Subscriber& s : subs_)
+      if (s.getNumPublishers() < 1) topics += " " + s.getTopic();
+    return topics;
+  }
+
   // Until the event `event` of contour `id` has come.
   const TrajectoryEvent* waitFor(const std::string& event, std::uint32_t id,
                                  double timeout = 60.0) {
@@ -140,12 +150,15 @@ Cell* cell = nullptr;
 
 TEST(TrajectoryGenerator, TheCircleIsTheCoreTrajectoryOneReferencePerCycleAhead) {
   Cell& c = *cell;
-  // Running, and this node's reference subscription connected (it compares from the cycle before
-  // the contour's first).
+  // Running, this node's reference subscription connected (it compares from the cycle before
+  // the contour's first), and every subscription linked to its publisher: the events topic
+  // latches only the last event, so a link made after the contour's done would never see its
+  // started (a CI run failed so).
   ASSERT_TRUE(c.spinUntil([&] {
     return c.status_.state == "running" && c.last_cycle_ > 50 && !c.references_[0].empty() &&
-           !c.references_[1].empty();
-  })) << "the cell did not start";
+           !c.references_[1].empty() && c.linked();
+  })) << "the cell did not start, or a subscription has no publisher: "
+      << c.unlinked();
   const RunContour r = c.run("circle");
   ASSERT_TRUE(r.response.success) << r.response.message;
 
