@@ -26,6 +26,7 @@ find_package(catkin REQUIRED COMPONENTS
 add_message_files(FILES
   AxisCoefficients.msg
   AxisCommand.msg
+  AxisControl.msg
   AxisFeedback.msg
   AxisReference.msg
   BridgeStatus.msg

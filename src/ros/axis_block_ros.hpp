@@ -175,6 +175,14 @@ class AxisBlockRos : private BlockDispatch {
   double waiting_since_ = 0.0;                // monotonicNow() [s], not ros::WallTime: cheaper
 };
 
+// What the PMFBC block and the fused chain join per cycle: a reference on input 0 (in .position
+// alone), the feedback on input 1.
+struct ReferenceOrFeedback {
+  double position = 0.0;         // the reference [m] or a(k) [m]
+  double velocity = 0.0;         // v(k) [m/s]
+  double applied_command = 0.0;  // e(k - 1) as the drive applied it [m/s]
+};
+
 // The input join of a block (cycle k complete when every input of k is there) and its output
 // topic, with the start-up repeats and restarts of the cycle master handled alike for every block.
 template <std::size_t Inputs, typename Value, typename Output>

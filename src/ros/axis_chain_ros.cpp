@@ -12,7 +12,7 @@ AxisChainRos::AxisChainRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   output_pub_ = IntraPublisher<AxisCommand>(nh_, "command", kObserverQueue);
   signals_ = std::make_shared<ChainSignals>(
       nh_.advertise<AxisReference>("reference_filtered", kObserverQueue),
-      nh_.advertise<AxisCommand>("control", kObserverQueue));
+      nh_.advertise<AxisControl>("control", kObserverQueue));
   zpetc_state_pub_ = nh_.advertise<ZpetcState>("zpetc/state", 100);
   pmfbc_state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
   ddob_state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
@@ -99,7 +99,7 @@ void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput
 void AxisChainRos::publishObservers(std::uint64_t cycle, const AxisStep& s,
                                     const ChainInput& feedback) {
   const double ts = sample_time_;
-  ChainSignals::publishLater(signals_, cycle, s.reference_filtered, s.control / ts);
+  ChainSignals::publishLater(signals_, cycle, s.reference_filtered, s.control / ts, feedback);
   if (!stateDue(cycle)) return;
   publishObserved(zpetc_state_pub_,
                   zpetcState(cycle, design_id_, controller_->zpetc(), s.reference_filtered));
@@ -111,13 +111,14 @@ void AxisChainRos::publishObservers(std::uint64_t cycle, const AxisStep& s,
 }
 
 void ChainSignals::publishLater(const std::shared_ptr<ChainSignals>& self, std::uint64_t cycle,
-                                double reference_filtered, double control) {
+                                double reference_filtered, double control,
+                                const ChainInput& feedback) {
   bool earlier = false;
   Values previous;
   {
     std::lock_guard<std::mutex> lock(self->mutex_);
     earlier = std::exchange(self->pending_, true);
-    previous = std::exchange(self->values_, Values{cycle, reference_filtered, control});
+    previous = std::exchange(self->values_, Values{cycle, reference_filtered, control, feedback});
   }
   if (earlier) self->publish(previous);
   DeferObservers::later(self, &ChainSignals::publishPending);
@@ -139,9 +140,11 @@ void ChainSignals::publish(const Values& v) const {
   rf->cycle = v.cycle;
   rf->position = v.reference_filtered;
   reference_filtered_pub_.publish(rf);
-  auto u = boost::make_shared<AxisCommand>();
+  auto u = boost::make_shared<AxisControl>();
   u->cycle = v.cycle;
   u->velocity = v.control;
+  u->feedback_velocity = v.feedback.velocity;
+  u->applied_command = v.feedback.applied_command;
   control_pub_.publish(u);
 }
 

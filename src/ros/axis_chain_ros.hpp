@@ -7,12 +7,13 @@
 // topics.
 //   subscribes  reference (AxisReference, cycle k + max_preview), feedback (AxisFeedback)
 //   publishes   command (AxisCommand, e [m/s]); reference_filtered (AxisReference) and control
-//               (AxisCommand, u [m/s]) every cycle while somebody subscribes; zpetc/state,
-//               pmfbc/state, ddob/state at state_rate; chain/design_ack
+//               (AxisControl, u [m/s] and the feedback's) every cycle while somebody subscribes;
+//               zpetc/state, pmfbc/state, ddob/state at state_rate; chain/design_ack
 // Parameters: see AxisBlockRos.
 #pragma once
 
 #include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/AxisControl.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 
@@ -25,12 +26,8 @@
 
 namespace pmfbc_motion {
 
-// What the chain joins per cycle: the reference on input 0 (in .position), the feedback on input 1.
-struct ChainInput {
-  double position = 0.0;         // r(k + max_preview) or a(k) [m]
-  double velocity = 0.0;         // v(k) [m/s]
-  double applied_command = 0.0;  // e(k - 1) as the drive applied it [m/s]
-};
+// What the chain joins per cycle: r(k + max_preview) on input 0, feedback(k) on input 1.
+using ChainInput = ReferenceOrFeedback;
 
 // The chain's per-cycle intermediate signals, published after the cycle's commands are taken
 // (DeferObservers::later): the two messages are built there too, not in the window from feedback
@@ -40,16 +37,18 @@ class ChainSignals {
  public:
   ChainSignals(ros::Publisher reference_filtered, ros::Publisher control)
       : reference_filtered_pub_(std::move(reference_filtered)), control_pub_(std::move(control)) {}
-  // The signals of `cycle` [m, m/s], for the end of the calling thread's DeferObservers scope (at
-  // once outside one). A cycle's signals not yet published when the next comes go out first.
+  // The signals of `cycle` [m, m/s] (control with the feedback it came from), for the end of the
+  // calling thread's DeferObservers scope (at once outside one). A cycle's signals not yet
+  // published when the next comes go out first.
   static void publishLater(const std::shared_ptr<ChainSignals>& self, std::uint64_t cycle,
-                           double reference_filtered, double control);
+                           double reference_filtered, double control, const ChainInput& feedback);
 
  private:
   struct Values {
     std::uint64_t cycle = 0;
     double reference_filtered = 0.0;  // [m]
     double control = 0.0;             // [m/s]
+    ChainInput feedback;
   };
   static void publishPending(void* self);
   void publish(const Values& v) const;

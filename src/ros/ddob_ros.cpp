@@ -9,13 +9,10 @@ namespace pmfbc_motion {
 DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "ddob") {
   output_pub_ = IntraPublisher<AxisCommand>(nh_, "command", kObserverQueue);
   state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
-  subscribeInput<AxisCommand>(control_sub_, "control", [this](const AxisCommand::ConstPtr& m) {
-    if (acceptVelocity("control", m->cycle, m->velocity))
-      offer(0, m->cycle, DdobInput{m->velocity, 0.0});
-  });
-  subscribeInput<AxisFeedback>(feedback_sub_, "feedback", [this](const AxisFeedback::ConstPtr& m) {
-    if (acceptFeedbackVelocities("feedback", m->cycle, m->velocity, m->applied_command))
-      offer(1, m->cycle, DdobInput{m->velocity, m->applied_command});
+  subscribeInput<AxisControl>(control_sub_, "control", [this](const AxisControl::ConstPtr& m) {
+    if (acceptVelocity("control", m->cycle, m->velocity) &&
+        acceptFeedbackVelocities("control", m->cycle, m->feedback_velocity, m->applied_command))
+      offer(m->cycle, DdobInput{m->velocity, m->feedback_velocity, m->applied_command});
   });
   start();
 }
@@ -25,16 +22,17 @@ DdobBlock DdobRos::make(const AxisRuntimeDesign& design, std::size_t /*max_previ
   return next;
 }
 
-void DdobRos::offer(std::size_t slot, std::uint64_t cycle, const DdobInput& value) {
-  if (!offerInput(slot, cycle, value)) return;
+void DdobRos::offer(std::uint64_t cycle, const DdobInput& value) {
+  if (!offerInput(0, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
   if (takeRestart()) block_->reset();              // no disturbance estimate, no signal history
-  const double u = join_.value(0).velocity;
-  const DdobInput& fb = join_.value(1);
-  if (cycle > 0) block_->applied(fb.applied_command * sample_time_);  // e(k - 1) as applied
+  const DdobInput& in = join_.value(0);
+  const double u = in.control;
+  if (cycle > 0) block_->applied(in.applied_command * sample_time_);  // e(k - 1) as applied
   auto out = newOutput();
   out->cycle = cycle;
-  out->velocity = block_->step(u * sample_time_, fb.velocity * sample_time_) / sample_time_;
+  out->velocity =
+      block_->step(u * sample_time_, in.feedback_velocity * sample_time_) / sample_time_;
   publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle))

@@ -1,6 +1,5 @@
 #include "pmfbc_ros.hpp"
 
-#include <pmfbc_motion/AxisCommand.h>
 #include <cmath>
 
 #include "block_states.hpp"
@@ -8,16 +7,19 @@
 namespace pmfbc_motion {
 
 PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, pnh, "pmfbc") {
-  output_pub_ = IntraPublisher<AxisCommand>(nh_, "control", kObserverQueue);
+  output_pub_ = IntraPublisher<AxisControl>(nh_, "control", kObserverQueue);
   state_pub_ = nh_.advertise<PmfbcState>("pmfbc/state", 100);
   subscribeInput<AxisReference>(reference_sub_, "reference_filtered",
                                 [this](const AxisReference::ConstPtr& m) {
+                                  const PmfbcInput r{m->position, 0.0, 0.0};
                                   if (acceptPosition("reference_filtered", m->cycle, m->position) &&
-                                      !holdAhead(0, m->cycle, m->position))
-                                    offer(0, m->cycle, m->position);
+                                      !holdAhead(0, m->cycle, r))
+                                    offer(0, m->cycle, r);
                                 });
   subscribeInput<AxisFeedback>(feedback_sub_, "feedback", [this](const AxisFeedback::ConstPtr& m) {
-    if (acceptPosition("feedback", m->cycle, m->position)) offer(1, m->cycle, m->position);
+    if (acceptPosition("feedback", m->cycle, m->position) &&
+        acceptFeedbackVelocities("feedback", m->cycle, m->velocity, m->applied_command))
+      offer(1, m->cycle, PmfbcInput{m->position, m->velocity, m->applied_command});
   });
   setAhead(0);  // the references come ahead of their cycle (the generator's lead)
   start();
@@ -28,21 +30,24 @@ FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_
   return next;
 }
 
-void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, double value) {
+void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, const PmfbcInput& value) {
   if (!offerInput(slot, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
   if (takeRestart()) block_->reset();              // at rest: no error history, no command
-  const double rf = join_.value(0);
-  const double a = join_.value(1);
+  const double rf = join_.value(0).position;
+  const PmfbcInput& fb = join_.value(1);
+  const double a = fb.position;
   auto out = newOutput();
   out->cycle = cycle;
   out->velocity = block_->step(rf, a) / sample_time_;
+  out->feedback_velocity = fb.velocity;
+  out->applied_command = fb.applied_command;
   publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle))
     publishObserved(state_pub_,
                     pmfbcState(cycle, design_id_, block_->current(), rf, a, out->velocity));
-  double next = 0.0;
+  PmfbcInput next;
   if (takeHeld(cycle + 1, &next)) offer(0, cycle + 1, next);
 }
 

@@ -3,11 +3,12 @@
 // generator's lead through the ZPETC): one beyond the cycle being waited for is kept until that
 // cycle is done.
 //   subscribes  reference_filtered (AxisReference), feedback (AxisFeedback)
-//   publishes   control (AxisCommand, u [m/s]), pmfbc/state (PmfbcState, at state_rate)
+//   publishes   control (AxisControl: u [m/s], with feedback(k)'s velocity and applied command for
+//               the DDOB), pmfbc/state (PmfbcState, at state_rate)
 // Parameters: see AxisBlockRos.
 #pragma once
 
-#include <pmfbc_motion/AxisCommand.h>
+#include <pmfbc_motion/AxisControl.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 
@@ -15,13 +16,18 @@
 
 namespace pmfbc_motion {
 
-class PmfbcRos : public JoinedBlockRos<FeedbackBlock, 2, double, AxisCommand> {  // 0: r_f, 1: a
+// What the PMFBC joins per cycle: r_f(k) on input 0, feedback(k) on input 1 (its velocity and
+// applied command passed on to the DDOB).
+using PmfbcInput = ReferenceOrFeedback;
+
+class PmfbcRos
+    : public JoinedBlockRos<FeedbackBlock, 2, PmfbcInput, AxisControl> {  // 0: r_f, 1: feedback
  public:
   PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
   FeedbackBlock make(const AxisRuntimeDesign& design, std::size_t max_preview) const override;
-  void offer(std::size_t slot, std::uint64_t cycle, double value);
+  void offer(std::size_t slot, std::uint64_t cycle, const PmfbcInput& value);
 
   IntraSubscriber<AxisReference> reference_sub_;
   IntraSubscriber<AxisFeedback> feedback_sub_;

@@ -5,10 +5,11 @@
 // within the configured cycles, and recover only when the cause is gone. In scenario nan the x
 // DDOB's command is remapped to command_raw and relayed here, with a NaN for cycle 500.
 // Scenario bad_inputs sends bad messages beside the good ones (a NaN, a repeated and an old
-// reference; an old, a NaN and an absurd feedback; a design for x alone): each is rejected and
-// counted in the blocks' diagnostics, the bridge never faults, and (scripts/test) the feedback
-// stream is byte-identical to scenario none's. With ~blocks: [chain] (bridge_faults.test
-// fused:=true) the same for the fused chain nodelets.
+// reference; an old, a NaN, an absurd feedback and one with an absurd velocity alone; a design for
+// x alone): each is rejected and counted in the blocks' diagnostics (a bad feedback by the PMFBC,
+// so none reaches the DDOB, which takes the feedback from the PMFBC's output), the bridge never
+// faults, and (scripts/test) the feedback stream is byte-identical to scenario none's. With
+// ~blocks: [chain] (bridge_faults.test fused:=true) the same for the fused chain nodelets.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <nodelet/NodeletUnload.h>
@@ -127,7 +128,8 @@ class Observer {
     if (k == 1600) feedback(k - 300, positions_[0].at(k - 300), 0.0);                   // old
     if (k == 1800) feedback(k, std::nan(""), std::nan(""));                             // NaN
     if (k == 2000) feedback(k, 1e9, 1e9);                                               // absurd
-    if (k == 2200) {  // a design for x alone, to switch at 2400
+    if (k == 2100) feedback(k, 0.0, 1e9);  // a valid position beside an absurd velocity
+    if (k == 2200) {                       // a design for x alone, to switch at 2400
       CellDesignCoefficients d = design_;
       d.design_id += 100;
       d.switch_cycle = 2400;
@@ -364,18 +366,19 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
         for (const char* axis : {" x", " y"})
           designs_refused = designs_refused && counter(o, block + axis, "rejected designs") >= 1;
       if (o.blocks_ == std::vector<std::string>{"chain"})  // every bad input reaches the chain
-        return designs_refused && counter(o, "chain x", "invalid") >= 3 &&
+        return designs_refused && counter(o, "chain x", "invalid") >= 4 &&
                counter(o, "chain x", "stale") >= 2;
       return designs_refused && counter(o, "zpetc x", "invalid") >= 1 &&
-             counter(o, "zpetc x", "stale") >= 2 && counter(o, "pmfbc x", "invalid") >= 2 &&
-             counter(o, "pmfbc x", "stale") >= 1 && counter(o, "ddob x", "invalid") >= 2 &&
-             counter(o, "ddob x", "stale") >= 1;
+             counter(o, "zpetc x", "stale") >= 2 && counter(o, "pmfbc x", "invalid") >= 3 &&
+             counter(o, "pmfbc x", "stale") >= 1 &&
+             counter(o, "ddob x", "invalid") == 0;  // the feedback reaches it through the PMFBC
     };
-    std::string counts;
+    const bool all_counted = o.spinUntil(counted, 10.0);
+    std::string counts;  // as they were at the end of the wait
     for (const std::string& block : o.blocks_)
       counts += block + " x invalid " + std::to_string(counter(o, block + " x", "invalid")) +
                 " stale " + std::to_string(counter(o, block + " x", "stale")) + "; ";
-    EXPECT_TRUE(o.spinUntil(counted, 10.0)) << counts;
+    EXPECT_TRUE(all_counted) << counts;
     // The design for x alone: refused by every block, so the one in force stays everywhere.
     for (const char* axis : {"x", "y"})
       for (const std::string& block : o.blocks_) {
