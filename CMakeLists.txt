@@ -172,6 +172,18 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/rostest/bridge_faults.test ARGS scenario:=${scenario}
       DEPENDENCIES test_bridge_faults)
   endforeach()
+
+  # Messages from another process on the cycle's topics, in both modes and with the fused chains.
+  add_executable(test_outside_inputs EXCLUDE_FROM_ALL test/rostest/test_outside_inputs.cpp)
+  target_include_directories(test_outside_inputs SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_outside_inputs ${catkin_LIBRARIES} GTest::gtest)
+  target_compile_options(test_outside_inputs PRIVATE ${PMFBC_WARNINGS})
+  add_dependencies(test_outside_inputs ${PROJECT_NAME}_generate_messages_cpp)
+  add_dependencies(tests test_outside_inputs)
+  foreach(args "mode:=lockstep" "mode:=realtime" "mode:=lockstep fused:=true")
+    separate_arguments(args)
+    add_rostest(test/rostest/outside_inputs.test ARGS ${args} DEPENDENCIES test_outside_inputs)
+  endforeach()
 endif()
 
 install(TARGETS cell_designer cell_run drive_bridge pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -20,7 +20,9 @@ std::string join(const std::vector<std::string>& names) {
 
 }  // namespace
 
-BlockDispatch::BlockDispatch(const ros::NodeHandle& pnh) {
+BlockDispatch::BlockDispatch(const ros::NodeHandle& pnh)
+    : queue_(pnh.getCallbackQueue() != nullptr ? pnh.getCallbackQueue()
+                                               : ros::getGlobalCallbackQueue()) {
   std::string dispatch;
   typedParam(pnh, "dispatch", dispatch, "inline");  // as the launch files
   if (dispatch != "manager" && dispatch != "inline")
@@ -176,6 +178,25 @@ void AxisBlockRos::restartNumbering(std::uint64_t last_cycle) {
       block_.c_str(), axis_.c_str(), static_cast<unsigned long>(last_cycle));
 }
 
+void AxisBlockRos::resyncNumbering(std::uint64_t cycle) {
+  ++counts_.restarts;
+  restart_pending_ = true;
+  if (pending_) switch_cycle_ = 0;
+  ROS_WARN(
+      "%s %s: a new cycle numbering from cycle %lu (%lu consecutive cycles far behind the one "
+      "computed last): state reset to rest",
+      block_.c_str(), axis_.c_str(), static_cast<unsigned long>(cycle),
+      static_cast<unsigned long>(CycleJoin<1, int>::kResyncAfter));
+}
+
+void AxisBlockRos::refuseFar(const char* topic, std::uint64_t cycle, std::uint64_t computed) {
+  ROS_ERROR_THROTTLE(1.0, "%s %s: refused %s for cycle %lu: more than %lu cycles from cycle %lu",
+                     block_.c_str(), axis_.c_str(), nh_.resolveName(topic).c_str(),
+                     static_cast<unsigned long>(cycle),
+                     static_cast<unsigned long>(CycleJoin<1, int>::kMaxDistance),
+                     static_cast<unsigned long>(computed));
+}
+
 void AxisBlockRos::rejectInput(const char* topic, std::uint64_t cycle, const char* why) {
   ++counts_.invalid;
   ROS_ERROR_THROTTLE(1.0, "%s %s: rejected %s for cycle %lu: %s", block_.c_str(), axis_.c_str(),
@@ -216,7 +237,7 @@ void AxisBlockRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const Counts& c = r.counts;
   if (r.design_id == 0) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no design yet");
-  } else if (c.invalid > 0 || c.rejected_designs > 0) {
+  } else if (c.invalid > 0 || c.rejected_designs > 0 || r.join.far > 0) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "inputs or designs rejected");
   } else {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
@@ -228,6 +249,7 @@ void AxisBlockRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("duplicate", r.join.duplicate);
   stat.add("out of order", r.join.out_of_order);
   stat.add("missed", r.join.missed);
+  stat.add("far from the cycle", r.join.far);
   stat.add("invalid", c.invalid);
   stat.add("before any design", c.no_design);
   stat.add("late", c.late);

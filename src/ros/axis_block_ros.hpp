@@ -58,7 +58,7 @@ class BlockDispatch {
  private:
   static constexpr std::uint64_t kPosted = 1;  // the owner id of post()'s work (not an address)
   bool inline_ = false;
-  SerialInlineQueue queue_;
+  SerialInlineQueue queue_;  // its fallback: the queue pnh came with (the manager's workers)
 };
 
 class AxisBlockRos : private BlockDispatch {
@@ -98,6 +98,11 @@ class AxisBlockRos : private BlockDispatch {
   // The cycle master restarted after `last_cycle`: counted and logged; a pending design switches
   // at the new numbering's first cycle; restartPending() is true until takeRestart().
   void restartNumbering(std::uint64_t last_cycle);
+  // The join took a new numbering from a run of cycles far behind the last one computed, `cycle`
+  // its first (CycleJoin: a far cycle had come before the cell's): as a restart.
+  void resyncNumbering(std::uint64_t cycle);
+  // Logs an input refused for a cycle far from the one being computed (CycleJoin counts it).
+  void refuseFar(const char* topic, std::uint64_t cycle, std::uint64_t computed);
   bool takeRestart() {
     const bool r = restart_pending_;
     restart_pending_ = false;
@@ -206,9 +211,19 @@ class JoinedInputsRos : public AxisBlockRos {
   static constexpr std::uint64_t kRestartAfter = 64;
   // An input that waits for the others starts the cycle's late clock (inputWaiting), unless its
   // slot runs ahead (setAhead).
-  bool offerInput(std::size_t slot, std::uint64_t cycle, const Value& value,
+  bool offerInput(const char* topic, std::size_t slot, std::uint64_t cycle, const Value& value,
                   std::uint64_t first_cycle = 0) {
+    const std::uint64_t resyncs = join_.counters().resyncs;
+    const std::uint64_t computed = join_.cycle();
     JoinResult r = join_.offer(slot, cycle, value);
+    if (r == JoinResult::kFar) {
+      refuseFar(topic, cycle, computed);
+      return false;
+    }
+    if (join_.counters().resyncs != resyncs) {
+      resyncNumbering(cycle);
+      ahead_.clear();  // inputs held of the old numbering
+    }
     if (r == JoinResult::kWaiting && !ahead_slot_[slot]) inputWaiting(cycle);
     if (r == JoinResult::kStale && cycle == first_cycle &&
         join_.cycle() > first_cycle + kRestartAfter) {

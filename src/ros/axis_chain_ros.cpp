@@ -68,7 +68,7 @@ void AxisChainRos::onFeedback(const AxisFeedback::ConstPtr& msg) {
 }
 
 void AxisChainRos::offer(std::size_t slot, std::uint64_t cycle, const ChainInput& value) {
-  if (!offerInput(slot, cycle, value)) return;
+  if (!offerInput(slot == 0 ? "reference" : "feedback", slot, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();
   if (takeRestart()) {  // at rest at the new first reference: no history, no estimate
     controller_->reset();

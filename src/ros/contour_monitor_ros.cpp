@@ -9,6 +9,7 @@
 
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/control/cycle_join.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 #include "typed_param.hpp"
 
@@ -161,6 +162,20 @@ void ContourMonitorRos::onReference(std::size_t axis, const AxisReference::Const
 
 void ContourMonitorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
+  // Far ahead of the newest cycle measured: not the cycle master's (CycleJoin's rule), and taken
+  // it would read as a restart at the next real cycle.
+  using Join = CycleJoin<1, int>;
+  if (newest_cycle_ && m->cycle > *newest_cycle_ &&
+      m->cycle - *newest_cycle_ > Join::kMaxDistance) {
+    ++feedback_refused_;
+    ROS_ERROR_THROTTLE(1.0,
+                       "contour monitor: refused feedback of cycle %lu, more than %lu cycles "
+                       "from cycle %lu",
+                       static_cast<unsigned long>(m->cycle),
+                       static_cast<unsigned long>(Join::kMaxDistance),
+                       static_cast<unsigned long>(*newest_cycle_));
+    return;
+  }
   feedback_cycle_[axis] = m->cycle;
   feedback_position_[axis] = m->position;
   feedback_seen_[axis] = true;
@@ -369,6 +384,7 @@ void ContourMonitorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   stat.add("late done events", late_events_);
   stat.add("paths rejected", paths_rejected_);
   stat.add("cycle master restarts", restarts_);
+  stat.add("feedback refused (cycle far off)", feedback_refused_);
 }
 
 }  // namespace pmfbc_motion

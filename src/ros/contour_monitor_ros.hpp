@@ -117,6 +117,7 @@ class ContourMonitorRos {
   // than kEventLag cycles late, programmed paths refused, reports published.
   std::uint64_t non_finite_samples_ = 0, lost_samples_ = 0, late_events_ = 0;
   std::uint64_t paths_rejected_ = 0, reports_ = 0, restarts_ = 0;
+  std::uint64_t feedback_refused_ = 0;  // cycles far ahead of the newest measured
   Eigen::Vector3d tool_ = Eigen::Vector3d::Zero();
 
   std::vector<ros::Subscriber> subs_;

@@ -23,7 +23,7 @@ DdobBlock DdobRos::make(const AxisRuntimeDesign& design, std::size_t /*max_previ
 }
 
 void DdobRos::offer(std::uint64_t cycle, const DdobInput& value) {
-  if (!offerInput(0, cycle, value)) return;
+  if (!offerInput("control", 0, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
   if (takeRestart()) block_->reset();              // no disturbance estimate, no signal history
   const DdobInput& in = join_.value(0);

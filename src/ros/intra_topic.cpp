@@ -44,6 +44,7 @@ DeferObservers::State& DeferObservers::state() {
 
 void DeferObservers::flush() {
   State& s = state();
+  const OwnPublish mark;
   for (std::size_t i = 0; i < s.held.size(); ++i) {
     Held h = std::move(s.held[i]);
     if (h.run != nullptr)

@@ -61,6 +61,7 @@
 #include <vector>
 
 #include "direct_call_queue.hpp"
+#include "own_publish.hpp"
 
 namespace pmfbc_motion {
 
@@ -85,7 +86,7 @@ class DeferObservers {
   template <typename M>
   static void publish(const ros::Publisher& pub, const boost::shared_ptr<const M>& m) {
     State& s = state();
-    if (s.depth == 0) return pub.publish(m);
+    if (s.depth == 0) return publishOwn(pub, m);
     s.held.emplace_back(pub, m, &publishAs<M>);
   }
   // The same for an IntraPublisher's `pub`, and within a scope deliver(m) first, at once: one
@@ -295,6 +296,7 @@ class IntraPublisher {
   // Within a DeferObservers scope: to the direct subscribers at once, through ROS at its end.
   // Outside: through ROS only.
   void publish(const boost::shared_ptr<const M>& m) const {
+    const OwnPublish mark;  // the direct deliveries and roscpp's may run their callbacks here
     DeferObservers::publishBorrowed(
         pub_, m, [this](const boost::shared_ptr<const M>& d) { channel_->deliver(d); });
   }

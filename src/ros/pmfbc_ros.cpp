@@ -31,7 +31,7 @@ FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_
 }
 
 void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, const PmfbcInput& value) {
-  if (!offerInput(slot, cycle, value)) return;
+  if (!offerInput(slot == 0 ? "reference_filtered" : "feedback", slot, cycle, value)) return;
   if (!beginCycle(cycle)) return join_.restart();  // no design yet: a repeat of k may still come
   if (takeRestart()) block_->reset();              // at rest: no error history, no command
   const double rf = join_.value(0).position;

@@ -5,8 +5,17 @@
 // A thread never waits here for another one: a callback added while another thread is running
 // this queue's callbacks is left to that thread, which runs it before it leaves. (Waiting would
 // deadlock: roscpp holds its process-wide publication lock while it delivers an intra-process
-// message, so the bridge's thread arrives here holding it, while a callback started from a TCP
-// message on the poll thread needs that lock to publish its command.)
+// message, so the bridge's thread arrives here holding it, while a callback that runs elsewhere
+// may need that lock to publish its output.)
+//
+// roscpp adds a subscription's callback holding that subscription's lock. Inside one of this
+// stack's own publishes (OwnPublish) the adding thread holds the publication lock already, and the
+// callback runs at once. Anywhere else (roscpp's poll thread with a message from another process,
+// a latched message at subscription) a callback that publishes would take the publication lock
+// after the subscription's, the reverse of every intra-process publish: such a callback is not
+// run there but handed to the fallback queue (a nodelet manager's worker threads), which runs this
+// queue's pending callbacks in their order, holding no roscpp lock. So no message from outside
+// can make the poll thread run, or be handed, a callback of the cycle.
 //
 // What a callback costs is paid by the publisher's thread: meant for a few microseconds of work
 // per message (a controller's cycle), not for blocking calls.
@@ -29,27 +38,30 @@
 
 #include "direct_call_queue.hpp"
 #include "function_callback.hpp"
+#include "own_publish.hpp"
 
 namespace pmfbc_motion {
 
 class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQueue {
  public:
-  SerialInlineQueue() = default;
+  // `fallback` runs what may not run where it is added (the file's header); it must outlive this
+  // queue and be run by threads that hold no roscpp lock (a nodelet's queue, the global queue).
+  explicit SerialInlineQueue(ros::CallbackQueueInterface* fallback) : fallback_(fallback) {}
+  ~SerialInlineQueue() override {
+    fallback_->removeByID(drainOwner());  // waits for a drain running on a worker
+  }
   SerialInlineQueue(const SerialInlineQueue&) = delete;
   SerialInlineQueue& operator=(const SerialInlineQueue&) = delete;
 
+  // roscpp's entry: at once inside this stack's own publish, otherwise on the fallback queue.
   void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      pending_.push_back(Item{callback, owner_id});
-      pending_count_.store(pending_.size());
-      if (!acquire()) {  // the running thread takes it (it empties pending_ before it leaves)
-        if (runner_.load() != std::this_thread::get_id()) ++handed_over_;
-        return;
-      }
-      if (!runPending(lock)) return release(false);
-    }
-    release(true);
+    add(callback, owner_id, OwnPublish::active());
+  }
+
+  // Runs `work` in this queue's serial order: at once, or on the thread running the queue. The
+  // caller holds no roscpp lock (a timer's callback on another queue).
+  void post(std::function<void()> work, std::uint64_t owner_id) {
+    add(FunctionCallback::of(std::move(work)), owner_id, true);
   }
 
   // A direct link's delivery (direct_call_queue.hpp): at once when the queue is idle (nothing
@@ -73,16 +85,17 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
     return true;
   }
 
-  // Runs `work` in this queue's serial order (at once, or on the thread running the queue).
-  void post(std::function<void()> work, std::uint64_t owner_id) {
-    addCallback(FunctionCallback::of(std::move(work)), owner_id);
-  }
-
   // Callbacks added while another thread ran this queue, and run by that thread: their adder
   // (a publisher, the bridge's cycle thread) did not get its answer at once.
   std::uint64_t handedOver() {
     std::lock_guard<std::mutex> lock(mutex_);
     return handed_over_;
+  }
+  // Callbacks added outside this stack's publishes (a message from another process), run by the
+  // fallback queue.
+  std::uint64_t fromOutside() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return from_outside_;
   }
 
   // Forgets the owner's callbacks not yet run and waits for one running on another thread (the
@@ -99,6 +112,44 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
   }
 
  private:
+  void add(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id, bool here) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      pending_.push_back(Item{callback, owner_id});
+      pending_count_.store(pending_.size());
+      if (!here) {
+        ++from_outside_;
+        if (!drain_scheduled_) {
+          drain_scheduled_ = true;
+          fallback_->addCallback(FunctionCallback::of([this] { drain(); }), drainOwner());
+        }
+        return;
+      }
+      if (!acquire()) {  // the running thread takes it (it empties pending_ before it leaves)
+        if (runner_.load() != std::this_thread::get_id()) ++handed_over_;
+        return;
+      }
+      if (!runPending(lock)) return release(false);
+    }
+    release(true);
+  }
+  // On the fallback queue: runs what is pending, unless another thread runs the queue (it takes
+  // what is pending before it leaves).
+  void drain() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      drain_scheduled_ = false;
+    }
+    if (pending_count_.load() == 0 || !acquire()) return;
+    bool recheck = true;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      recheck = runPending(lock);
+    }
+    release(recheck);
+  }
+  std::uint64_t drainOwner() const { return reinterpret_cast<std::uint64_t>(this); }
+
   // The queue is the calling thread's to run (running_ was false), or false: another thread runs
   // it.
   bool acquire() {
@@ -177,10 +228,13 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
   std::atomic<std::thread::id> runner_{};            // that thread (none between runs)
   std::atomic<std::uint64_t> running_owner_{kNone};  // whose callback runs now
   std::atomic<int> removers_{0};                     // threads waiting in removeByID()
-  std::mutex mutex_;                                 // guards pending_ and handed_over_
-  std::condition_variable idle_;                     // a callback returned, for removeByID()
+  std::mutex mutex_;              // guards pending_, handed_over_, from_outside_, drain_scheduled_
+  std::condition_variable idle_;  // a callback returned, for removeByID()
   std::deque<Item> pending_;
   std::uint64_t handed_over_ = 0;
+  std::uint64_t from_outside_ = 0;
+  bool drain_scheduled_ = false;  // a drain() is on the fallback queue
+  ros::CallbackQueueInterface* fallback_;
 };
 
 }  // namespace pmfbc_motion

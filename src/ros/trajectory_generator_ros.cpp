@@ -10,8 +10,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "own_publish.hpp"
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/control/cycle_join.hpp"
 #include "pmfbc_motion/path/contours.hpp"
 #include "pmfbc_motion/path/gcode.hpp"
 #include "typed_param.hpp"
@@ -72,22 +74,49 @@ void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::Co
                        subs_[axis].getTopic().c_str(), static_cast<unsigned long>(m->cycle));
     return;
   }
+  // A cycle far ahead of the last one answered is not the cycle master's (CycleJoin's rule): one
+  // such message would move the numbering to where no feedback follows.
+  using Join = CycleJoin<1, int>;
+  if (last_cycle_ && m->cycle > *last_cycle_ && m->cycle - *last_cycle_ > Join::kMaxDistance) {
+    ++feedback_refused_;
+    ROS_ERROR_THROTTLE(1.0,
+                       "trajectory generator: %s: refused cycle %lu, more than %lu cycles from "
+                       "cycle %lu",
+                       subs_[axis].getTopic().c_str(), static_cast<unsigned long>(m->cycle),
+                       static_cast<unsigned long>(Join::kMaxDistance),
+                       static_cast<unsigned long>(*last_cycle_));
+    return;
+  }
+  // A run of consecutive cycles far behind it is a new numbering (a far cycle had come first).
+  bool resync = false;
+  if (axis == 0 && last_cycle_ && m->cycle + Join::kMaxDistance < *last_cycle_) {
+    far_run_ = far_run_ > 0 && m->cycle == far_run_last_ + 1 ? far_run_ + 1 : 1;
+    far_run_last_ = m->cycle;
+    resync = far_run_ >= Join::kResyncAfter;
+  } else if (axis == 0) {
+    far_run_ = 0;
+  }
   feedback_cycle_[axis] = m->cycle;
   feedback_position_[axis] = m->position;
   feedback_seen_[axis] = true;
+  if (resync) {
+    far_run_ = 0;
+    resync_pending_ = true;
+  }
   for (std::size_t i = 0; i < feedback_cycle_.size(); ++i)
     if (!feedback_seen_[i] || feedback_cycle_[i] != m->cycle) return;
   publishReferences(m->cycle);
 }
 
 void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
-  if (last_cycle_ && k == 0 && *last_cycle_ > 0) {
-    // The cycle master restarted (a bridge loaded again): a new numbering from the axes' present
-    // position; a contour of the old numbering cannot go on.
+  if (last_cycle_ && ((k == 0 && *last_cycle_ > 0) || resync_pending_)) {
+    // The cycle master restarted (a bridge loaded again), or the numbering taken was a far cycle's:
+    // a new numbering from the axes' present position; a contour of the old one cannot go on.
+    resync_pending_ = false;
     ROS_WARN(
-        "trajectory generator: the cycle master restarted (cycle 0 after %lu): references "
+        "trajectory generator: a new cycle numbering (cycle %lu after %lu): references "
         "from the present position",
-        static_cast<unsigned long>(*last_cycle_));
+        static_cast<unsigned long>(k), static_cast<unsigned long>(*last_cycle_));
     ++restarts_;
     if (contour_) {
       ++contours_aborted_;
@@ -145,7 +174,7 @@ void TrajectoryGeneratorRos::publish(std::uint64_t cycle, const Eigen::Vector3d&
     AxisReference::Ptr msg(new AxisReference);
     msg->cycle = cycle;
     msg->position = r[static_cast<Eigen::Index>(i)];
-    reference_pub_[i].publish(msg);
+    publishOwn(reference_pub_[i], msg);  // ZPETC computes it here, inline (own_publish.hpp)
   }
 }
 
@@ -344,6 +373,7 @@ void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrappe
   stat.add("overrides rejected", overrides_rejected_);
   stat.add("cycles skipped", skipped_cycles_);
   stat.add("cycle master restarts", restarts_);
+  stat.add("feedback refused (cycle far off)", feedback_refused_);
   stat.add("last event", last_event_);
   stat.add("bridge", bridge_state_);
 }

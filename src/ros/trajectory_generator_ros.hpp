@@ -94,8 +94,12 @@ class TrajectoryGeneratorRos {
   std::uint64_t contours_aborted_ = 0;
   std::uint64_t requests_refused_ = 0;
   std::uint64_t overrides_rejected_ = 0;
-  std::uint64_t restarts_ = 0;        // feedback cycle 0 after later cycles
-  std::uint64_t skipped_cycles_ = 0;  // feedback cycles that never completed (a gap)
+  std::uint64_t restarts_ = 0;          // feedback cycle 0 after later cycles
+  std::uint64_t skipped_cycles_ = 0;    // feedback cycles that never completed (a gap)
+  std::uint64_t feedback_refused_ = 0;  // cycles far from the last one answered
+  std::uint64_t far_run_ = 0;           // consecutive feedback cycles far behind it (axis 0)
+  std::uint64_t far_run_last_ = 0;
+  bool resync_pending_ = false;
   std::string last_event_;
 
   std::vector<ros::Subscriber> subs_;

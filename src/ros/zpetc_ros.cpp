@@ -31,7 +31,7 @@ void ZpetcRos::onReference(const AxisReference::ConstPtr& msg) {
   const std::size_t max_preview =
       block_ ? block_->current().maxPreview() : (next_ ? next_->maxPreview() : 0);
   // Reference cycles start at max_preview (r(P) comes with feedback(0)).
-  if (!offerInput(0, msg->cycle, msg->position, max_preview)) return;
+  if (!offerInput("reference", 0, msg->cycle, msg->position, max_preview)) return;
   if (msg->cycle < max_preview)
     return rejectInput("reference", msg->cycle, "cycle is below max_preview");
   const std::uint64_t k = msg->cycle - max_preview;

@@ -106,7 +106,7 @@ class IntraTopic : public ::testing::Test {
   }
 
   ros::NodeHandle nh_{"~"};
-  SerialInlineQueue queue_;
+  SerialInlineQueue queue_{ros::getGlobalCallbackQueue()};  // the spinner's: outside publishes
 };
 
 TEST_F(IntraTopic, ChannelsAreOnePerTopicAndType) {
@@ -185,7 +185,8 @@ TEST_F(IntraTopic, ObserversGetTheMessageAtTheScopesEnd) {
   Taken observed;
   Sub sub;
   take(sub, "deferred", 10, taken);
-  SerialInlineQueue observer_queue;  // runs the observer inside roscpp's publish
+  SerialInlineQueue observer_queue(
+      ros::getGlobalCallbackQueue());  // runs the observer inside roscpp's publish
   ros::Subscriber observer = observe("deferred", 10, observed, &observer_queue);
   ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
   {
@@ -207,7 +208,8 @@ TEST_F(IntraTopic, ObserversGetTheMessageAtTheScopesEnd) {
 TEST_F(IntraTopic, LaterWorkRunsAtTheScopesEndInOrderKeepingItsOwner) {
   IntraPublisher<Command> pub(nh_, "later", 10);
   Taken observed;
-  SerialInlineQueue observer_queue;  // runs the observer inside roscpp's publish
+  SerialInlineQueue observer_queue(
+      ros::getGlobalCallbackQueue());  // runs the observer inside roscpp's publish
   ros::Subscriber observer = observe("later", 10, observed, &observer_queue);
   ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; })) << "no ROS link";
   struct Owner {
@@ -282,7 +284,7 @@ TEST_F(IntraTopic, ShutdownWaitsForACallbackRunningOnAnotherThread) {
 TEST_F(IntraTopic, APublisherGoingWaitsForTheScopesThatHoldItsPublishes) {
   auto pub = std::make_unique<IntraPublisher<Command>>(nh_, "borrowed", 10);
   Taken observed;
-  SerialInlineQueue observer_queue;
+  SerialInlineQueue observer_queue(ros::getGlobalCallbackQueue());
   ros::Subscriber observer = observe("borrowed", 10, observed, &observer_queue);
   ASSERT_TRUE(waitFor([&] { return pub->getNumSubscribers() > 0; })) << "no ROS link";
   Gate held;
@@ -319,7 +321,8 @@ TEST_F(IntraTopic, APublisherGoingWaitsForTheScopesThatHoldItsPublishes) {
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_intra_topic");
-  ros::AsyncSpinner spinner(1);  // the global queue (nothing here uses it) and roscpp's own work
+  ros::AsyncSpinner spinner(
+      1);  // the global queue (the inline queues' fallback), roscpp's own work
   spinner.start();
   const int result = RUN_ALL_TESTS();
   ros::shutdown();

@@ -100,5 +100,70 @@ TEST(CycleJoin, RestartAcceptsANewNumbering) {
   EXPECT_EQ(j.counters().joined, 2u);
 }
 
+// One message with an absurd cycle (another process's, 2^64 - 1 or 10^6 ahead) must not move the
+// join to where no real input follows it.
+TEST(CycleJoin, RefusesACycleFarAheadOfTheOneComputedLast) {
+  using Join = CycleJoin<2, double>;
+  Join j;
+  j.offer(0, 500, 1.0);
+  j.offer(1, 500, 1.0);
+  EXPECT_EQ(j.offer(0, UINT64_MAX, 9.0), JoinResult::kFar);
+  EXPECT_EQ(j.offer(1, 500 + 1000000, 9.0), JoinResult::kFar);
+  EXPECT_EQ(j.offer(0, 501 + Join::kMaxDistance, 9.0), JoinResult::kFar);
+  EXPECT_EQ(j.counters().far, 3u);
+  // The boundary is taken, and the cell's next cycle completes as if nothing had come.
+  EXPECT_EQ(j.offer(0, 500 + Join::kMaxDistance, 9.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.offer(0, 501, 2.0), JoinResult::kOutOfOrder);  // behind what slot 0 waits with
+  Join k;
+  k.offer(0, 500, 1.0);
+  k.offer(1, 500, 1.0);
+  k.offer(0, UINT64_MAX, 9.0);
+  EXPECT_EQ(k.offer(0, 501, 2.0), JoinResult::kWaiting);
+  EXPECT_EQ(k.offer(1, 501, 3.0), JoinResult::kComplete);
+  EXPECT_EQ(k.value(0), 2.0);
+  EXPECT_EQ(k.counters().dropped(), 1u);
+}
+
+// Before any cycle is computed there is nothing to measure against: a far cycle waiting on one
+// input is dropped by the next input far behind it (the cell's), on either slot.
+TEST(CycleJoin, BeforeAnyCycleAnInputWaitingFarAheadIsDroppedByTheCellsInputs) {
+  CycleJoin<2, double> j;
+  EXPECT_EQ(j.offer(0, UINT64_MAX, 9.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.offer(1, 300, 1.0), JoinResult::kWaiting) << "the far one is dropped, not this";
+  EXPECT_EQ(j.counters().far, 1u);
+  EXPECT_EQ(j.offer(0, 300, 2.0), JoinResult::kComplete);
+  CycleJoin<1, double> one;
+  EXPECT_EQ(one.offer(0, 1000000, 9.0), JoinResult::kComplete);  // nothing to tell it from
+  // ... but the cell's cycles that follow, far behind it, take the join back (resync).
+  JoinResult r = JoinResult::kStale;
+  std::uint64_t k = 300;
+  for (; k < 300 + CycleJoin<1, double>::kResyncAfter; ++k) r = one.offer(0, k, 1.0);
+  EXPECT_EQ(r, JoinResult::kComplete) << "after " << CycleJoin<1, double>::kResyncAfter;
+  EXPECT_EQ(one.cycle(), k - 1);
+  EXPECT_EQ(one.counters().resyncs, 1u);
+  const std::uint64_t runs_stale = CycleJoin<1, double>::kResyncAfter - 1;
+  EXPECT_EQ(one.counters().stale, runs_stale);
+  EXPECT_EQ(one.offer(0, k, 1.0), JoinResult::kComplete) << "the new numbering goes on";
+}
+
+// An old input now and then is stale, never a new numbering: only a run of consecutive cycles is.
+TEST(CycleJoin, OnlyARunOfConsecutiveFarCyclesResyncs) {
+  using Join = CycleJoin<1, double>;
+  Join j;
+  j.offer(0, 100000, 1.0);
+  for (std::uint64_t i = 0; i < 3 * Join::kResyncAfter; ++i) {
+    EXPECT_EQ(j.offer(0, 10 + 2 * i, 1.0), JoinResult::kStale) << "not consecutive";
+    if (i % 4 == 0) {
+      EXPECT_EQ(j.offer(0, 100001 + i / 4, 1.0), JoinResult::kComplete);
+    }
+  }
+  EXPECT_EQ(j.counters().resyncs, 0u);
+  // Near the last cycle computed, old inputs never resync however many come in a row.
+  const std::uint64_t last = j.cycle();
+  for (std::uint64_t i = 0; i < 2 * Join::kResyncAfter; ++i)
+    EXPECT_EQ(j.offer(0, last - 100 + i, 1.0), JoinResult::kStale);
+  EXPECT_EQ(j.counters().resyncs, 0u);
+}
+
 }  // namespace
 }  // namespace pmfbc_motion

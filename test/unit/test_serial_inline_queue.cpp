@@ -14,6 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include <ros/callback_queue.h>
+
 #include "../../src/ros/cycle_thread_queue.hpp"
 #include "../../src/ros/function_callback.hpp"
 #include "../../src/ros/serial_inline_queue.hpp"
@@ -23,15 +25,27 @@ namespace {
 
 using namespace std::chrono_literals;
 
-TEST(SerialInlineQueue, RunsACallbackAtOnceOnTheThreadThatAddsIt) {
-  SerialInlineQueue q;
+// roscpp's addCallback inside one of the stack's own publishes (own_publish.hpp), where the queue
+// runs callbacks at once: what every test below but the outside ones does.
+void addInPublish(SerialInlineQueue& q, const ros::CallbackInterfacePtr& callback,
+                  std::uint64_t owner) {
+  const OwnPublish mark;
+  q.addCallback(callback, owner);
+}
+
+class SerialInlineQueueTest : public testing::Test {
+ protected:
+  ros::CallbackQueue fallback_;  // plays the nodelet manager's queue
+  SerialInlineQueue q{&fallback_};
+};
+
+TEST_F(SerialInlineQueueTest, RunsACallbackAtOnceOnTheThreadThatAddsIt) {
   std::thread::id ran_on;
-  q.addCallback(FunctionCallback::of([&] { ran_on = std::this_thread::get_id(); }), 1);
+  addInPublish(q, FunctionCallback::of([&] { ran_on = std::this_thread::get_id(); }), 1);
   EXPECT_EQ(ran_on, std::this_thread::get_id());
 }
 
-TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
   std::mutex publication_lock;  // plays roscpp's: held by the adder, needed by the running callback
   std::promise<void> first_started;
   std::vector<int> order;
@@ -39,20 +53,20 @@ TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
   // Held before the runner starts, so that its callback is still running when the second comes.
   std::unique_lock<std::mutex> held(publication_lock);
   std::thread runner([&] {
-    q.addCallback(FunctionCallback::of([&] {
-                    first_started.set_value();
-                    std::lock_guard<std::mutex> lock(publication_lock);  // publishes its output
-                    order.push_back(1);
-                  }),
-                  1);
+    addInPublish(q, FunctionCallback::of([&] {
+                   first_started.set_value();
+                   std::lock_guard<std::mutex> lock(publication_lock);  // publishes its output
+                   order.push_back(1);
+                 }),
+                 1);
   });
   first_started.get_future().wait();
   auto added = std::async(std::launch::async, [&] {
-    q.addCallback(FunctionCallback::of([&] {
-                    second_ran_on = std::this_thread::get_id();
-                    order.push_back(2);
-                  }),
-                  2);
+    addInPublish(q, FunctionCallback::of([&] {
+                   second_ran_on = std::this_thread::get_id();
+                   order.push_back(2);
+                 }),
+                 2);
   });
   // A queue that waited for the running callback would deadlock here (it waits for our lock).
   ASSERT_EQ(added.wait_for(5s), std::future_status::ready) << "addCallback waited for the runner";
@@ -65,14 +79,13 @@ TEST(SerialInlineQueue, NeverWaitsForAnotherThreadThatThreadRunsTheCallback) {
   EXPECT_EQ(q.handedOver(), 1u) << "the second callback, run by the runner, is counted";
 }
 
-TEST(SerialInlineQueue, ACallbackAddedFromInsideACallbackIsNotCountedAsHandedOver) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, ACallbackAddedFromInsideACallbackIsNotCountedAsHandedOver) {
   int ran = 0;
-  q.addCallback(FunctionCallback::of([&] {
-                  ++ran;
-                  q.addCallback(FunctionCallback::of([&] { ++ran; }), 2);  // runs after this one
-                }),
-                1);
+  addInPublish(q, FunctionCallback::of([&] {
+                 ++ran;
+                 addInPublish(q, FunctionCallback::of([&] { ++ran; }), 2);  // runs after this one
+               }),
+               1);
   EXPECT_EQ(ran, 2);
   EXPECT_EQ(q.handedOver(), 0u) << "the same thread ran it";
 }
@@ -102,8 +115,7 @@ struct Serialised {
   std::vector<std::vector<int>> seen;
 };
 
-TEST(SerialInlineQueue, RunsCallbacksOneAtATimeAndEachThreadsInItsOrder) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, RunsCallbacksOneAtATimeAndEachThreadsInItsOrder) {
   constexpr int kThreads = 4;
   constexpr int kEach = 5000;
   Serialised ran(kThreads);
@@ -111,15 +123,14 @@ TEST(SerialInlineQueue, RunsCallbacksOneAtATimeAndEachThreadsInItsOrder) {
   for (int t = 0; t < kThreads; ++t)
     threads.emplace_back([&, t] {
       for (int i = 0; i < kEach; ++i)
-        q.addCallback(FunctionCallback::of([&, t, i] { ran.take(t, i); }),
-                      static_cast<std::uint64_t>(t + 1));
+        addInPublish(q, FunctionCallback::of([&, t, i] { ran.take(t, i); }),
+                     static_cast<std::uint64_t>(t + 1));
     });
   for (std::thread& th : threads) th.join();
   ran.check(kEach);
 }
 
-TEST(SerialInlineQueue, RemoveByIdForgetsWhatWaitsAndWaitsForWhatRuns) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, RemoveByIdForgetsWhatWaitsAndWaitsForWhatRuns) {
   std::promise<void> started;
   std::promise<void> release;
   std::shared_future<void> released = release.get_future().share();
@@ -127,17 +138,17 @@ TEST(SerialInlineQueue, RemoveByIdForgetsWhatWaitsAndWaitsForWhatRuns) {
   std::atomic<bool> forgotten_ran{false};
   std::atomic<bool> kept_ran{false};
   std::thread runner([&] {
-    q.addCallback(FunctionCallback::of([&] {
-                    started.set_value();
-                    released.wait();
-                    first_done = true;
-                  }),
-                  7);
+    addInPublish(q, FunctionCallback::of([&] {
+                   started.set_value();
+                   released.wait();
+                   first_done = true;
+                 }),
+                 7);
   });
   started.get_future().wait();
-  q.addCallback(FunctionCallback::of([&] { forgotten_ran = true; }),
-                8);  // left to the runner: pending
-  q.addCallback(FunctionCallback::of([&] { kept_ran = true; }), 9);
+  addInPublish(q, FunctionCallback::of([&] { forgotten_ran = true; }),
+               8);  // left to the runner: pending
+  addInPublish(q, FunctionCallback::of([&] { kept_ran = true; }), 9);
   q.removeByID(8);
   auto removed = std::async(std::launch::async, [&] { q.removeByID(7); });
   EXPECT_EQ(removed.wait_for(100ms), std::future_status::timeout)
@@ -150,34 +161,31 @@ TEST(SerialInlineQueue, RemoveByIdForgetsWhatWaitsAndWaitsForWhatRuns) {
   EXPECT_TRUE(kept_ran);
 }
 
-TEST(SerialInlineQueue, ACallbackThatSaysTryAgainRunsAtTheNextArrival) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, ACallbackThatSaysTryAgainRunsAtTheNextArrival) {
   int calls = 0;
-  q.addCallback(boost::make_shared<FunctionCallback>([&] {
-                  return ++calls == 1 ? ros::CallbackInterface::TryAgain
-                                      : ros::CallbackInterface::Success;
-                }),
-                1);
+  addInPublish(q, boost::make_shared<FunctionCallback>([&] {
+                 return ++calls == 1 ? ros::CallbackInterface::TryAgain
+                                     : ros::CallbackInterface::Success;
+               }),
+               1);
   EXPECT_EQ(calls, 1);
   bool next_ran = false;
-  q.addCallback(FunctionCallback::of([&] { next_ran = true; }), 2);
+  addInPublish(q, FunctionCallback::of([&] { next_ran = true; }), 2);
   EXPECT_EQ(calls, 2);
   EXPECT_TRUE(next_ran);
 }
 
-TEST(SerialInlineQueue, ACallbackThatThrowsLeavesTheQueueUsable) {
-  SerialInlineQueue q;
-  q.addCallback(FunctionCallback::of([] { throw std::runtime_error("boom"); }), 1);
+TEST_F(SerialInlineQueueTest, ACallbackThatThrowsLeavesTheQueueUsable) {
+  addInPublish(q, FunctionCallback::of([] { throw std::runtime_error("boom"); }), 1);
   bool ran = false;
-  q.addCallback(FunctionCallback::of([&] { ran = true; }), 2);
+  addInPublish(q, FunctionCallback::of([&] { ran = true; }), 2);
   EXPECT_TRUE(ran);
 }
 
-TEST(SerialInlineQueue, PostedWorkRunsInTheSameOrder) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, PostedWorkRunsInTheSameOrder) {
   std::vector<int> order;
   q.post([&] { order.push_back(1); }, 3);
-  q.addCallback(FunctionCallback::of([&] { order.push_back(2); }), 4);
+  addInPublish(q, FunctionCallback::of([&] { order.push_back(2); }), 4);
   EXPECT_EQ(order, (std::vector<int>{1, 2}));
 }
 
@@ -186,8 +194,90 @@ void record(void* ran) {
   *static_cast<std::thread::id*>(ran) = std::this_thread::get_id();
 }
 
-TEST(SerialInlineQueue, CallNowRunsAtOnceWhenIdleAndThenWhatOthersAddedMeanwhile) {
-  SerialInlineQueue q;
+// Outside this stack's own publishes (roscpp's poll thread with a message from another process):
+// the callback is left to the fallback queue, not run on the adding thread.
+TEST_F(SerialInlineQueueTest, ACallbackAddedOutsideAnOwnPublishRunsOnTheFallbackQueue) {
+  std::thread::id ran_on;
+  std::thread([&] {
+    q.addCallback(FunctionCallback::of([&] { ran_on = std::this_thread::get_id(); }), 1);
+  }).join();
+  EXPECT_EQ(ran_on, std::thread::id()) << "ran on the thread that added it";
+  fallback_.callAvailable();
+  EXPECT_EQ(ran_on, std::this_thread::get_id()) << "not run by the fallback queue";
+  EXPECT_EQ(q.fromOutside(), 1u);
+  std::thread::id idle;
+  EXPECT_TRUE(q.callNow(2, &record, &idle)) << "the queue was left busy";
+}
+
+// The deadlock of a callback run inline on roscpp's poll thread: the poll thread holds a
+// subscription's lock while it adds the callback, which publishes (the publication lock); a
+// publisher in this process holds the publication lock and then needs that subscription's lock
+// (roscpp's order). The poll thread must come back at once, its callback run later where no lock is
+// held. (Timed locks: a deadlock fails the test instead of hanging it.)
+TEST_F(SerialInlineQueueTest, APollThreadHoldingASubscriptionLockNeverRunsACallbackThatPublishes) {
+  std::timed_mutex publication;
+  std::timed_mutex subscription;
+  std::promise<void> publication_held;
+  std::promise<void> subscription_held;
+  std::atomic<bool> published{false};
+  std::atomic<bool> callback_blocked{false};
+  const auto callback = FunctionCallback::of([&] {
+    if (!publication.try_lock_for(1s)) {
+      callback_blocked = true;
+      return;
+    }
+    published = true;
+    publication.unlock();
+  });
+  bool publisher_got_subscription = false;
+  std::thread publisher([&] {
+    std::unique_lock<std::timed_mutex> pub(publication);
+    publication_held.set_value();
+    subscription_held.get_future().wait();
+    std::unique_lock<std::timed_mutex> sub(subscription, 1s);
+    publisher_got_subscription = sub.owns_lock();
+  });
+  publication_held.get_future().wait();
+  std::thread poll([&] {
+    std::lock_guard<std::timed_mutex> sub(subscription);
+    subscription_held.set_value();
+    q.addCallback(callback, 1);         // no OwnPublish: a message from another process
+    std::this_thread::sleep_for(50ms);  // still holding the subscription, as roscpp may
+  });
+  poll.join();
+  publisher.join();
+  EXPECT_TRUE(publisher_got_subscription) << "the publisher waited for the poll thread";
+  EXPECT_FALSE(callback_blocked) << "the callback ran on the poll thread, under its lock";
+  EXPECT_FALSE(published) << "run before the fallback queue ran it";
+  fallback_.callAvailable();
+  EXPECT_TRUE(published);
+}
+
+// What came from outside and waits for the fallback runs first when the next callback comes from
+// inside a publish: the order of arrival holds whichever thread runs the queue.
+TEST_F(SerialInlineQueueTest, CallbacksFromOutsideAndInsideRunInArrivalOrder) {
+  std::vector<int> order;
+  std::thread([&] { q.addCallback(FunctionCallback::of([&] { order.push_back(1); }), 1); }).join();
+  addInPublish(q, FunctionCallback::of([&] { order.push_back(2); }), 2);
+  EXPECT_EQ(order, (std::vector<int>{1, 2}));
+  fallback_.callAvailable();  // its drain finds nothing left
+  EXPECT_EQ(order, (std::vector<int>{1, 2}));
+}
+
+// A queue that goes (its nodelet unloaded) before the fallback ran its drain leaves nothing
+// behind on the fallback queue that would reach it.
+TEST_F(SerialInlineQueueTest, AQueueGoneBeforeItsFallbackRanLeavesNothingThere) {
+  bool ran = false;
+  {
+    SerialInlineQueue gone(&fallback_);
+    gone.addCallback(FunctionCallback::of([&] { ran = true; }), 1);
+  }
+  fallback_.callAvailable();
+  EXPECT_FALSE(ran);
+  EXPECT_TRUE(fallback_.isEmpty());
+}
+
+TEST_F(SerialInlineQueueTest, CallNowRunsAtOnceWhenIdleAndThenWhatOthersAddedMeanwhile) {
   std::thread::id ran_on;
   EXPECT_TRUE(q.callNow(7, &record, &ran_on));
   EXPECT_EQ(ran_on, std::this_thread::get_id());
@@ -201,11 +291,11 @@ TEST(SerialInlineQueue, CallNowRunsAtOnceWhenIdleAndThenWhatOthersAddedMeanwhile
     auto* c = static_cast<Context*>(p);
     c->direct_at = ++c->order;
     std::thread([c] {
-      c->q->addCallback(FunctionCallback::of([c] {
-                          c->added_ran_on = std::this_thread::get_id();
-                          c->added_at = ++c->order;
-                        }),
-                        8);
+      addInPublish(*c->q, FunctionCallback::of([c] {
+        c->added_ran_on = std::this_thread::get_id();
+        c->added_at = ++c->order;
+      }),
+                   8);
     }).join();
   };
   EXPECT_TRUE(q.callNow(7, call, &c));
@@ -215,17 +305,16 @@ TEST(SerialInlineQueue, CallNowRunsAtOnceWhenIdleAndThenWhatOthersAddedMeanwhile
   EXPECT_EQ(q.handedOver(), 1u);
 }
 
-TEST(SerialInlineQueue, CallNowRunsNothingWhileAnotherThreadRunsTheQueueOrACallbackWaits) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, CallNowRunsNothingWhileAnotherThreadRunsTheQueueOrACallbackWaits) {
   std::promise<void> started;
   std::promise<void> release;
   std::shared_future<void> released = release.get_future().share();
   std::thread runner([&] {
-    q.addCallback(FunctionCallback::of([&] {
-                    started.set_value();
-                    released.wait();
-                  }),
-                  1);
+    addInPublish(q, FunctionCallback::of([&] {
+                   started.set_value();
+                   released.wait();
+                 }),
+                 1);
   });
   started.get_future().wait();
   std::thread::id ran_on;
@@ -235,15 +324,15 @@ TEST(SerialInlineQueue, CallNowRunsNothingWhileAnotherThreadRunsTheQueueOrACallb
   runner.join();
   // A callback kept for later (it answered TryAgain) waits: a direct call must not overtake it.
   bool again = true;
-  q.addCallback(boost::make_shared<FunctionCallback>([&] {
-                  return again ? ros::CallbackInterface::TryAgain : ros::CallbackInterface::Success;
-                }),
-                3);
+  addInPublish(q, boost::make_shared<FunctionCallback>([&] {
+                 return again ? ros::CallbackInterface::TryAgain : ros::CallbackInterface::Success;
+               }),
+               3);
   EXPECT_FALSE(q.callNow(2, &record, &ran_on)) << "overtook a waiting callback";
   again = false;
   EXPECT_FALSE(q.callNow(2, &record, &ran_on)) << "the kept callback waits for the next arrival";
   bool next_ran = false;
-  q.addCallback(FunctionCallback::of([&] { next_ran = true; }), 4);  // the kept one, then this
+  addInPublish(q, FunctionCallback::of([&] { next_ran = true; }), 4);  // the kept one, then this
   EXPECT_TRUE(next_ran);
   EXPECT_TRUE(q.callNow(2, &record, &ran_on)) << "idle again";
   EXPECT_EQ(ran_on, std::this_thread::get_id());
@@ -261,8 +350,7 @@ struct Mixed {
   }
 };
 
-TEST(SerialInlineQueue, DirectCallsAndQueuedCallbacksFromManyThreadsRunOneAtATimeInOrder) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, DirectCallsAndQueuedCallbacksFromManyThreadsRunOneAtATimeInOrder) {
   constexpr int kThreads = 4;
   constexpr int kEach = 20000;
   Serialised ran(kThreads);
@@ -277,7 +365,7 @@ TEST(SerialInlineQueue, DirectCallsAndQueuedCallbacksFromManyThreadsRunOneAtATim
           ++direct;
           continue;
         }
-        q.addCallback(FunctionCallback::of([m]() mutable { Mixed::run(&m); }), owner);
+        addInPublish(q, FunctionCallback::of([m]() mutable { Mixed::run(&m); }), owner);
       }
     });
   for (std::thread& th : threads) th.join();
@@ -289,8 +377,7 @@ TEST(SerialInlineQueue, DirectCallsAndQueuedCallbacksFromManyThreadsRunOneAtATim
 
 // removeByID() waits for a direct call of its owner running on another thread, and returns at once
 // from inside one.
-TEST(SerialInlineQueue, RemoveByIdWaitsForADirectCallRunningElsewhere) {
-  SerialInlineQueue q;
+TEST_F(SerialInlineQueueTest, RemoveByIdWaitsForADirectCallRunningElsewhere) {
   struct Context {
     SerialInlineQueue* q;
     std::promise<void> started;
@@ -322,7 +409,7 @@ TEST(SerialInlineQueue, RemoveByIdWaitsForADirectCallRunningElsewhere) {
 }
 
 TEST(CycleThreadQueue, CallNowRunsAtOnceOnTheCycleThreadOnly) {
-  SerialInlineQueue others;
+  ros::CallbackQueue others;
   CycleThreadQueue q(others);
   std::thread::id ran_on;
   std::thread([&] {

@@ -1,0 +1,269 @@
+// rostest: the whole cell (cell.launch, ~mode lockstep or realtime, ~fused) and messages on the
+// topics of its cycle from another process: this one, as anyone on the cell's network could send
+// them. Whatever comes, the cycle goes on, the services answer, recover works once the cause is
+// gone, and a contour runs afterwards:
+//   - a burst of 1,000 plausible references for future cycles on /cell/x/reference (roscpp's poll
+//     thread must never run a controller's callback inline, where it would take roscpp's
+//     publication lock after a subscription's: the deadlock against the generator's publishes);
+//   - 200 feedback messages with an infinite velocity on /cell/x/feedback, 1 ms apart (in realtime
+//     they met the bridge's cycle thread in a controller's queue: the same deadlock);
+//   - absurd cycle numbers (2^64 - 1, the present cycle + 10^6) on the feedback of both axes, on
+//     x's reference and on x's control: refused and counted by every block and observer, none of
+//     them wedged, the bridge never faulted.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <pmfbc_motion/AxisControl.h>
+#include <pmfbc_motion/AxisFeedback.h>
+#include <pmfbc_motion/AxisReference.h>
+#include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/ContourReport.h>
+#include <pmfbc_motion/RunContour.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/Trigger.h>
+
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "run_contour.hpp"
+#include "spin_until.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+class Cell {
+ public:
+  Cell() {
+    ros::NodeHandle("~").param("fused", fused_, false);
+    subs_.push_back(nh_.subscribe<BridgeStatus>(
+        "/cell/bridge_status", 100, [this](const BridgeStatus::ConstPtr& m) { status_ = *m; }));
+    subs_.push_back(nh_.subscribe<sensor_msgs::JointState>(
+        "/cell/joint_states", 100, [this](const sensor_msgs::JointState::ConstPtr& m) {
+          if (m->position.size() >= 2) position_ = {m->position[0], m->position[1]};
+        }));
+    subs_.push_back(nh_.subscribe<ContourReport>(
+        "/cell/report", 10,
+        [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
+    subs_.push_back(nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+        "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+          for (const auto& st : m->status)
+            for (const auto& kv : st.values) diagnostics_[st.name][kv.key] = kv.value;
+        }));
+  }
+
+  // The counter `key` of the diagnostics status whose name ends with `task`; nullopt while there
+  // is none.
+  std::optional<long> counter(const std::string& task, const std::string& key) const {
+    for (const auto& [name, values] : diagnostics_)
+      if (name.size() >= task.size() &&
+          name.compare(name.size() - task.size(), task.size(), task) == 0 && values.count(key))
+        return std::stol(values.at(key));
+    return std::nullopt;
+  }
+  // Until `task`'s counter `key` is at least `at_least`; false (and the test fails, naming the
+  // figure) when it does not get there in `timeout` or does not exist.
+  bool counterReaches(const std::string& task, const std::string& key, long at_least,
+                      double timeout = 10.0) {
+    const bool ok = test::spinUntil(
+        [&] {
+          const auto c = counter(task, key);
+          return c && *c >= at_least;
+        },
+        timeout);
+    const auto c = counter(task, key);
+    EXPECT_TRUE(ok) << task << " '" << key
+                    << "': " << (c ? std::to_string(*c) : std::string("not in the diagnostics"))
+                    << ", expected >= " << at_least;
+    return ok;
+  }
+
+  // The block of axis x that takes `input` (reference, feedback or control) in this cell.
+  std::string block(const std::string& input) const {
+    if (fused_) return "chain x";
+    return (input == "reference"  ? "zpetc"
+            : input == "feedback" ? "pmfbc"
+                                  : "ddob") +
+           std::string(" x");
+  }
+
+  // The bridge's cycle advances by `cycles` within `timeout` wall seconds.
+  bool cycleGoesOn(std::uint64_t cycles, double timeout) {
+    const std::uint64_t from = status_.cycle;
+    return test::spinUntil([&] { return status_.cycle >= from + cycles; }, timeout);
+  }
+
+  // /cell/recover's answer within `timeout` wall seconds; nullopt when it does not come (a caller
+  // stuck in a hung service is left behind: the test has failed by then).
+  static std::optional<std_srvs::Trigger::Response> recover(double timeout = 5.0) {
+    auto answer = std::make_shared<std::promise<std_srvs::Trigger::Response>>();
+    std::future<std_srvs::Trigger::Response> f = answer->get_future();
+    std::thread([answer] {
+      std_srvs::Trigger t;
+      if (!ros::service::call("/cell/recover", t)) t.response.message = "the call failed";
+      answer->set_value(t.response);
+    }).detach();
+    if (f.wait_for(std::chrono::duration<double>(timeout)) != std::future_status::ready)
+      return std::nullopt;
+    return f.get();
+  }
+
+  // Running again: recover, repeated until the cause is gone (a controller that took a future
+  // reference catches up with the cell's), within `timeout` wall seconds.
+  void runningAgain(double timeout = 30.0) {
+    std::string last;
+    const bool running = test::spinUntil(
+        [&] {
+          if (status_.state == "running") return true;
+          const auto r = recover();
+          EXPECT_TRUE(r) << "/cell/recover did not answer within 5 s";
+          if (!r) return true;
+          last = r->message;
+          test::spinUntil([] { return false; }, 0.2);
+          return false;
+        },
+        timeout);
+    ASSERT_TRUE(running) << "the bridge is " << status_.state << " (" << status_.reason
+                         << "), recover says: " << last;
+    ASSERT_EQ(status_.state, "running") << status_.reason;
+  }
+
+  // A publisher of `topic` from this process, linked to the cell's manager (every subscriber of
+  // the cell is in it: one link); `linked` false for a topic the cell does not take.
+  template <typename M>
+  ros::Publisher advertise(const std::string& topic, bool linked = true) {
+    ros::Publisher p = nh_.advertise<M>(topic, 2000);
+    if (linked) {
+      EXPECT_TRUE(test::spinUntil([&] { return p.getNumSubscribers() > 0; }, 20.0))
+          << topic << ": nobody subscribes";
+    }
+    return p;
+  }
+
+  ros::NodeHandle nh_;
+  bool fused_ = false;
+  std::vector<ros::Subscriber> subs_;
+  BridgeStatus status_;
+  std::array<double, 2> position_{NAN, NAN};
+  std::map<std::uint32_t, ContourReport> reports_;
+  std::map<std::string, std::map<std::string, std::string>> diagnostics_;
+};
+
+Cell* cell = nullptr;
+
+TEST(OutsideInputs, TheCellRuns) {
+  ASSERT_TRUE(test::spinUntil(
+      [&] { return cell->status_.state == "running" && cell->status_.cycle > 1000; }, 60.0))
+      << "the cell did not start: " << cell->status_.state << " " << cell->status_.reason;
+  ASSERT_TRUE(test::spinUntil([&] { return std::isfinite(cell->position_[0]); }, 10.0))
+      << "no /cell/joint_states";
+}
+
+TEST(OutsideInputs, ABurstOfFutureReferencesDoesNotStopTheCycle) {
+  cell->runningAgain();
+  // The x block, the bridge (following error) and the monitor subscribe.
+  ros::Publisher pub = cell->advertise<AxisReference>("/cell/x/reference");
+  const std::uint64_t c = cell->status_.cycle;
+  for (std::uint64_t i = 0; i < 1000; ++i) {
+    AxisReference r;
+    r.cycle = c + 100 + i;
+    r.position = cell->position_[0];  // where x is: plausible
+    pub.publish(r);
+  }
+  EXPECT_TRUE(cell->cycleGoesOn(5000, 30.0))
+      << "the cycle stopped at " << cell->status_.cycle << " (" << cell->status_.state << ")";
+  const auto r = Cell::recover();
+  ASSERT_TRUE(r) << "/cell/recover did not answer within 5 s";
+  cell->runningAgain();
+  EXPECT_TRUE(cell->cycleGoesOn(2000, 20.0));
+}
+
+TEST(OutsideInputs, BadFeedbackFromAnotherProcessIsRefusedAndTheCycleGoesOn) {
+  cell->runningAgain();
+  const long before = cell->counter(cell->block("feedback"), "invalid").value_or(0);
+  // The x block, the trajectory generator and the monitor subscribe.
+  ros::Publisher pub = cell->advertise<AxisFeedback>("/cell/x/feedback");
+  for (int i = 0; i < 200; ++i) {
+    AxisFeedback f;
+    f.cycle = cell->status_.cycle + 5;
+    f.position = cell->position_[0];
+    f.velocity = std::numeric_limits<double>::infinity();
+    pub.publish(f);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ros::spinOnce();
+  }
+  EXPECT_TRUE(cell->cycleGoesOn(3000, 20.0))
+      << "the cycle stopped at " << cell->status_.cycle << " (" << cell->status_.state << ")";
+  const auto r = Cell::recover();
+  EXPECT_TRUE(r) << "/cell/recover did not answer within 5 s";
+  EXPECT_EQ(cell->status_.state, "running") << "a refused input faulted: " << cell->status_.reason;
+  cell->counterReaches(cell->block("feedback"), "invalid", before + 200);
+}
+
+TEST(OutsideInputs, AbsurdCycleNumbersAreRefusedAndWedgeNothing) {
+  cell->runningAgain();
+  const auto far = [&](int which) {
+    return which == 0 ? std::numeric_limits<std::uint64_t>::max() : cell->status_.cycle + 1000000;
+  };
+  const std::map<std::string, long> far_before = {
+      {"reference", cell->counter(cell->block("reference"), "far from the cycle").value_or(0)},
+      {"feedback", cell->counter(cell->block("feedback"), "far from the cycle").value_or(0)},
+      {"control", cell->counter(cell->block("control"), "far from the cycle").value_or(0)}};
+  ros::Publisher fx = cell->advertise<AxisFeedback>("/cell/x/feedback");
+  ros::Publisher fy = cell->advertise<AxisFeedback>("/cell/y/feedback");
+  ros::Publisher rx = cell->advertise<AxisReference>("/cell/x/reference");
+  ros::Publisher ux = cell->advertise<AxisControl>("/cell/x/control", !cell->fused_);
+  for (int which = 0; which < 2; ++which) {
+    for (std::size_t axis = 0; axis < 2; ++axis) {
+      AxisFeedback f;
+      f.cycle = far(which);
+      f.position = cell->position_[axis];
+      (axis == 0 ? fx : fy).publish(f);
+    }
+    AxisReference r;
+    r.cycle = far(which);
+    r.position = cell->position_[0];
+    rx.publish(r);
+    AxisControl u;
+    u.cycle = far(which);
+    ux.publish(u);
+  }
+  EXPECT_TRUE(cell->cycleGoesOn(3000, 20.0))
+      << "the cycle stopped at " << cell->status_.cycle << " (" << cell->status_.state << ")";
+  EXPECT_EQ(cell->status_.state, "running") << "a refused cycle faulted: " << cell->status_.reason;
+  cell->counterReaches(cell->block("reference"), "far from the cycle",
+                       far_before.at("reference") + 2);
+  cell->counterReaches(cell->block("feedback"), "far from the cycle",
+                       far_before.at("feedback") + 2);
+  if (!cell->fused_)
+    cell->counterReaches(cell->block("control"), "far from the cycle",
+                         far_before.at("control") + 2);
+  cell->counterReaches("trajectory generator", "feedback refused (cycle far off)", 2);
+  cell->counterReaches("contour monitor", "feedback refused (cycle far off)", 2);
+}
+
+TEST(OutsideInputs, AContourRunsAfterwards) {
+  cell->runningAgain();
+  RunContour c = test::circle(0.005);
+  const ContourReport report = test::runContour(c, cell->reports_, 60.0);
+  EXPECT_EQ(report.status, "complete");
+  EXPECT_GT(report.samples, 0u);
+  EXPECT_LT(report.contour_rms, 50e-6) << "the axes do not follow the contour";
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_outside_inputs");
+  pmfbc_motion::Cell c;
+  pmfbc_motion::cell = &c;
+  return RUN_ALL_TESTS();
+}
