@@ -85,6 +85,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/intra_topic.cpp
   src/ros/path_conversion.cpp
   src/ros/pmfbc_ros.cpp
+  src/ros/stop_signals.cpp
   src/ros/trajectory_generator_ros.cpp
   src/ros/zpetc_ros.cpp
 )
@@ -153,6 +154,8 @@ if(CATKIN_ENABLE_TESTING)
   pmfbc_add_rostest_gtest(test_cell_faults test/rostest/cell_faults.test
     test/rostest/test_cell_faults.cpp ${catkin_LIBRARIES})
   add_rostest(test/rostest/cell_faults.test ARGS fused:=true DEPENDENCIES test_cell_faults)
+  pmfbc_add_rostest_gtest(test_cell_stops test/rostest/cell_stops.test
+    test/rostest/test_cell_stops.cpp ${catkin_LIBRARIES})
 
   # The ROS layer's threading pieces, on roscpp's callback interfaces, and its message pool.
   foreach(name test_serial_inline_queue test_deferred_wakes test_message_pool)
@@ -168,7 +171,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_bridge_faults PRIVATE ${PMFBC_WARNINGS})
   add_dependencies(test_bridge_faults ${PROJECT_NAME}_generate_messages_cpp)
   add_dependencies(tests test_bridge_faults)
-  foreach(scenario none estop halt nan missing frozen_encoder drive_fault realtime bad_inputs)
+  foreach(scenario none estop halt nan missing frozen_encoder drive_fault thread_fails realtime
+                   bad_inputs)
     add_rostest(test/rostest/bridge_faults.test ARGS scenario:=${scenario}
       DEPENDENCIES test_bridge_faults)
   endforeach()

@@ -7,10 +7,12 @@ ROS side keeps up (one sample of transport delay, in the config's transport_dela
 blocks, waits or allocates in the servo thread.
 
 Safety lives here: with no new command for more than watchdog-periods periods (the ROS side
-stopped, slow or crashed), a drive-fault pin up, or a command that is not finite or beyond
+slow, frozen or crashed), a drive-fault pin up, or a command that is not finite or beyond
 max-velocity, it zeroes every velocity command, drops every enable and raises fault (reason in
 fault-reason: 1 watchdog, 2 drive fault, 3 bad command; fault-axis), latched until the bridge's
-recover asks it to reset and the cause is gone. Load one instance, personality = the number of axes
+recover asks it to reset and the cause is gone. A bridge that stops in order (unloaded, shut down)
+says so with its last command: every command zero and every enable low at once, bridge-stopped
+up, no watchdog fault, until a bridge's next command. Load one instance, personality = the number of axes
 (1 to 8), and add its function after the feedback is read and before the outputs are written.
 """;
 pin in float axis.#.position-fb[8 : personality] "[machine units, m] measured position";
@@ -20,7 +22,8 @@ pin out float axis.#.velocity-cmd[8 : personality] "[m/s] velocity command to th
 pin out bit axis.#.enable[8 : personality] "enable of the drive";
 pin out u32 cycle "servo periods since load";
 pin out bit watchdog-ok "commands arrive in time";
-pin out bit ros-connected "a command has come since load";
+pin out bit ros-connected "a command has come since load, and the bridge has not stopped";
+pin out bit bridge-stopped "the bridge stopped in order: every command zero, every enable low";
 pin out bit fault "latched fault: every command zero, every enable low";
 pin out s32 fault-reason "0 ok, 1 watchdog, 2 drive fault, 3 bad command";
 pin out s32 fault-axis "the axis of a drive fault or bad command";
@@ -49,6 +52,7 @@ static double held[PMFBC_HAL_MAX_AXES];
 static double last_position[PMFBC_HAL_MAX_AXES];
 static double put_out[PMFBC_HAL_MAX_AXES];
 static unsigned int held_enable = 0;
+static unsigned int stopped = 0;  /* the newest command was the bridge's stop */
 
 static int finite_and_within(double v, double limit) {
   return v == v && v <= limit && v >= -limit;
@@ -58,7 +62,7 @@ FUNCTION(update) {
   unsigned int n = personality, i, fault_now = fault_reason;
   unsigned long long s1, s2, cycle_in;
   double cmd[PMFBC_HAL_MAX_AXES];
-  unsigned int enable_in, reset_in;
+  unsigned int enable_in, reset_in, stopped_in;
   if (!x) return;
   if (k == 1) x->period = period * 1e-9;
   x->watchdog = watchdog_periods;
@@ -69,19 +73,21 @@ FUNCTION(update) {
     cycle_in = x->command_cycle;
     for (i = 0; i < n; i++) cmd[i] = x->command[i];
     enable_in = x->command_enable;
+    stopped_in = x->command_stopped;
     __atomic_thread_fence(__ATOMIC_ACQUIRE);
     s2 = __atomic_load_n(&x->command_seq, __ATOMIC_RELAXED);
     if (s1 == s2 && (!have_command || cycle_in > last_command) && cycle_in < k) {
       last_command = cycle_in;
       have_command = 1;
-      held_enable = enable_in;
+      held_enable = stopped_in ? 0 : enable_in;
+      stopped = stopped_in;
       for (i = 0; i < n; i++) {
         if (!finite_and_within(cmd[i], max_velocity) && fault_now == PMFBC_HAL_OK) {
           fault_now = PMFBC_HAL_BAD_COMMAND;
           fault_axis = i;
           x->fault_cycle = k;
         }
-        held[i] = cmd[i];
+        held[i] = stopped_in ? 0.0 : cmd[i];
       }
     }
   }
@@ -96,7 +102,8 @@ FUNCTION(update) {
     if (pins_ok && have_command && k - last_command <= watchdog_periods) fault_now = PMFBC_HAL_OK;
     __atomic_store_n(&x->reset_seen, reset_in, __ATOMIC_RELEASE);
   }
-  if (have_command && k - last_command > watchdog_periods && fault_now == PMFBC_HAL_OK) {
+  if (have_command && !stopped && k - last_command > watchdog_periods &&
+      fault_now == PMFBC_HAL_OK) {
     fault_now = PMFBC_HAL_WATCHDOG;
     x->fault_cycle = k;
   }
@@ -109,7 +116,7 @@ FUNCTION(update) {
 
   /* Outputs: the held command, or zero and disabled. */
   {
-    int on = have_command && held_enable && fault_now == PMFBC_HAL_OK;
+    int on = have_command && !stopped && held_enable && fault_now == PMFBC_HAL_OK;
     for (i = 0; i < n; i++) {
       put_out[i] = on ? held[i] : 0.0;
       axis_velocity_cmd(i) = put_out[i];
@@ -119,8 +126,9 @@ FUNCTION(update) {
   }
   fault_reason = fault_now;
   fault = fault_now != PMFBC_HAL_OK;
-  watchdog_ok = !have_command || k - last_command <= watchdog_periods;
-  ros_connected = have_command;
+  watchdog_ok = !have_command || stopped || k - last_command <= watchdog_periods;
+  ros_connected = have_command && !stopped;
+  bridge_stopped = stopped;
   late_commands = (unsigned int)x->late_count;
   cycle = (unsigned int)k;
 

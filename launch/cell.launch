@@ -34,6 +34,7 @@
   <arg name="cycles" default="0"/>              <!-- the bridge stops after this many; 0 = runs -->
   <arg name="cpu_dma_latency" default="0"/>     <!-- [us] realtime, hal: idle CPUs poll; -1: halt -->
   <arg name="standalone" default="false"/>      <!-- the blocks as processes of their own (TCPROS) -->
+  <arg name="manager_required" default="true"/> <!-- false: the launch outlives the manager (tests) -->
   <arg name="fused" default="false"/>           <!-- each axis's ZPETC, PMFBC and DDOB as one
        nodelet (AxisChainNodelet): the same loop, one hop per cycle instead of three -->
   <!-- The controllers' callbacks: inline (on the thread that delivers each message: the bridge's
@@ -55,6 +56,7 @@
     <arg name="z" value="$(arg z)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="manager_required" value="$(arg manager_required)"/>
     <arg name="fused" value="$(arg fused)"/>
     <arg name="dispatch" value="$(arg dispatch)"/>
     <arg name="manager_priority" value="$(eval 70 if mode == 'realtime' or backend == 'hal' else 0)"/>

@@ -9,6 +9,8 @@
   <arg name="switch_lead" default="100"/>  <!-- [cycles] from a new design to its switch -->
   <arg name="blend_cycles" default="100"/> <!-- [cycles] the blocks blend into a new design -->
   <arg name="start_manager" default="true"/>
+  <!-- The launch ends when the manager dies (the nodelets are loaded without bonds, axis.launch) -->
+  <arg name="manager_required" default="true"/>
   <!-- SCHED_FIFO priority of the manager's threads (scripts/rt_exec; 0 = normal scheduling): in
        realtime mode the controllers must not wait behind other work on a busy core -->
   <arg name="manager_priority" default="0"/>
@@ -25,16 +27,20 @@
   <group ns="/cell">
     <!-- Required: the nodelets are loaded without bonds (axis.launch), so the launch ends when the
          manager dies. -->
-    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true"
+    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg manager_required)"
           launch-prefix="$(eval '' if int(manager_priority) == 0 else find('pmfbc_motion') + '/scripts/rt_exec ' + str(manager_priority))">
       <param name="num_worker_threads" value="$(arg workers)"/>
     </node>
-    <node pkg="pmfbc_motion" type="cell_designer" name="designer" output="screen" required="true">
+    <!-- Started again when it dies (scripts/supervise; the design in force stays in the blocks,
+         and the new designer goes on from it); the launch ends only when it cannot start. -->
+    <node pkg="pmfbc_motion" type="cell_designer" name="designer" output="screen" required="true"
+          launch-prefix="$(find pmfbc_motion)/scripts/supervise">
       <param name="config" value="$(arg config)"/>
       <param name="case" value="$(arg case)"/>
       <param name="max_preview" value="$(arg max_preview)"/>
       <param name="switch_lead" value="$(arg switch_lead)"/>
       <param name="blend_cycles" value="$(arg blend_cycles)"/>
+      <rosparam param="blocks" subst_value="true">$(eval '[chain]' if fused else '[zpetc, pmfbc, ddob]')</rosparam>
     </node>
   </group>
 

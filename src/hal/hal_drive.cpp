@@ -61,8 +61,7 @@ HalDrive::HalDrive(std::vector<std::string> axes, double sample_time, int key, d
 
 HalDrive::~HalDrive() {
   if (x_ != nullptr) {
-    // Leave the axes held: the component zeroes them, and its watchdog would anyway.
-    __atomic_store_n(&x_->command_enable, 0u, __ATOMIC_RELEASE);
+    stop();  // the axes held before the segment goes
     shmdt(x_);
   }
 }
@@ -112,6 +111,7 @@ void HalDrive::read(std::vector<AxisReading>& out) noexcept {
 }
 
 void HalDrive::write(const std::vector<double>& velocity) noexcept {
+  if (stopped_) return;
   const unsigned long long s = x_->command_seq;
   __atomic_store_n(&x_->command_seq, s + 1, __ATOMIC_RELAXED);
   __atomic_thread_fence(__ATOMIC_RELEASE);
@@ -119,7 +119,22 @@ void HalDrive::write(const std::vector<double>& velocity) noexcept {
   for (std::size_t i = 0; i < axes_.size() && i < velocity.size(); ++i)
     x_->command[i] = velocity[i];
   x_->command_enable = enable_ ? 1u : 0u;
+  x_->command_stopped = 0u;
   __atomic_store_n(&x_->command_seq, s + 2, __ATOMIC_RELEASE);
+}
+
+void HalDrive::stop() noexcept {
+  if (stopped_) return;
+  enable_ = false;
+  const unsigned long long s = x_->command_seq;
+  __atomic_store_n(&x_->command_seq, s + 1, __ATOMIC_RELAXED);
+  __atomic_thread_fence(__ATOMIC_RELEASE);
+  x_->command_cycle = fb_.cycle + 1;  // newer than every command written (those of fb_.cycle)
+  for (std::size_t i = 0; i < axes_.size(); ++i) x_->command[i] = 0.0;
+  x_->command_enable = 0u;
+  x_->command_stopped = 1u;
+  __atomic_store_n(&x_->command_seq, s + 2, __ATOMIC_RELEASE);
+  stopped_ = true;
 }
 
 std::string HalDrive::componentFault() const {

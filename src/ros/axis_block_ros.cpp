@@ -73,6 +73,7 @@ void AxisBlockRos::start() {
   // keeps one message per process): a late listener sees every block's last answer. Advertised
   // before the design subscription, whose callback answers on it.
   ack_pub_ = nh_.advertise<DesignAck>(block_ + "/design_ack", 20, true);
+  acknowledge(0, false, "no design yet");  // latched: the designer learns the block is there
   design_sub_ = nh_.subscribe(topic, 2, &AxisBlockRos::onDesign, this);
   diag_timer_ =
       timer_nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
@@ -183,18 +184,17 @@ void AxisBlockRos::resyncNumbering(std::uint64_t cycle) {
   restart_pending_ = true;
   if (pending_) switch_cycle_ = 0;
   ROS_WARN(
-      "%s %s: a new cycle numbering from cycle %lu (%lu consecutive cycles far behind the one "
+      "%s %s: a new cycle numbering from cycle %lu (%lu consecutive cycles far from the one "
       "computed last): state reset to rest",
       block_.c_str(), axis_.c_str(), static_cast<unsigned long>(cycle),
-      static_cast<unsigned long>(CycleJoin<1, int>::kResyncAfter));
+      static_cast<unsigned long>(FarCycles::kResyncAfter));
 }
 
 void AxisBlockRos::refuseFar(const char* topic, std::uint64_t cycle, std::uint64_t computed) {
-  ROS_ERROR_THROTTLE(1.0, "%s %s: refused %s for cycle %lu: more than %lu cycles from cycle %lu",
-                     block_.c_str(), axis_.c_str(), nh_.resolveName(topic).c_str(),
-                     static_cast<unsigned long>(cycle),
-                     static_cast<unsigned long>(CycleJoin<1, int>::kMaxDistance),
-                     static_cast<unsigned long>(computed));
+  ROS_ERROR_THROTTLE(
+      1.0, "%s %s: refused %s for cycle %lu: more than %lu cycles from cycle %lu", block_.c_str(),
+      axis_.c_str(), nh_.resolveName(topic).c_str(), static_cast<unsigned long>(cycle),
+      static_cast<unsigned long>(FarCycles::kMaxDistance), static_cast<unsigned long>(computed));
 }
 
 void AxisBlockRos::rejectInput(const char* topic, std::uint64_t cycle, const char* why) {

@@ -98,8 +98,9 @@ class AxisBlockRos : private BlockDispatch {
   // The cycle master restarted after `last_cycle`: counted and logged; a pending design switches
   // at the new numbering's first cycle; restartPending() is true until takeRestart().
   void restartNumbering(std::uint64_t last_cycle);
-  // The join took a new numbering from a run of cycles far behind the last one computed, `cycle`
-  // its first (CycleJoin: a far cycle had come before the cell's): as a restart.
+  // The join took a new numbering from a run of cycles far from the last one computed, `cycle`
+  // its first (CycleJoin: the master went on while an input stalled, or a far cycle had come
+  // before the cell's): as a restart.
   void resyncNumbering(std::uint64_t cycle);
   // Logs an input refused for a cycle far from the one being computed (CycleJoin counts it).
   void refuseFar(const char* topic, std::uint64_t cycle, std::uint64_t computed);

@@ -3,8 +3,10 @@
 #include "design_conversion.hpp"
 
 #include <ros/callback_queue.h>
+#include <ros/master.h>
 
 #include <cstdio>
+#include <set>
 
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/identify/commissioning.hpp"
@@ -48,6 +50,42 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
                                 std::to_string(cycle_timeout_));
   std::string design_topic;
   typedParam(pnh_, "design_topic", design_topic, "/cell/design");
+  if (!pnh_.getParam("blocks", blocks_)) blocks_ = {"zpetc", "pmfbc", "ddob"};
+  if (blocks_.empty())
+    throw std::invalid_argument(pnh_.resolveName("blocks") + ": must name every axis's blocks");
+  typedParam(pnh_, "ack_timeout", ack_timeout_, 2.0);
+  if (!(ack_timeout_ > 0.0 && ack_timeout_ <= 60.0))
+    throw std::invalid_argument(pnh_.resolveName("ack_timeout") + ": must be in (0, 60] s, got " +
+                                std::to_string(ack_timeout_));
+  ros::NodeHandle ack_nh(nh_);
+  ack_nh.setCallbackQueue(&ack_queue_);
+  for (const std::string& axis : cfg_.machine.axis_names)
+    for (const std::string& block : blocks_)
+      ack_subs_.push_back(ack_nh.subscribe<DesignAck>(
+          axis + "/" + block + "/design_ack", 10,
+          [this, axis, block](const DesignAck::ConstPtr& m) { acks_[axis + " " + block] = *m; }));
+  accepted_id_ = design_id_ = designInForce();
+  CellDesignerConfig initial = configForCase(initial_case, CellDesignerConfig::__getDefault__());
+  if (accepted_id_ > 0) {
+    // Started again while the blocks run a design: the one in force, from what the parameter
+    // server kept of it (the reconfigure values, the models applied), designed again and switched
+    // to ahead of the running cycle (the same coefficients: nothing changes on the axes).
+    initial.__fromServer__(pnh_);
+    initial.__clamp__();
+    std::string plants;
+    double tolerance = 0.0;
+    int order = 0;
+    pnh_.getParam("in_force/plants_file", plants);
+    pnh_.getParam("in_force/cancel_tolerance", tolerance);
+    pnh_.getParam("in_force/reduce_order", order);
+    machine_ = models(plants, tolerance, static_cast<std::uint32_t>(std::max(order, 0)), &models_);
+    ROS_WARN(
+        "cell designer: started while the blocks run design %u: design %u is the same again "
+        "(case %s on the %s models), switching ahead of the running cycle",
+        accepted_id_, accepted_id_ + 1, initial.case_name.c_str(), models_.c_str());
+  } else {
+    pnh_.deleteParam("in_force");  // of a cell before this one: the config's models now
+  }
 
   design_pub_ = nh_.advertise<CellDesignCoefficients>(design_topic, 1, true);
   updater_.setHardwareID("cell");
@@ -56,12 +94,13 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
       ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
 
   server_ = std::make_unique<dynamic_reconfigure::Server<CellDesignerConfig>>(mutex_, pnh_);
-  CellDesignerConfig initial = configForCase(initial_case, CellDesignerConfig::__getDefault__());
   server_->updateConfig(initial);
-  server_->setCallback(
-      [this](CellDesignerConfig& c, std::uint32_t level) { onReconfigure(c, level); });
+  // Before the first design is published: whoever sees it finds the services there (their calls
+  // wait for the spinner, after this constructor).
   select_srv_ = pnh_.advertiseService("select_case", &CellDesignerRos::onSelectCase, this);
   apply_srv_ = pnh_.advertiseService("apply_models", &CellDesignerRos::onApplyModels, this);
+  server_->setCallback(
+      [this](CellDesignerConfig& c, std::uint32_t level) { onReconfigure(c, level); });
   if (!have_in_force_)
     throw DesignError("the initial case '" + initial_case + "' cannot be designed: " + last_error_);
 }
@@ -77,6 +116,73 @@ std::optional<std::uint64_t> CellDesignerRos::currentCycle() {
   while (!cycle && ros::ok() && ros::WallTime::now() < end)
     queue.callAvailable(ros::WallDuration(0.01));
   return cycle;  // sub goes first: no callback runs after this
+}
+
+MachineModel CellDesignerRos::models(const std::string& plants_file, double cancel_tolerance,
+                                     std::uint32_t reduce_order, std::string* source) const {
+  *source = "config";
+  if (plants_file.empty()) return cfg_.machine;
+  ModelPreparation prep;
+  if (cancel_tolerance > 0.0) prep.cancel_tolerance = cancel_tolerance;
+  prep.reduce_order = reduce_order;
+  *source = plants_file;
+  if (reduce_order > 0) *source += " (reduced to " + std::to_string(reduce_order) + ")";
+  return withIdentifiedModels(cfg_.machine, loadPlantsFile(plants_file), prep);
+}
+
+std::uint32_t CellDesignerRos::designInForce() {
+  // Every block answers at its start (design 0: none yet) and for every design, latched: each one
+  // that is there (the master lists its answer topic) gives its last answer on connecting.
+  ros::master::V_TopicInfo topics;
+  ros::master::getTopics(topics);
+  std::set<std::string> there;
+  for (const ros::master::TopicInfo& t : topics) there.insert(t.name);
+  std::size_t expected = 0;
+  for (const ros::Subscriber& s : ack_subs_) expected += there.count(s.getTopic());
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(cycle_timeout_);
+  while (acks_.size() < expected && ros::ok() && ros::WallTime::now() < end)
+    ack_queue_.callAvailable(ros::WallDuration(0.01));
+  std::uint32_t newest = 0;
+  for (const auto& [key, ack] : acks_)
+    if (ack.accepted) newest = std::max(newest, ack.design_id);
+  return newest;
+}
+
+bool CellDesignerRos::awaitAcceptance(std::uint32_t id, std::string* why) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(ack_timeout_);
+  const auto answered = [&] {
+    for (const std::string& axis : cfg_.machine.axis_names)
+      for (const std::string& block : blocks_) {
+        const auto it = acks_.find(axis + " " + block);
+        if (it == acks_.end() || it->second.design_id != id) return false;
+      }
+    return true;
+  };
+  while (!answered() && ros::ok() && ros::WallTime::now() < end)
+    ack_queue_.callAvailable(ros::WallDuration(0.01));
+  std::string refused, silent;
+  for (const std::string& axis : cfg_.machine.axis_names)
+    for (const std::string& block : blocks_) {
+      const auto it = acks_.find(axis + " " + block);
+      if (it == acks_.end() || it->second.design_id != id)
+        silent += (silent.empty() ? "" : ", ") + block + " " + axis;
+      else if (!it->second.accepted && refused.empty())
+        refused = block + " " + axis + ": " + it->second.reason;
+    }
+  if (!refused.empty()) {
+    *why = "design " + std::to_string(id) + " refused by " + refused;
+  } else if (!silent.empty()) {
+    char timeout[32];
+    std::snprintf(timeout, sizeof(timeout), "%g", ack_timeout_);
+    *why = "design " + std::to_string(id) + ": no answer within " + timeout + " s from " + silent;
+  } else {
+    accepted_id_ = id;
+    return true;
+  }
+  ++rejected_;
+  last_error_ = *why;
+  ROS_ERROR("cell designer: %s; design %u stays in force", why->c_str(), accepted_id_);
+  return false;
 }
 
 CellDesignerConfig CellDesignerRos::configForCase(const std::string& name,
@@ -100,7 +206,8 @@ CellDesignerConfig CellDesignerRos::configForCase(const std::string& name,
 }
 
 bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const MachineModel& models,
-                                       const std::string& source, std::string* why) {
+                                       const std::string& source, std::string* why,
+                                       bool await_acceptance) {
   try {
     CaseSpec spec = cfg_.caseSpec(c.case_name);
     if (spec.feedback == FeedbackKind::kPmfbc) {
@@ -138,9 +245,9 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const Machin
       margin_text += line;
     }
     // The first design is made before the cell runs (the blocks wait for it): it is in force at
-    // once.
+    // once. Unless the blocks run one already (this designer started again).
     std::optional<std::uint64_t> now;
-    if (have_in_force_) {
+    if (have_in_force_ || accepted_id_ > 0) {
       now = currentCycle();
       if (!now)
         ROS_WARN(
@@ -162,6 +269,8 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const Machin
         design_id_, c.case_name.c_str(), description.c_str(), c.ddob ? ", DDOB" : "",
         c.zpetc ? ", ZPETC" : "", source.c_str(), static_cast<unsigned long>(switch_cycle),
         margin_text.c_str());
+    if (await_acceptance && !awaitAcceptance(design_id_, why)) return false;
+    if (!await_acceptance) accepted_id_ = design_id_;  // the blocks answer when they come
     margins_ = std::move(margins);
     return true;
   } catch (const std::exception& e) {
@@ -187,7 +296,8 @@ void CellDesignerRos::onReconfigure(CellDesignerConfig& config, std::uint32_t /*
     }
   }
   std::string why;
-  if (designAndPublish(config, machine_, models_, &why)) {
+  // The first design (from setCallback) is made before the blocks may be there: not awaited.
+  if (designAndPublish(config, machine_, models_, &why, have_in_force_)) {
     in_force_ = config;
     have_in_force_ = true;
   } else if (have_in_force_) {
@@ -209,8 +319,8 @@ bool CellDesignerRos::onSelectCase(SelectCase::Request& req, SelectCase::Respons
     res.success = false;
     why = e.what();
   }
-  res.design_id = design_id_;
-  res.message = res.success ? "design " + std::to_string(design_id_) + " published" : why;
+  res.design_id = accepted_id_;
+  res.message = res.success ? "design " + std::to_string(design_id_) + " in force" : why;
   return true;
 }
 
@@ -221,16 +331,8 @@ bool CellDesignerRos::onApplyModels(ApplyModels::Request& req, ApplyModels::Resp
   try {
     if (!(req.cancel_tolerance >= 0.0))
       throw ConfigError("cancel_tolerance: must be >= 0 (0 = 0.05)");
-    MachineModel machine = cfg_.machine;
-    std::string source = "config";
-    if (!req.plants_file.empty()) {
-      ModelPreparation prep;
-      if (req.cancel_tolerance > 0.0) prep.cancel_tolerance = req.cancel_tolerance;
-      prep.reduce_order = req.reduce_order;
-      machine = withIdentifiedModels(cfg_.machine, loadPlantsFile(req.plants_file), prep);
-      source = req.plants_file;
-      if (req.reduce_order > 0) source += " (reduced to " + std::to_string(req.reduce_order) + ")";
-    }
+    std::string source;
+    MachineModel machine = models(req.plants_file, req.cancel_tolerance, req.reduce_order, &source);
     const CellDesignerConfig c = req.case_name.empty() || req.case_name == in_force_.case_name
                                      ? in_force_
                                      : configForCase(req.case_name, in_force_);
@@ -238,6 +340,10 @@ bool CellDesignerRos::onApplyModels(ApplyModels::Request& req, ApplyModels::Resp
       res.success = true;
       machine_ = std::move(machine);
       models_ = source;
+      // Kept for a designer started again (designInForce): the models in force.
+      pnh_.setParam("in_force/plants_file", req.plants_file);
+      pnh_.setParam("in_force/cancel_tolerance", req.cancel_tolerance);
+      pnh_.setParam("in_force/reduce_order", static_cast<int>(req.reduce_order));
       in_force_ = c;
       server_->updateConfig(c);
     }
@@ -248,7 +354,7 @@ bool CellDesignerRos::onApplyModels(ApplyModels::Request& req, ApplyModels::Resp
     ROS_ERROR("cell designer: apply_models %s refused: %s; the design in force stays",
               req.plants_file.c_str(), e.what());
   }
-  res.design_id = design_id_;
+  res.design_id = accepted_id_;
   for (std::size_t i = 0; res.success && i < margins_.size(); ++i) {
     res.axes.push_back(machine_.axis_names[i]);
     res.gain_margin_db.push_back(margins_[i].gain_margin_db);
@@ -256,7 +362,7 @@ bool CellDesignerRos::onApplyModels(ApplyModels::Request& req, ApplyModels::Resp
     res.modulus_margin.push_back(margins_[i].modulus_margin);
   }
   res.message = res.success ? "design " + std::to_string(design_id_) + " on the models of " +
-                                  models_ + " published"
+                                  models_ + " in force"
                             : why;
   return true;
 }
@@ -267,7 +373,8 @@ void CellDesignerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   } else {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "case " + in_force_.case_name);
   }
-  stat.add("design id", design_id_);
+  stat.add("design id", accepted_id_);
+  stat.add("last published", design_id_);
   stat.add("case", in_force_.case_name);
   stat.add("alpha", in_force_.alpha);
   stat.add("ddob", in_force_.ddob);

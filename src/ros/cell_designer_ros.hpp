@@ -15,7 +15,14 @@
 //               ~blend_cycles (int, 100 [cycles] over which the blocks blend into a new design),
 //               ~cycle_topic (string, "/cell/<first axis>/applied_command"),
 //               ~cycle_timeout (double, 1.0 [s] of wall time to wait for it; none: switch at once),
-//               ~design_topic (string, "/cell/design")
+//               ~design_topic (string, "/cell/design"), ~blocks (string list, [zpetc, pmfbc,
+//               ddob]: every axis's blocks, whose answers (<axis>/<block>/design_ack) it reads),
+//               ~ack_timeout (double, 2.0 [s]: how long select_case, apply_models and a
+//               reconfigure wait for every block's answer)
+// A design is in force once every block has accepted it: a refusal (or no answer) reaches the
+// caller with the block and its reason, and the parameters stay those of the design in force.
+// Started while the blocks run a design (the designer restarted), it goes on from that design's
+// id: its first design switches ahead of the running cycle, as any later one.
 // A design that fails (unstable loop, Lemma 3.1, preview above max_preview) is rejected with a log
 // line naming the reason; the design in force stays, and so do its parameters and models. Every
 // design's predicted stability margins (design/stability_margins.hpp, on the models designed on)
@@ -27,10 +34,13 @@
 #include <pmfbc_motion/ApplyModels.h>
 #include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/CellDesignerConfig.h>
+#include <pmfbc_motion/DesignAck.h>
 #include <pmfbc_motion/SelectCase.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <boost/thread/recursive_mutex.hpp>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,11 +63,21 @@ class CellDesignerRos {
   // Designs on `machine` and publishes; false (and `why`) when the design fails. On success the
   // margins_ are the new design's. `source` names the models in the log line.
   bool designAndPublish(const CellDesignerConfig& config, const MachineModel& machine,
-                        const std::string& source, std::string* why);
+                        const std::string& source, std::string* why, bool await_acceptance = true);
   // The cycle the bridge is at: the first applied command on cycle_topic_, read through a
   // subscription made for it; none within cycle_timeout_ (no bridge running). A subscription
   // kept open would cost the bridge a TCP send, and this node a wake-up, every cycle.
   std::optional<std::uint64_t> currentCycle();
+  // The config's models, or those of a plants file prepared as apply_models does; `source`
+  // names them. Throws ConfigError (or DesignError) for a file that does not load.
+  MachineModel models(const std::string& plants_file, double cancel_tolerance,
+                      std::uint32_t reduce_order, std::string* source) const;
+  // The newest design id the blocks accepted before this designer started (their latched
+  // answers), 0 for none.
+  std::uint32_t designInForce();
+  // Waits up to ack_timeout_ for every block's answer to design `id`; false (and `why`, naming
+  // the block and its reason, or those that did not answer) unless every block accepted it.
+  bool awaitAcceptance(std::uint32_t id, std::string* why);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_;
@@ -69,13 +89,19 @@ class CellDesignerRos {
   std::size_t max_preview_ = 8;
   std::uint64_t switch_lead_ = 100;
   std::size_t blend_cycles_ = 100;
-  std::uint32_t design_id_ = 0;
+  std::uint32_t design_id_ = 0;    // the last published
+  std::uint32_t accepted_id_ = 0;  // the last every block accepted (or found in force at start)
   std::string cycle_topic_;
   double cycle_timeout_ = 1.0;
   bool have_in_force_ = false;
   CellDesignerConfig in_force_;
   std::uint64_t rejected_ = 0;
   std::string last_error_;
+  std::vector<std::string> blocks_;
+  double ack_timeout_ = 2.0;
+  ros::CallbackQueue ack_queue_;  // run only while waiting for answers, on the designer's thread
+  std::vector<ros::Subscriber> ack_subs_;
+  std::map<std::string, DesignAck> acks_;  // "axis block" -> the newest answer
   ros::Publisher design_pub_;
   ros::ServiceServer select_srv_;
   ros::ServiceServer apply_srv_;

@@ -9,7 +9,6 @@
 
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
-#include "pmfbc_motion/control/cycle_join.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 #include "typed_param.hpp"
 
@@ -66,6 +65,7 @@ ContourMonitorRos::ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : 
   feedback_cycle_.assign(n, 0);
   feedback_position_.assign(n, 0.0);
   feedback_seen_.assign(n, false);
+  far_.assign(n, FarCycles());
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   for (std::size_t i = 0; i < n; ++i) {
     subs_.push_back(nh_.subscribe<AxisReference>(
@@ -91,6 +91,10 @@ ContourMonitorRos::ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : 
   if (marker_rate > 0.0)
     marker_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / marker_rate),
                                         [this](const ros::WallTimerEvent&) { publishMarkers(); });
+}
+
+ContourMonitorRos::~ContourMonitorRos() {
+  queue_.stop();  // before the publishers and the runs its callbacks use (own_callback_queue.hpp)
 }
 
 void ContourMonitorRos::onDesign(const CellDesignCoefficients::ConstPtr& m) {
@@ -163,18 +167,20 @@ void ContourMonitorRos::onReference(std::size_t axis, const AxisReference::Const
 void ContourMonitorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
   // Far ahead of the newest cycle measured: not the cycle master's (CycleJoin's rule), and taken
-  // it would read as a restart at the next real cycle.
-  using Join = CycleJoin<1, int>;
-  if (newest_cycle_ && m->cycle > *newest_cycle_ &&
-      m->cycle - *newest_cycle_ > Join::kMaxDistance) {
-    ++feedback_refused_;
-    ROS_ERROR_THROTTLE(1.0,
-                       "contour monitor: refused feedback of cycle %lu, more than %lu cycles "
-                       "from cycle %lu",
-                       static_cast<unsigned long>(m->cycle),
-                       static_cast<unsigned long>(Join::kMaxDistance),
-                       static_cast<unsigned long>(*newest_cycle_));
-    return;
+  // it would read as a restart at the next real cycle; a run of them is (this monitor lagged).
+  if (newest_cycle_ && m->cycle > *newest_cycle_ && FarCycles::far(*newest_cycle_, m->cycle)) {
+    if (!far_[axis].resyncs(m->cycle)) {
+      ++feedback_refused_;
+      ROS_ERROR_THROTTLE(1.0,
+                         "contour monitor: refused feedback of cycle %lu, more than %lu cycles "
+                         "from cycle %lu",
+                         static_cast<unsigned long>(m->cycle),
+                         static_cast<unsigned long>(FarCycles::kMaxDistance),
+                         static_cast<unsigned long>(*newest_cycle_));
+      return;
+    }
+  } else {
+    far_[axis].near();
   }
   feedback_cycle_[axis] = m->cycle;
   feedback_position_[axis] = m->position;

@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "own_callback_queue.hpp"
+#include "pmfbc_motion/control/cycle_join.hpp"
 #include "pmfbc_motion/metrics/contour_metrics.hpp"
 
 namespace pmfbc_motion {
@@ -46,6 +47,7 @@ namespace pmfbc_motion {
 class ContourMonitorRos {
  public:
   ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~ContourMonitorRos();
   ContourMonitorRos(const ContourMonitorRos&) = delete;
   ContourMonitorRos& operator=(const ContourMonitorRos&) = delete;
 
@@ -118,6 +120,7 @@ class ContourMonitorRos {
   std::uint64_t non_finite_samples_ = 0, lost_samples_ = 0, late_events_ = 0;
   std::uint64_t paths_rejected_ = 0, reports_ = 0, restarts_ = 0;
   std::uint64_t feedback_refused_ = 0;  // cycles far ahead of the newest measured
+  std::vector<FarCycles> far_;          // per axis
   Eigen::Vector3d tool_ = Eigen::Vector3d::Zero();
 
   std::vector<ros::Subscriber> subs_;

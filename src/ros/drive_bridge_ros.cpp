@@ -14,11 +14,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 
 #include "deferred_wakes.hpp"
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
 #include "pmfbc_motion/drive/simulated_drive.hpp"
+#include "stop_signals.hpp"
 #include "typed_param.hpp"
 
 namespace pmfbc_motion {
@@ -48,6 +50,9 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     if (pnh_.getParam("inject/" + axes_[i] + "/freeze_encoder_at", at))
       cfg.axes[i].freeze_encoder_at = at;
   }
+  int throw_at = -1;
+  typedParam(pnh_, "inject/cycle_thread_throws_at", throw_at, -1);
+  if (throw_at >= 0) throw_at_ = static_cast<std::uint64_t>(throw_at);
   std::string backend;
   typedParam(pnh_, "backend", backend, "simulated");
   if (backend != "simulated" && backend != "hal")
@@ -170,7 +175,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
         });
     reference_options.transport_hints = hints;
     reference_options.callback_queue = &command_queue_;
-    subs_.push_back(nh_.subscribe(reference_options));
+    reference_subs_.push_back(nh_.subscribe(reference_options));
     for (const std::string& b : blocks_) {
       subs_.push_back(nh_.subscribe<DesignAck>(
           axes_[i] + "/" + b + "/design_ack", 10, [this](const DesignAck::ConstPtr& m) {
@@ -190,6 +195,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
         std::lock_guard<std::mutex> lock(mutex_);
         design_switch_[m->design_id] = m->switch_cycle;
       }));
+  had_references_.assign(n, false);
   subs_.push_back(
       nh_.subscribe<std_msgs::Bool>("estop", 10, [this](const std_msgs::Bool::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -210,21 +216,33 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   excite_srv_ = nh_.advertiseService("excite", &DriveBridgeRos::onExcite, this);
   updater_.setHardwareID("cell/drives");
   updater_.add("drive bridge", this, &DriveBridgeRos::diagnose);
-  diag_timer_ = nh_.createWallTimer(
-      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    watchSources();
+    updater_.force_update();
+  });
   ROS_INFO("drive bridge: %zu axes, %s mode, sample time %g s, config %s", n, mode.c_str(), ts_,
            path.c_str());
   if (hal_ != nullptr)
     ROS_INFO("drive bridge: HAL servo period %g s, deadline %g s, component watchdog %u periods",
              period_, deadline_, hal_->watchdogPeriods());
+  StopSignals::install();
   thread_ = std::thread([this] {
+    StopSignals::enter();
     direct_commands_.setCycleThread();
-    if (hal_ != nullptr)
-      halLoop();
-    else if (lockstep_)
-      lockstepLoop();
-    else
-      realtimeLoop();
+    try {
+      if (hal_ != nullptr)
+        halLoop();
+      else if (lockstep_)
+        lockstepLoop();
+      else
+        realtimeLoop();
+    } catch (const std::exception& e) {
+      cycleThreadFailed(e.what());
+    } catch (...) {
+      cycleThreadFailed("an exception of unknown type");
+    }
+    stopDrives();
+    StopSignals::leave();  // SIGINT or SIGTERM goes on to shut the process down
   });
 }
 
@@ -232,7 +250,39 @@ DriveBridgeRos::~DriveBridgeRos() {
   stop_ = true;
   arrived_.notify_all();
   if (thread_.joinable()) thread_.join();
+  stopDrives();  // the thread did, unless it never started
   if (record_ != nullptr) std::fclose(record_);
+}
+
+bool DriveBridgeRos::stopping() const {
+  return stop_ || StopSignals::requested();
+}
+
+void DriveBridgeRos::stopDrives() noexcept {
+  if (drives_stopped_) return;
+  drives_stopped_ = true;
+  drive_->stop();
+  ROS_WARN("drive bridge: stopped after cycle %lu: zero velocity commands, drives disabled",
+           static_cast<unsigned long>(cycle_));
+}
+
+void DriveBridgeRos::cycleThreadFailed(const char* what) noexcept {
+  char buf[240];
+  std::snprintf(buf, sizeof(buf), "the drive bridge's cycle thread failed: %s", what);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    safety_->fault(buf);
+    thread_failed_ = true;
+  }
+  stopDrives();
+  ROS_FATAL(
+      "drive bridge: %s at cycle %lu; zero velocity commands, drives disabled, no more "
+      "cycles until the bridge is loaded again",
+      buf, static_cast<unsigned long>(cycle_));
+  try {
+    publishStatus(cycle_);
+  } catch (...) {  // the status is for the observers; the drives are stopped already
+  }
 }
 
 void DriveBridgeRos::onCommand(std::size_t axis, const AxisCommand::ConstPtr& m) {
@@ -257,7 +307,7 @@ bool DriveBridgeRos::waitForDesignAcks(std::uint64_t k) {
     const std::size_t expected = axes_.size() * blocks_.size();
     const auto answered = [&] { return acks_[id].size() + refusals_[id].size(); };
     const bool ok = arrived_.wait_for(lock, std::chrono::seconds(5),
-                                      [&] { return stop_ || answered() >= expected; });
+                                      [&] { return stopping() || answered() >= expected; });
     designs_cleared_.insert(id);
     const std::size_t accepted = acks_[id].size();
     if (ok && accepted == 0) {
@@ -381,6 +431,8 @@ void DriveBridgeRos::publishApplied(std::uint64_t k) {
 
 void DriveBridgeRos::afterCycle(std::uint64_t k) {
   cycle_ = k;
+  if (throw_at_ && k == *throw_at_)
+    throw std::runtime_error("injected at cycle " + std::to_string(k));
   if (k % joint_state_every_ == 0) {
     auto js = boost::make_shared<sensor_msgs::JointState>();
     js->header.stamp = lockstep_ ? ros::Time(static_cast<double>(k) * ts_) : ros::Time::now();
@@ -427,9 +479,17 @@ void DriveBridgeRos::afterCycle(std::uint64_t k) {
 }
 
 void DriveBridgeRos::waitForControllers() {
-  // Start when the controllers are there: every feedback topic subscribed, every command published.
+  // Start when the controllers are there: every feedback topic subscribed, every command
+  // published, and every block running a design (one that has none computes nothing).
   const auto missing = [this] {
     std::string m;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const std::size_t blocks = axes_.size() * blocks_.size();
+      bool designed = false;
+      for (const auto& [id, accepted] : acks_) designed = designed || accepted.size() >= blocks;
+      if (!designed) m += " (no design accepted by every block yet)";
+    }
     for (std::size_t i = 0; i < axes_.size(); ++i) {
       if (feedback_pub_[i].getNumSubscribers() < min_feedback_subscribers_)
         m += " " + feedback_pub_[i].getTopic() + " (" +
@@ -441,7 +501,7 @@ void DriveBridgeRos::waitForControllers() {
         m += " " + nh_.resolveName(axes_[i] + "/command") + " (no publisher)";
     return m;
   };
-  for (std::string m = missing(); !stop_ && ros::ok() && !m.empty(); m = missing()) {
+  for (std::string m = missing(); !stopping() && ros::ok() && !m.empty(); m = missing()) {
     ROS_WARN_THROTTLE(5.0, "drive bridge: waiting for the controllers before cycle 0:%s",
                       m.c_str());
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -466,7 +526,8 @@ bool DriveBridgeRos::awaitCommands(std::unique_lock<std::mutex>& lock, double ti
 
 void DriveBridgeRos::lockstepLoop() {
   waitForControllers();
-  for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
+  for (std::uint64_t k = 0; !stopping() && ros::ok() && (max_cycles_ == 0 || k < max_cycles_);
+       ++k) {
     waitForDesignAcks(k);
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -487,7 +548,7 @@ void DriveBridgeRos::lockstepLoop() {
     {
       std::unique_lock<std::mutex> lock(mutex_);
       const auto all_in = [this] {
-        return stop_ || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
+        return stopping() || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
       };
       if (k == 0) {
         // Start-up: a block or the reference source may not be connected yet and miss feedback(0);
@@ -503,13 +564,13 @@ void DriveBridgeRos::lockstepLoop() {
         timeout = 0.0;
       }
       complete = awaitCommands(lock, timeout, all_in);
-      if (complete && !stop_ && k > startup_grace_) addLatency(published_at);
+      if (complete && !stopping() && k > startup_grace_) addLatency(published_at);
       last_missing_.clear();
       for (std::size_t i = 0; i < axes_.size(); ++i) {
         commands_[i] = have_[i] ? pending_[i] : 0.0;
         if (!have_[i]) last_missing_ += (last_missing_.empty() ? "" : ", ") + axes_[i];
       }
-      if (!complete && !stop_) {
+      if (!complete && !stopping()) {
         ++missing_;
         char buf[200];
         std::snprintf(buf, sizeof(buf), "no command from axis %s for cycle %llu within %g s",
@@ -522,7 +583,7 @@ void DriveBridgeRos::lockstepLoop() {
     publishApplied(k);
     afterCycle(k);
   }
-  if (!stop_)
+  if (!stopping())
     ROS_INFO("drive bridge: stopped after %lu cycles", static_cast<unsigned long>(cycle_ + 1));
 }
 
@@ -594,7 +655,8 @@ void DriveBridgeRos::realtimeLoop() {
   double published_at = 0.0;
   int consecutive_overruns = 0;
   std::vector<double> held(axes_.size(), 0.0);
-  for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
+  for (std::uint64_t k = 0; !stopping() && ros::ok() && (max_cycles_ == 0 || k < max_cycles_);
+       ++k) {
     sleepUntil(next);
     const double now = monotonicNow();
     jitter_stats_.add(now - next);
@@ -633,7 +695,7 @@ void DriveBridgeRos::realtimeLoop() {
     // The commands of cycle k, until all are in or the next period begins.
     std::unique_lock<std::mutex> lock(mutex_);
     awaitCommands(lock, std::max(0.0, next - monotonicNow()), [this] {
-      return stop_ || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
+      return stopping() || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
     });
   }
 }
@@ -645,9 +707,10 @@ void DriveBridgeRos::halLoop() {
   int consecutive_overruns = 0;
   std::vector<double> held(axes_.size(), 0.0);
   bool component_faulted = false;
-  for (std::uint64_t k = 0; !stop_ && ros::ok() && (max_cycles_ == 0 || k < max_cycles_); ++k) {
+  for (std::uint64_t k = 0; !stopping() && ros::ok() && (max_cycles_ == 0 || k < max_cycles_);
+       ++k) {
     // The next servo period's feedback; a stopped servo thread faults (and is waited for).
-    while (!stop_ && !hal_->waitFeedback(1.0)) {
+    while (!stopping() && !hal_->waitFeedback(1.0)) {
       bool faulted = false;
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -658,7 +721,7 @@ void DriveBridgeRos::halLoop() {
       }
       if (faulted) afterCycle(k == 0 ? 0 : k - 1);  // takes mutex_ itself
     }
-    if (stop_) break;
+    if (stopping()) break;
     const HalFeedback& fb = hal_->feedback();
     if (k == 0) {
       start_wall_ = monotonicNow();
@@ -684,9 +747,9 @@ void DriveBridgeRos::halLoop() {
     {
       std::unique_lock<std::mutex> lock(mutex_);
       const auto all_in = [this] {
-        return stop_ || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
+        return stopping() || std::all_of(have_.begin(), have_.end(), [](bool b) { return b; });
       };
-      complete = awaitCommands(lock, deadline_, all_in) && !stop_;
+      complete = awaitCommands(lock, deadline_, all_in) && !stopping();
       if (complete && k > startup_grace_) addLatency(published_at);
       if (complete) held = pending_;
     }
@@ -761,7 +824,27 @@ void DriveBridgeRos::publishStatus(std::uint64_t k) {
   status_pub_.publish(s);
 }
 
+void DriveBridgeRos::watchSources() {
+  // A reference source that has gone (the trajectory generator crashed or unloaded: nobody
+  // publishes an axis's reference any more, after someone did) halts the cell: zero commands, the
+  // reason published, recover once it is back. (The cell designer is not watched: the design in
+  // force stays in the blocks, and scripts/supervise starts a designer that died again.)
+  std::string gone;
+  for (std::size_t i = 0; i < reference_subs_.size(); ++i) {
+    const bool references = reference_subs_[i].getNumPublishers() > 0;
+    if (had_references_[i] && !references && gone.empty())
+      gone = "nobody publishes " + reference_subs_[i].getTopic() +
+             " (the trajectory generator is gone)";
+    had_references_[i] = references;
+  }
+  if (gone.empty()) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!safety_->running()) return;
+  safety_->halt(gone.c_str());
+}
+
 std::string DriveBridgeRos::causePresent() {
+  if (thread_failed_) return "the cycle thread has stopped: load the drive bridge again";
   if (estop_) return "the e-stop is pressed";
   if (drive_->faultPresent()) return drive_->faultReason();
   if (!last_missing_.empty()) return "no command from axis " + last_missing_;

@@ -27,6 +27,11 @@
 //               /cell/<axis>/reference (AxisReference, for the following error), /cell/estop
 //               (std_msgs/Bool), /cell/design and the blocks' acks
 //   services    /cell/halt, /cell/recover (std_srvs/Trigger)
+//   stops       every way the bridge stops (unloaded, shut down, SIGINT or SIGTERM, its cycle
+//               thread failing) stops the drives first: zero commands, drives disabled
+//               (Drive::stop); a signal reaches roscpp's shutdown only then (stop_signals.hpp). A
+//               reference source that goes (nobody publishes <axis>/reference any more: the
+//               trajectory generator crashed or unloaded) halts the cell.
 //   parameters  ~config (string, required), ~backend (simulated | hal), ~hal_key (0x504d4642),
 //               ~mode (lockstep), ~command_timeout (2.0 s),
 //               ~startup_timeout (10 s: cycle 0 is published again every 100 ms until it is
@@ -38,7 +43,8 @@
 //               many subscriber nodes), ~joint_state_rate (50 Hz), ~status_rate (10 Hz), ~blocks
 //               ([zpetc, pmfbc, ddob]), ~max_preview (8), ~record (file of the feedback stream,
 //               flushed every cycle; "" = none), ~inject/<axis>/drive_fault_at,
-//               ~inject/<axis>/freeze_encoder_at (cycles, for tests), ~machine_frame (machine),
+//               ~inject/<axis>/freeze_encoder_at, ~inject/cycle_thread_throws_at (cycles, for
+//               tests), ~machine_frame (machine),
 //               ~tool_frame (tool), ~world_frame (world: a static identity world -> machine)
 #pragma once
 
@@ -97,6 +103,12 @@ class DriveBridgeRos {
     double position = 0.0;
   };
 
+  // Every way the bridge stops ends here: drive_->stop() (zero commands, drives disabled), once.
+  void stopDrives() noexcept;
+  // The cycle thread threw: the bridge faults with `what`, stops the drives and cycles no more.
+  void cycleThreadFailed(const char* what) noexcept;
+  // The cycle thread is to end: the bridge goes, or SIGINT / SIGTERM came (stop_signals.hpp).
+  bool stopping() const;
   void waitForControllers();
   void lockstepLoop();
   void realtimeLoop();
@@ -140,6 +152,8 @@ class DriveBridgeRos {
   // histograms under it made that window wait for this normal-priority thread, once a second.
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   std::string causePresent();
+  // On the diagnostics timer: halts the cell when a reference source has gone.
+  void watchSources();
   bool onHalt(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onRecover(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onExcite(Excite::Request& req, Excite::Response& res);
@@ -189,6 +203,8 @@ class DriveBridgeRos {
   CycleThreadQueue direct_commands_{command_queue_};
   std::vector<std::unique_ptr<IntraSubscriber<AxisCommand>>> command_subs_;
   std::vector<ros::Subscriber> subs_;
+  std::vector<ros::Subscriber> reference_subs_;  // per axis, on command_queue_
+  std::vector<bool> had_references_;             // watchSources(), on the diagnostics timer
   ros::ServiceServer halt_srv_;
   ros::ServiceServer recover_srv_;
   ros::ServiceServer excite_srv_;
@@ -213,6 +229,8 @@ class DriveBridgeRos {
   std::map<std::uint32_t, std::map<std::string, std::string>> refusals_;  // -> block, reason
   std::set<std::uint32_t> designs_cleared_;
   bool estop_ = false;
+  bool thread_failed_ = false;             // the cycle thread ended on an exception
+  std::optional<std::uint64_t> throw_at_;  // ~inject/cycle_thread_throws_at
   std::string last_missing_;
 
   // The figures of the last status the cycle thread published (diagnose reads them).
@@ -242,6 +260,7 @@ class DriveBridgeRos {
   bool memory_locked_ = false;
 
   std::atomic<bool> stop_{false};
+  bool drives_stopped_ = false;  // by the cycle thread at its end, or the destructor after it
   std::thread thread_;
 };
 

@@ -56,6 +56,12 @@ IdentifierRos::IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
   ROS_INFO("identifier: %zu axes, /cell/identify ready", machine_.axis_names.size());
 }
 
+IdentifierRos::~IdentifierRos() {
+  // A request in progress ends first (it waits on what queue_ takes), then queue_'s callbacks.
+  service_queue_.stop();
+  queue_.stop();
+}
+
 bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) {
   const auto refuse = [&](const std::string& why) {
     res.success = false;

@@ -41,6 +41,7 @@ namespace pmfbc_motion {
 class IdentifierRos {
  public:
   IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~IdentifierRos();
   IdentifierRos(const IdentifierRos&) = delete;
   IdentifierRos& operator=(const IdentifierRos&) = delete;
 

@@ -41,7 +41,7 @@ class DoorbellQueue : public ros::CallbackQueueInterface {
   DoorbellQueue() {
     bell_->setWork([this] { queue_.callAvailable(ros::WallDuration(0)); });
   }
-  ~DoorbellQueue() override { bell_->setWork(nullptr); }
+  ~DoorbellQueue() override { stop(); }
   DoorbellQueue(const DoorbellQueue&) = delete;
   DoorbellQueue& operator=(const DoorbellQueue&) = delete;
   void addCallback(const ros::CallbackInterfacePtr& callback, std::uint64_t owner_id) override {
@@ -55,6 +55,8 @@ class DoorbellQueue : public ros::CallbackQueueInterface {
   void callAvailable() { bell_->runWork(); }
   // false: a polling consumer, nobody to ring.
   void setRing(bool ring) { ring_ = ring; }
+  // Runs nothing more, here or on a ringing thread; returns once work running elsewhere is done.
+  void stop() { bell_->setWork(nullptr); }
 
  private:
   ros::CallbackQueue queue_;
@@ -89,9 +91,15 @@ class OwnCallbackQueue {
       }
     });
   }
-  ~OwnCallbackQueue() {
+  ~OwnCallbackQueue() { stop(); }
+  // Runs no callback any more, on its thread or another: the owner calls it first in its
+  // destructor, before the publishers and the state its callbacks use go (a callback publishing
+  // on a publisher being destroyed aborted the manager). Subscriptions may still add callbacks
+  // until they go; none of them runs.
+  void stop() {
     running_ = false;
-    thread_.join();
+    if (thread_.joinable()) thread_.join();
+    queue_.stop();
   }
   OwnCallbackQueue(const OwnCallbackQueue&) = delete;
   OwnCallbackQueue& operator=(const OwnCallbackQueue&) = delete;

@@ -5,6 +5,7 @@
 #include <pmfbc_motion/ProgrammedPath.h>
 #include <pmfbc_motion/TrajectoryEvent.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -13,7 +14,6 @@
 #include "own_publish.hpp"
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
-#include "pmfbc_motion/control/cycle_join.hpp"
 #include "pmfbc_motion/path/contours.hpp"
 #include "pmfbc_motion/path/gcode.hpp"
 #include "typed_param.hpp"
@@ -40,11 +40,17 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
                                 std::to_string(lead));
   lead_ = static_cast<std::uint64_t>(lead);
 
+  // Contour ids go on from the last one this node ran (the parameter server keeps it): a
+  // generator loaded again does not reuse the ids of the reports and records made before.
+  int last_id = 0;
+  typedParam(pnh_, "last_contour_id", last_id, 0);
+  next_id_ = static_cast<std::uint32_t>(std::max(last_id, 0)) + 1;
   for (auto& entry : recent_) entry.first = UINT64_MAX;
   const std::size_t n = config_.axis_names.size();
   feedback_cycle_.assign(n, 0);
   feedback_position_.assign(n, 0.0);
   feedback_seen_.assign(n, false);
+  far_.assign(n, FarCycles());
   for (std::size_t i = 0; i < n; ++i) {
     const std::string& axis = config_.axis_names[i];
     // A long outgoing queue: a subscriber over TCP must not lose cycles in lockstep bursts.
@@ -67,6 +73,10 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
            max_preview_, config_.limits.acceleration, config_.limits.jerk);
 }
 
+TrajectoryGeneratorRos::~TrajectoryGeneratorRos() {
+  queue_.stop();  // before the publishers its callbacks use (own_callback_queue.hpp)
+}
+
 void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!std::isfinite(m->position)) {
@@ -74,35 +84,29 @@ void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::Co
                        subs_[axis].getTopic().c_str(), static_cast<unsigned long>(m->cycle));
     return;
   }
-  // A cycle far ahead of the last one answered is not the cycle master's (CycleJoin's rule): one
-  // such message would move the numbering to where no feedback follows.
-  using Join = CycleJoin<1, int>;
-  if (last_cycle_ && m->cycle > *last_cycle_ && m->cycle - *last_cycle_ > Join::kMaxDistance) {
-    ++feedback_refused_;
-    ROS_ERROR_THROTTLE(1.0,
-                       "trajectory generator: %s: refused cycle %lu, more than %lu cycles from "
-                       "cycle %lu",
-                       subs_[axis].getTopic().c_str(), static_cast<unsigned long>(m->cycle),
-                       static_cast<unsigned long>(Join::kMaxDistance),
-                       static_cast<unsigned long>(*last_cycle_));
-    return;
-  }
-  // A run of consecutive cycles far behind it is a new numbering (a far cycle had come first).
+  // A cycle far from the last one answered is not the cycle master's (CycleJoin's rule): one such
+  // message would move the numbering to where no feedback follows. A run of them is taken: a new
+  // numbering (a far cycle had come first, or this node lagged). Cycle 0 is a restart (below).
   bool resync = false;
-  if (axis == 0 && last_cycle_ && m->cycle + Join::kMaxDistance < *last_cycle_) {
-    far_run_ = far_run_ > 0 && m->cycle == far_run_last_ + 1 ? far_run_ + 1 : 1;
-    far_run_last_ = m->cycle;
-    resync = far_run_ >= Join::kResyncAfter;
-  } else if (axis == 0) {
-    far_run_ = 0;
+  if (last_cycle_ && m->cycle != 0 && FarCycles::far(*last_cycle_, m->cycle)) {
+    if (!far_[axis].resyncs(m->cycle)) {
+      ++feedback_refused_;
+      ROS_ERROR_THROTTLE(1.0,
+                         "trajectory generator: %s: refused cycle %lu, more than %lu cycles "
+                         "from cycle %lu",
+                         subs_[axis].getTopic().c_str(), static_cast<unsigned long>(m->cycle),
+                         static_cast<unsigned long>(FarCycles::kMaxDistance),
+                         static_cast<unsigned long>(*last_cycle_));
+      return;
+    }
+    resync = true;
+  } else {
+    far_[axis].near();
   }
   feedback_cycle_[axis] = m->cycle;
   feedback_position_[axis] = m->position;
   feedback_seen_[axis] = true;
-  if (resync) {
-    far_run_ = 0;
-    resync_pending_ = true;
-  }
+  if (resync) resync_pending_ = true;
   for (std::size_t i = 0; i < feedback_cycle_.size(); ++i)
     if (!feedback_seen_[i] || feedback_cycle_[i] != m->cycle) return;
   publishReferences(m->cycle);
@@ -125,6 +129,11 @@ void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
     }
     last_cycle_.reset();
     next_reference_cycle_.reset();
+    // Contour ids go on from the last one this node ran (the parameter server keeps it): a
+    // generator loaded again does not reuse the ids of the reports and records made before.
+    int last_id = 0;
+    typedParam(pnh_, "last_contour_id", last_id, 0);
+    next_id_ = static_cast<std::uint32_t>(std::max(last_id, 0)) + 1;
     for (auto& entry : recent_) entry.first = UINT64_MAX;
     hold_valid_ = false;
   }
@@ -305,6 +314,7 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   c.runner = std::make_unique<TrajectoryRunner>(*c.trajectory, config_.max_override);
   c.runner->setOverride(override_);
   c.id = next_id_++;
+  pnh_.setParam("last_contour_id", static_cast<int>(c.id));
   c.start_cycle = *next_reference_cycle_;
   const std::uint64_t end_cycle = c.start_cycle + c.trajectory->cycles() - 1;
 

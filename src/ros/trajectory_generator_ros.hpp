@@ -17,7 +17,8 @@
 //               contour that is running when the bridge halts or faults is aborted
 //   parameters  ~config (string, required: the machine config, its `trajectory` section),
 //               ~max_preview (int, 8: as the designer's), ~lead (int, 1, 0-7: cycles further
-//               ahead), ~frame_id (string, machine)
+//               ahead), ~frame_id (string, machine), ~last_contour_id (int, 0: written by the
+//               node at every contour, so that a generator loaded again goes on with new ids)
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -36,6 +37,7 @@
 
 #include "own_callback_queue.hpp"
 #include "pmfbc_motion/config/trajectory_config.hpp"
+#include "pmfbc_motion/control/cycle_join.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
 
 namespace pmfbc_motion {
@@ -43,6 +45,7 @@ namespace pmfbc_motion {
 class TrajectoryGeneratorRos {
  public:
   TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~TrajectoryGeneratorRos();
   TrajectoryGeneratorRos(const TrajectoryGeneratorRos&) = delete;
   TrajectoryGeneratorRos& operator=(const TrajectoryGeneratorRos&) = delete;
 
@@ -97,9 +100,8 @@ class TrajectoryGeneratorRos {
   std::uint64_t restarts_ = 0;          // feedback cycle 0 after later cycles
   std::uint64_t skipped_cycles_ = 0;    // feedback cycles that never completed (a gap)
   std::uint64_t feedback_refused_ = 0;  // cycles far from the last one answered
-  std::uint64_t far_run_ = 0;           // consecutive feedback cycles far behind it (axis 0)
-  std::uint64_t far_run_last_ = 0;
-  bool resync_pending_ = false;
+  std::vector<FarCycles> far_;          // per axis
+  bool resync_pending_ = false;         // a new numbering: from the present position
   std::string last_event_;
 
   std::vector<ros::Subscriber> subs_;

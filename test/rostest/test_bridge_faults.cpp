@@ -3,7 +3,8 @@
 // not running, as the trajectory generator will) and the observer. Per scenario (~scenario) a fault
 // is provoked at cycle 500; the bridge must be halted with zero commands and the reason published
 // within the configured cycles, and recover only when the cause is gone. In scenario nan the x
-// DDOB's command is remapped to command_raw and relayed here, with a NaN for cycle 500.
+// DDOB's command is remapped to command_raw and relayed here, with a NaN for cycle 500. In scenario
+// thread_fails the bridge's cycle thread throws at cycle 500 (~inject/cycle_thread_throws_at).
 // Scenario bad_inputs sends bad messages beside the good ones (a NaN, a repeated and an old
 // reference; an old, a NaN, an absurd feedback and one with an absurd velocity alone; a design for
 // x alone): each is rejected and counted in the blocks' diagnostics (a bad feedback by the PMFBC,
@@ -430,6 +431,21 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     expectSafe(o, 1000);
     EXPECT_NE(o.first_fault_.reason.find("axis x: following error"), std::string::npos)
         << o.first_fault_.reason;
+    return;
+  } else if (scenario == "thread_fails") {
+    // An exception on the cycle thread: faulted with the reason, the drives stopped, no more
+    // cycles; the process lives (the services answer) and recover is refused.
+    ASSERT_TRUE(o.spinUntil([&] { return !o.first_fault_.state.empty(); }, 20.0))
+        << "no fault was reported";
+    EXPECT_EQ(o.first_fault_.state, "faulted");
+    EXPECT_NE(o.first_fault_.reason.find("cycle thread failed: injected at cycle 500"),
+              std::string::npos)
+        << o.first_fault_.reason;
+    const std::uint64_t last = o.status_.cycle;
+    o.spinUntil([&] { return false; }, 1.0);
+    EXPECT_EQ(o.status_.cycle, last) << "cycles after the cycle thread failed";
+    EXPECT_NE(o.trigger("/cell/recover", &ok).find("cycle thread has stopped"), std::string::npos);
+    EXPECT_FALSE(ok);
     return;
   } else if (scenario == "drive_fault") {
     expectSafe(o, 2);

@@ -3,10 +3,11 @@
 // of the same loop (case vi designed on z^-1·V, the HAL plant's V, the transport delay of one
 // sample), for a line during which the ROS side met every deadline (asserted; up to ten lines).
 // (2) A drive-fault pin raised in HAL faults the stack with the axis named; recover is refused
-// while it is up, and works once it is down. (3) The ROS side stopped mid-contour (the bridge
-// nodelet unloaded): the component's watchdog zeroes every command, drops enable and raises its
-// fault exactly watchdog-periods + 1 periods after the last command; the bridge loaded again starts
-// faulted with the component's reason, and after /cell/recover the next line runs.
+// while it is up, and works once it is down. (3) The bridge unloaded mid-contour stops the axes in
+// order (zero, disabled, no watchdog fault), and loaded again runs. (4) The ROS side frozen
+// mid-contour: the component's watchdog stops the axes exactly watchdog-periods + 1 periods after
+// the last command; the bridge is then faulted with the component's reason, and runs again after
+// /cell/recover. (5) SIGTERM to the manager: the bridge stops the axes before the process ends.
 #include <gtest/gtest.h>
 #include <nodelet/NodeletLoad.h>
 #include <nodelet/NodeletUnload.h>
@@ -14,6 +15,7 @@
 #include <pmfbc_motion/ContourReport.h>
 #include <pmfbc_motion/RunContour.h>
 #include <ros/ros.h>
+#include <signal.h>
 #include <std_srvs/Trigger.h>
 #include <sys/ipc.h>
 #include <sys/shm.h>
@@ -31,6 +33,7 @@
 #include "pmfbc_motion/path/contours.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
 #include "pmfbc_motion/plant/linear_axis.hpp"
+#include "process.hpp"
 #include "spin_until.hpp"
 
 namespace pmfbc_motion {
@@ -90,6 +93,17 @@ class HalCell : public ::testing::Test {
     EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
     EXPECT_TRUE(r.response.success) << r.response.message;
     return r;
+  }
+
+  // The cell running a line, 50 cycles into it: the component's memory and the manager's pid.
+  void midLine(const pmfbc_hal_exchange** x, int* manager) {
+    ASSERT_TRUE(running());
+    *x = exchange();
+    ASSERT_NE(*x, nullptr);
+    *manager = test::pidOf("-f 'nodelet manager __name:=manager'");
+    ASSERT_GT(*manager, 0) << "no nodelet manager process";
+    const RunContour r = line(0.05, 0.02);
+    ASSERT_TRUE(test::spinUntil([&] { return status_.cycle > r.response.start_cycle + 50; }, 30));
   }
 
   bool trigger(const std::string& service, std::string* message = nullptr) {
@@ -222,25 +236,29 @@ TEST_F(HalCell, ADriveFaultPinFaultsTheStackNamingTheAxis) {
   EXPECT_EQ(halcmd("getp pmfbc-bridge.0.fault"), "FALSE");
 }
 
-TEST_F(HalCell, TheWatchdogStopsTheAxesWhenTheRosSideStopsAndARestartRecovers) {
+// The bridge unloaded mid-contour stops the axes in order: its last command zeroes every velocity
+// and drops every enable within two servo periods, and the component knows it for a stop
+// (bridge-stopped), not a lost bridge (no watchdog fault, however long nothing comes). The bridge
+// loaded again runs at once and the next line runs.
+TEST_F(HalCell, AnUnloadedBridgeStopsTheAxesInOrderAndALoadedOneRunsAgain) {
   ASSERT_TRUE(running());
   const pmfbc_hal_exchange* x = exchange();
   ASSERT_NE(x, nullptr);
   const RunContour r = line(0.05, 0.02);
   ASSERT_TRUE(test::spinUntil([&] { return status_.cycle > r.response.start_cycle + 50; }, 30));
+  ASSERT_EQ(halcmd("getp pmfbc-bridge.0.axis.0.enable"), "TRUE");
   nodelet::NodeletUnload unload;
   unload.request.name = "/cell/bridge";
   ASSERT_TRUE(ros::service::call("/cell/manager/unload_nodelet", unload));
   ASSERT_TRUE(unload.response.success);
-  // 20 periods of 10 ms, and some.
-  ASSERT_TRUE(test::spinUntil([&] { return x->fault_code == PMFBC_HAL_WATCHDOG; }, 5))
-      << "the watchdog did not trip: fault " << x->fault_code;
-  EXPECT_EQ(x->fault_cycle - x->applied_cycle, static_cast<unsigned long long>(watchdog_ + 1))
-      << "the watchdog trips the period after watchdog-periods periods without a command";
-  test::spinUntil([] { return false; }, 0.3);
-  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.fault"), "TRUE");
-  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.fault-reason"), "1");
-  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.watchdog-ok"), "FALSE");
+  ASSERT_TRUE(
+      test::spinUntil([] { return halcmd("getp pmfbc-bridge.0.bridge-stopped") == "TRUE"; }, 2.0))
+      << "the component did not take the bridge's stop";
+  // Five times the watchdog's 20 periods of 10 ms: still a stop, not a fault.
+  test::spinUntil([] { return false; }, 1.0);
+  EXPECT_EQ(x->fault_code, static_cast<unsigned>(PMFBC_HAL_OK)) << "the watchdog tripped";
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.fault"), "FALSE");
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.ros-connected"), "FALSE");
   for (const char* a : {"0", "1"}) {
     EXPECT_EQ(halcmd(std::string("getp pmfbc-bridge.0.axis.") + a + ".velocity-cmd"), "0");
     EXPECT_EQ(halcmd(std::string("getp pmfbc-bridge.0.axis.") + a + ".enable"), "FALSE");
@@ -251,20 +269,72 @@ TEST_F(HalCell, TheWatchdogStopsTheAxesWhenTheRosSideStopsAndARestartRecovers) {
   load.request.type = "pmfbc_motion/DriveBridgeNodelet";
   ASSERT_TRUE(ros::service::call("/cell/manager/load_nodelet", load));
   ASSERT_TRUE(load.response.success);
-  ASSERT_TRUE(
-      test::spinUntil([&] { return status_.state == "faulted" && status_.cycle < 1000; }, 30))
+  // The new bridge's numbering (the last status so far is the old one's), running.
+  ASSERT_TRUE(test::spinUntil([&] { return status_.cycle < 1000; }, 30)) << status_.cycle;
+  ASSERT_TRUE(running()) << status_.state << " " << status_.reason;
+  EXPECT_TRUE(
+      test::spinUntil([] { return halcmd("getp pmfbc-bridge.0.axis.0.enable") == "TRUE"; }, 2.0));
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.bridge-stopped"), "FALSE");
+  const RunContour again = line(0.01, 0.05);
+  ASSERT_TRUE(test::spinUntil([&] { return reports_.count(again.response.contour_id) > 0; }, 120));
+  EXPECT_EQ(reports_[again.response.contour_id].status, "complete");
+}
+
+// The ROS side frozen mid-contour (the manager stopped, SIGSTOP: a hung or crashed process): the
+// component's watchdog zeroes every command, drops enable and raises its fault exactly
+// watchdog-periods + 1 periods after the last command; the manager going on finds the bridge
+// faulted with the component's reason, and after /cell/recover the next line runs.
+TEST_F(HalCell, TheWatchdogStopsTheAxesWhenTheRosSideFreezesAndRecoverRunsAgain) {
+  const pmfbc_hal_exchange* x = nullptr;
+  int manager = 0;
+  ASSERT_NO_FATAL_FAILURE(midLine(&x, &manager));
+  ASSERT_EQ(kill(manager, SIGSTOP), 0);
+  // 20 periods of 10 ms, and some.
+  const bool tripped = test::spinUntil([&] { return x->fault_code == PMFBC_HAL_WATCHDOG; }, 5);
+  const std::string enable = halcmd("getp pmfbc-bridge.0.axis.0.enable");
+  const std::string command = halcmd("getp pmfbc-bridge.0.axis.1.velocity-cmd");
+  const std::string reason = halcmd("getp pmfbc-bridge.0.fault-reason");
+  ASSERT_EQ(kill(manager, SIGCONT), 0);
+  ASSERT_TRUE(tripped) << "the watchdog did not trip: fault " << x->fault_code;
+  EXPECT_EQ(x->fault_cycle - x->applied_cycle, static_cast<unsigned long long>(watchdog_ + 1))
+      << "the watchdog trips the period after watchdog-periods periods without a command";
+  EXPECT_EQ(reason, "1");
+  EXPECT_EQ(enable, "FALSE");
+  EXPECT_EQ(command, "0");
+  ASSERT_TRUE(test::spinUntil([&] { return status_.state == "faulted"; }, 30))
       << status_.state << " " << status_.reason;
   EXPECT_NE(status_.reason.find("watchdog"), std::string::npos) << status_.reason;
   std::string why;
   EXPECT_TRUE(trigger("/cell/recover", &why)) << why;
   ASSERT_TRUE(test::spinUntil([&] { return status_.state == "running"; }, 10)) << status_.reason;
   EXPECT_EQ(x->fault_code, static_cast<unsigned>(PMFBC_HAL_OK));
-  ASSERT_TRUE(running());
+  // Two seconds for the process woken from SIGSTOP to catch up (its threads' backlog).
+  const std::uint64_t back = status_.cycle;
+  ASSERT_TRUE(test::spinUntil([&] { return status_.cycle > back + 200; }, 10));
   const RunContour again = line(0.01, 0.05);
   ASSERT_TRUE(test::spinUntil([&] { return reports_.count(again.response.contour_id) > 0; }, 120));
   EXPECT_EQ(reports_[again.response.contour_id].status, "complete");
   // Normally 1 um; a missed deadline (a held command) on this VM can add tens of um.
   EXPECT_LT(reports_[again.response.contour_id].contour_max, 50e-6) << "runs normally again";
+}
+
+// SIGTERM to the manager mid-contour (what systemd, kill, or roslaunch's second step sends): an
+// orderly shutdown, in which the bridge stops the axes before the process ends. (The last test:
+// the cell is gone afterwards; hal.test does not require the manager.)
+TEST_F(HalCell, SigtermStopsTheAxesInOrderBeforeTheProcessEnds) {
+  const pmfbc_hal_exchange* x = nullptr;
+  int manager = 0;
+  ASSERT_NO_FATAL_FAILURE(midLine(&x, &manager));
+  ASSERT_EQ(halcmd("getp pmfbc-bridge.0.axis.0.enable"), "TRUE");
+  ASSERT_EQ(kill(manager, SIGTERM), 0);
+  ASSERT_TRUE(test::spinUntil([&] { return kill(manager, 0) != 0; }, 20.0))
+      << "the manager did not end";
+  EXPECT_EQ(halcmd("getp pmfbc-bridge.0.bridge-stopped"), "TRUE") << "not stopped by the bridge";
+  EXPECT_EQ(x->fault_code, static_cast<unsigned>(PMFBC_HAL_OK)) << "the watchdog stopped them";
+  for (const char* a : {"0", "1"}) {
+    EXPECT_EQ(halcmd(std::string("getp pmfbc-bridge.0.axis.") + a + ".velocity-cmd"), "0");
+    EXPECT_EQ(halcmd(std::string("getp pmfbc-bridge.0.axis.") + a + ".enable"), "FALSE");
+  }
 }
 
 }  // namespace

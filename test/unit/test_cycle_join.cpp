@@ -146,6 +146,32 @@ TEST(CycleJoin, BeforeAnyCycleAnInputWaitingFarAheadIsDroppedByTheCellsInputs) {
   EXPECT_EQ(one.offer(0, k, 1.0), JoinResult::kComplete) << "the new numbering goes on";
 }
 
+// A block whose other input stopped for a while (the references, with the generator unloaded)
+// sees the cycle master's feedback run on far ahead of the last cycle it computed: a run of
+// consecutive cycles, taken as a new numbering once long enough, so the block computes again when
+// its other input is back.
+TEST(CycleJoin, ARunOfConsecutiveCyclesFarAheadIsANewNumbering) {
+  using Join = CycleJoin<2, double>;
+  Join j;
+  j.offer(0, 100, 1.0);
+  j.offer(1, 100, 1.0);
+  // Only the feedback (slot 1) goes on; the reference (slot 0) stopped at 100.
+  std::uint64_t k = 101;
+  for (; k <= 100 + Join::kMaxDistance; ++k) j.offer(1, k, 1.0);
+  JoinResult r = JoinResult::kWaiting;
+  for (std::uint64_t i = 0; i + 1 < Join::kResyncAfter; ++i, ++k) {
+    r = j.offer(1, k, 1.0);
+    EXPECT_EQ(r, JoinResult::kFar) << "cycle " << k;
+  }
+  EXPECT_EQ(j.counters().resyncs, 0u);
+  EXPECT_EQ(j.offer(1, k, 1.0), JoinResult::kWaiting) << "the run's last: taken, waiting";
+  EXPECT_EQ(j.counters().resyncs, 1u);
+  // The references come back, at the master's cycle.
+  EXPECT_EQ(j.offer(1, k + 1, 2.0), JoinResult::kWaiting);
+  EXPECT_EQ(j.offer(0, k + 1, 3.0), JoinResult::kComplete);
+  EXPECT_EQ(j.cycle(), k + 1);
+}
+
 // An old input now and then is stale, never a new numbering: only a run of consecutive cycles is.
 TEST(CycleJoin, OnlyARunOfConsecutiveFarCyclesResyncs) {
   using Join = CycleJoin<1, double>;

@@ -4,12 +4,13 @@
 // waiting on that input is out of order; all three are counted and dropped. A cycle that can no
 // longer complete (another input has moved past it) is dropped and counted as missed.
 //
-// A cycle number far from the cycle being computed (more than kMaxDistance ahead of the last one
-// computed, or, before any, far ahead of what another input waits with) comes from a sender gone
-// wrong, not from the cycle master: it is refused (far), so that one such message cannot move the
-// join where no real input follows it. A run of kResyncAfter consecutive cycles, each far behind
-// the last one computed, on one input is a new numbering (the join had taken a far cycle before
-// any real one): the join starts again with it (resync; the block resets its state).
+// A cycle number far from the last one computed (more than kMaxDistance either way; before any,
+// far ahead of what another input waits with) is refused: far ahead, it would move the join to
+// where no real input follows (far); far behind, it is stale. Only a run of kResyncAfter
+// consecutive far cycles on one input is taken, as a new numbering (resync; the block resets its
+// state): the cycle master went on while this input stalled (a block whose other input stopped
+// for a while), or the join had taken a far cycle before any real one. One message from a sender
+// gone wrong (another process, 2^64 - 1) therefore never moves the join.
 // Realtime: offer() is noexcept and never allocates.
 #pragma once
 
@@ -31,30 +32,63 @@ struct JoinCounters {
 
 enum class JoinResult { kWaiting, kComplete, kStale, kDuplicate, kOutOfOrder, kFar };
 
+// One input's far cycles (CycleJoin's rule, and the observers' that follow the cycle master: the
+// trajectory generator, the contour monitor).
+class FarCycles {
+ public:
+  // One second at a 1 ms period: far beyond every lead of the cell (the references' preview and
+  // lead, the held inputs), while a cycle master's numbering moves by one per cycle.
+  static constexpr std::uint64_t kMaxDistance = 1000;
+  static constexpr std::uint64_t kResyncAfter = 16;
+
+  static bool far(std::uint64_t from, std::uint64_t cycle) noexcept {
+    return cycle > from ? cycle - from > kMaxDistance : from - cycle > kMaxDistance;
+  }
+  // A far `cycle`: true when it makes kResyncAfter consecutive far cycles (take it, a new
+  // numbering), false while it does not (refuse it).
+  bool resyncs(std::uint64_t cycle) noexcept {
+    run_ = run_ > 0 && cycle == last_ + 1 ? run_ + 1 : 1;
+    last_ = cycle;
+    if (run_ < kResyncAfter) return false;
+    run_ = 0;
+    return true;
+  }
+  // A cycle that is not far: the run is broken.
+  void near() noexcept { run_ = 0; }
+
+ private:
+  std::uint64_t last_ = 0;
+  std::uint64_t run_ = 0;
+};
+
 template <std::size_t N, typename Value>
 class CycleJoin {
  public:
-  // One second at a 1 ms period: far beyond every lead of the cell (the references' preview and
-  // lead, the held inputs), and a cycle master's numbering moves by one per cycle.
-  static constexpr std::uint64_t kMaxDistance = 1000;
-  static constexpr std::uint64_t kResyncAfter = 16;
+  static constexpr std::uint64_t kMaxDistance = FarCycles::kMaxDistance;
+  static constexpr std::uint64_t kResyncAfter = FarCycles::kResyncAfter;
 
   // Offers input `slot` for `cycle`. kComplete means every input for `cycle` is there: read them
   // with value(i) and the cycle with cycle().
   JoinResult offer(std::size_t slot, std::uint64_t cycle, const Value& v) noexcept {
-    if (have_done_ && cycle > last_done_ && cycle - last_done_ > kMaxDistance) {
-      ++counters_.far;
-      return JoinResult::kFar;
-    }
-    if (have_done_ && cycle <= last_done_) {
-      if (!farBehind(slot, cycle)) {
-        ++counters_.stale;
-        return JoinResult::kStale;
+    if (have_done_) {
+      if (FarCycles::far(last_done_, cycle)) {
+        if (!far_[slot].resyncs(cycle)) {
+          if (cycle > last_done_) {
+            ++counters_.far;
+            return JoinResult::kFar;
+          }
+          ++counters_.stale;
+          return JoinResult::kStale;
+        }
+        restart();  // a new numbering: this input is its first
+        ++counters_.resyncs;
+      } else {
+        far_[slot].near();
+        if (cycle <= last_done_) {
+          ++counters_.stale;
+          return JoinResult::kStale;
+        }
       }
-      restart();  // a new numbering: this input is its first
-      ++counters_.resyncs;
-    } else {
-      runs_[slot].length = 0;
     }
     // An input waiting far ahead of this one (before any cycle was computed) is a far cycle.
     for (Slot& other : slots_) {
@@ -114,7 +148,7 @@ class CycleJoin {
   // Forgets the cycle numbering (a restarted cycle master), keeping the counters.
   void restart() noexcept {
     for (Slot& s : slots_) s.pending = false;
-    for (Run& r : runs_) r.length = 0;
+    for (FarCycles& f : far_) f.near();
     have_done_ = false;
   }
 
@@ -124,24 +158,8 @@ class CycleJoin {
     std::uint64_t cycle = 0;
     Value value{};
   };
-  // Consecutive cycles far behind the last one computed, on one input.
-  struct Run {
-    std::uint64_t last = 0;
-    std::uint64_t length = 0;
-  };
-  // `cycle` (<= last_done_) extends its input's run of far-behind cycles to kResyncAfter.
-  bool farBehind(std::size_t slot, std::uint64_t cycle) noexcept {
-    Run& r = runs_[slot];
-    if (last_done_ - cycle <= kMaxDistance) {
-      r.length = 0;
-      return false;
-    }
-    r.length = r.length > 0 && cycle == r.last + 1 ? r.length + 1 : 1;
-    r.last = cycle;
-    return r.length >= kResyncAfter;
-  }
   std::array<Slot, N> slots_{};
-  std::array<Run, N> runs_{};
+  std::array<FarCycles, N> far_{};
   bool have_done_ = false;
   std::uint64_t last_done_ = 0;
   JoinCounters counters_;

@@ -3,8 +3,9 @@
 // bridge. Units are SI: positions [m], velocities [m/s].
 //
 // The bridge calls, every cycle k: read() (sample every axis at once), then write() with every
-// axis's velocity command of cycle k, which the drives apply together. Non-realtime: construction,
-// configuration. Realtime: read(), write(), enable() — noexcept, no allocation.
+// axis's velocity command of cycle k, which the drives apply together; stop() whenever it stops.
+// Non-realtime: construction, configuration. Realtime: read(), write(), enable(), stop() —
+// noexcept, no allocation.
 #pragma once
 
 #include <string>
@@ -29,6 +30,11 @@ class Drive {
   virtual void write(const std::vector<double>& velocity) noexcept = 0;
   // Enables or disables the power stages (disabled drives ignore commands).
   virtual void enable(bool on) noexcept = 0;
+  // The bridge stops (unloaded, shut down, its cycle thread failed): every command zero and every
+  // drive disabled at once, and the backend told that the bridge stopped in order (a real
+  // backend's watchdog then waits for the next bridge instead of faulting). Nothing is written
+  // after it. Idempotent; realtime: noexcept, no allocation.
+  virtual void stop() noexcept = 0;
   // Why the drives are faulted ("" when they are not): what the bridge publishes.
   virtual std::string faultReason() const = 0;
   // Whether a fault condition is still present (recover is refused while it is).

@@ -14,7 +14,12 @@ class SimulatedDrive : public Drive {
   double sampleTime() const override { return ts_; }
   void read(std::vector<AxisReading>& out) noexcept override;
   void write(const std::vector<double>& velocity) noexcept override;
-  void enable(bool on) noexcept override { enabled_ = on; }
+  void enable(bool on) noexcept override { enabled_ = on && !stopped_; }
+  void stop() noexcept override {
+    enabled_ = false;
+    stopped_ = true;
+  }
+  bool stopped() const noexcept { return stopped_; }
   std::string faultReason() const override;
   bool faultPresent() const override { return !faultReason().empty(); }
   const SimulatedAxis& axis(std::size_t i) const { return axes_[i]; }
@@ -24,6 +29,7 @@ class SimulatedDrive : public Drive {
   std::vector<SimulatedAxis> axes_;
   double ts_;
   bool enabled_ = true;
+  bool stopped_ = false;
 };
 
 }  // namespace pmfbc_motion

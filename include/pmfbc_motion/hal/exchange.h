@@ -13,7 +13,7 @@
 
 #define PMFBC_HAL_KEY 0x504d4642 /* "PMFB" */
 #define PMFBC_HAL_MAGIC 0x706d6662u
-#define PMFBC_HAL_VERSION 1u
+#define PMFBC_HAL_VERSION 2u
 #define PMFBC_HAL_MAX_AXES 8
 
 /* Why the component faulted (latched until the bridge resets it). */
@@ -51,6 +51,9 @@ struct pmfbc_hal_exchange {
   double command[PMFBC_HAL_MAX_AXES]; /* [m/s] */
   unsigned int command_enable;        /* 0: the bridge holds the axes (halted or faulted) */
   unsigned int reset_count;           /* incremented to clear a latched fault */
+  unsigned int command_stopped; /* 1: the bridge has stopped (its last command, zero and disabled);
+                                   the component holds the axes and its watchdog waits for the
+                                   next bridge's first command */
 };
 
 #endif /* PMFBC_MOTION_HAL_EXCHANGE_H */

@@ -4,7 +4,8 @@
 // bridge computes, and write() hands the commands back for the component to apply in the next
 // period (one sample of transport delay, which the config's transport_delay puts into the designs).
 // Safety stays on the realtime side: without new commands for its watchdog periods the component
-// zeroes the commands, drops enable and raises its fault pin by itself.
+// zeroes the commands, drops enable and raises its fault pin by itself; a bridge that stops in
+// order zeroes and disables them first (stop()).
 //
 // Linux only (SysV shared memory); no ROS. read(), write(), enable() are realtime: noexcept, no
 // allocation, never block.
@@ -63,6 +64,9 @@ class HalDrive : public Drive {
   // The commands of the cycle of the last feedback taken.
   void write(const std::vector<double>& velocity) noexcept override;
   void enable(bool on) noexcept override { enable_ = on; }
+  // The last command: zero, disabled and marked as the bridge's stop (exchange.h), newer than any
+  // written, so the component takes it in its next period. write() does nothing after it.
+  void stop() noexcept override;
   std::string faultReason() const override;
   bool faultPresent() const override { return !faultReason().empty(); }
   // Asks the component to clear its latched fault and waits up to 0.2 s for it to act; it clears
@@ -80,6 +84,7 @@ class HalDrive : public Drive {
   HalFeedback scratch_;
   bool have_ = false;
   bool enable_ = false;
+  bool stopped_ = false;
 };
 
 }  // namespace pmfbc_motion
