@@ -171,8 +171,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_bridge_faults PRIVATE ${PMFBC_WARNINGS})
   add_dependencies(test_bridge_faults ${PROJECT_NAME}_generate_messages_cpp)
   add_dependencies(tests test_bridge_faults)
-  foreach(scenario none estop halt nan missing frozen_encoder drive_fault thread_fails realtime
-                   bad_inputs)
+  foreach(scenario none estop halt nan oscillating missing frozen_encoder drive_fault thread_fails
+                   realtime bad_inputs)
     add_rostest(test/rostest/bridge_faults.test ARGS scenario:=${scenario}
       DEPENDENCIES test_bridge_faults)
   endforeach()

@@ -39,6 +39,7 @@ endif()
 add_library(pmfbc_core
   ${PMFBC_ROOT}/src/control/axis_controller.cpp
   ${PMFBC_ROOT}/src/control/ddob_block.cpp
+  ${PMFBC_ROOT}/src/control/design_check.cpp
   ${PMFBC_ROOT}/src/control/iir_filter.cpp
   ${PMFBC_ROOT}/src/control/zpetc_block.cpp
   ${PMFBC_ROOT}/src/design/balanced_truncation.cpp
@@ -66,6 +67,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/path/s_curve.cpp
   ${PMFBC_ROOT}/src/path/segment.cpp
   ${PMFBC_ROOT}/src/path/trajectory.cpp
+  ${PMFBC_ROOT}/src/path/travel.cpp
   ${PMFBC_ROOT}/src/plant/linear_axis.cpp
   ${PMFBC_ROOT}/src/plant/simulated_axis.cpp
 )
@@ -108,6 +110,7 @@ set(PMFBC_UNIT_TESTS
   test_gcode
   test_identify
   test_stability_margins
+  test_design_check
   test_commissioning
   test_minimal_realization
   test_path

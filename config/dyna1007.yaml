@@ -74,10 +74,19 @@ simulation:
   # ([{cycle, value [m/s]}]), freeze_encoder_at and drive_fault_at (cycles), for tests.
   axes: {}
 
+# What every design must meet on the plants, checked by the cell designer and by every controller
+# block before it runs a design it is sent: a stable loop and a modulus margin min |1 + L| of at
+# least this (peak sensitivity at most its inverse; the paper's cases reach 0.365).
+design_limits: {min_modulus_margin: 0.3}
+
 # Drive bridge limits: velocity commands saturate at max_velocity and change by at most
-# max_acceleration; the following error may reach min_ferror at rest and ferror at max_velocity.
+# max_acceleration; the following error may reach min_ferror at rest and ferror at max_velocity;
+# an axis outside [min_position, max_position] (the soft travel limits) faults the cell, and no
+# path may leave them; a command limited in more than max_limited of limited_window cycles (an
+# unstable or oscillating loop) faults it.
 limits:
-  default: {max_velocity: 0.15, max_acceleration: 20.0, ferror: 0.005, min_ferror: 0.001}
+  default: {max_velocity: 0.15, max_acceleration: 20.0, ferror: 0.005, min_ferror: 0.001,
+            min_position: -0.5, max_position: 0.5, max_limited: 100, limited_window: 1000}
 
 # Trajectory generator: the tangential feed's acceleration and jerk (DESIGN.md), the planner's
 # per-axis limits (below the bridge's: the planner never asks for what the bridge would clip), the

@@ -86,10 +86,13 @@ simulation:
   # ([{cycle, value [m/s]}]), freeze_encoder_at and drive_fault_at (cycles), for tests.
   axes: {}
 
-# Drive bridge limits: velocity commands saturate at max_velocity and change by at most
-# max_acceleration; the following error may reach min_ferror at rest and ferror at max_velocity.
+# What every design must meet on the plants (see dyna1007.yaml).
+design_limits: {min_modulus_margin: 0.3}
+
+# Drive bridge limits, the travel and the limited-command rule (see dyna1007.yaml).
 limits:
-  default: {max_velocity: 0.15, max_acceleration: 20.0, ferror: 0.005, min_ferror: 0.001}
+  default: {max_velocity: 0.15, max_acceleration: 20.0, ferror: 0.005, min_ferror: 0.001,
+            min_position: -0.5, max_position: 0.5, max_limited: 100, limited_window: 1000}
 
 # Trajectory generator (see dyna1007.yaml); the invented Z axis is slower.
 trajectory:

@@ -3,6 +3,7 @@
      the same loop and topics, one hop from feedback to command instead of three). -->
 <launch>
   <arg name="axis"/>
+  <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>  <!-- every design is checked on its models -->
   <arg name="manager" default="/cell/manager"/>
   <arg name="state_rate" default="50"/>  <!-- [Hz] block states for rostopic; 0 = every cycle -->
   <arg name="command_topic" default="command"/>  <!-- where the DDOB publishes the drive command -->
@@ -23,6 +24,7 @@
     <node if="$(arg fused)" pkg="nodelet" type="nodelet" name="chain" args="$(arg how) pmfbc_motion/AxisChainNodelet $(arg where)" output="screen">
       <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
+      <param name="config" value="$(arg config)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
       <param name="dispatch" value="$(arg dispatch)"/>
     </node>
@@ -30,17 +32,20 @@
   <group unless="$(arg fused)" ns="/cell/$(arg axis)">
     <node pkg="nodelet" type="nodelet" name="zpetc" args="$(arg how) pmfbc_motion/ZpetcNodelet $(arg where)" output="screen">
       <param name="axis" value="$(arg axis)"/>
+      <param name="config" value="$(arg config)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
       <param name="dispatch" value="$(arg dispatch)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="pmfbc" args="$(arg how) pmfbc_motion/PmfbcNodelet $(arg where)" output="screen">
       <param name="axis" value="$(arg axis)"/>
+      <param name="config" value="$(arg config)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
       <param name="dispatch" value="$(arg dispatch)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="ddob" args="$(arg how) pmfbc_motion/DdobNodelet $(arg where)" output="screen">
       <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
+      <param name="config" value="$(arg config)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
       <param name="dispatch" value="$(arg dispatch)"/>
     </node>

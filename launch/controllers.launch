@@ -46,6 +46,7 @@
 
   <include file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="x"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>
@@ -55,6 +56,7 @@
   </include>
   <include file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="y"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>
@@ -63,6 +65,7 @@
   </include>
   <include if="$(arg z)" file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="z"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
     <arg name="standalone" value="$(arg standalone)"/>

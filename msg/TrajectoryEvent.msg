@@ -1,7 +1,10 @@
 # A contour's start and end (/cell/trajectory/events, latched: the last event).
+# (A string constant takes the rest of its line as its value: the comments stand above them.)
 string STARTED = started
-string DONE = done          # the last reference is at rest on the end point
-string ABORTED = aborted    # the bridge halted or faulted while it ran
+# the last reference is at rest on the end point
+string DONE = done
+# the bridge halted or faulted while it ran
+string ABORTED = aborted
 string event
 uint32 contour_id
 string name

@@ -130,11 +130,22 @@ const CaseSpec& MachineConfig::caseSpec(const std::string& name) const {
 
 MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string& source) {
   const Field top(parseYamlText(yaml_text, source), "", source);
+  requireKnownTopLevel(top);
   MachineConfig cfg;
   cfg.source = source;
   MachineModel& m = cfg.machine;
   try {
     m.sample_time = readSampleTime(top);
+    if (top.has("design_limits")) {
+      const Field d = top["design_limits"];
+      d.requireMap({"min_modulus_margin"});
+      if (d.has("min_modulus_margin")) {
+        const Field mm = d["min_modulus_margin"];
+        cfg.design_limits.min_modulus_margin = mm.positive();
+        if (cfg.design_limits.min_modulus_margin > 1.0)
+          mm.fail("must be in (0, 1] (|1 + L| >= 1 everywhere is not reachable)");
+      }
+    }
     if (top.has("unacceptable_zero_radius")) {
       const Field r = top["unacceptable_zero_radius"];
       m.unacceptable_zero_radius = r.positive();

@@ -3,6 +3,8 @@
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "yaml_field.hpp"
 
+#include <sstream>
+
 namespace pmfbc_motion {
 namespace {
 
@@ -47,13 +49,35 @@ void readAxis(const Field& f, SimulatedAxisParams& p) {
   }
 }
 
+// A limit that must be > 0 and at most `max` (beyond it a machine tool's axis is not meant).
+double bounded(const Field& f, double max, const char* unit) {
+  const double v = f.positive();
+  if (v > max) {
+    std::ostringstream msg;
+    msg << "must be in (0, " << max << "] " << unit << ", got " << v;
+    f.fail(msg.str());
+  }
+  return v;
+}
+
 void readLimits(const Field& f, AxisLimits& l) {
-  f.requireMap({"max_velocity", "max_acceleration", "ferror", "min_ferror"});
-  if (f.has("max_velocity")) l.max_velocity = f["max_velocity"].positive();
-  if (f.has("max_acceleration")) l.max_acceleration = f["max_acceleration"].positive();
-  if (f.has("ferror")) l.ferror = f["ferror"].positive();
-  if (f.has("min_ferror")) l.min_ferror = f["min_ferror"].positive();
+  f.requireMap({"max_velocity", "max_acceleration", "ferror", "min_ferror", "min_position",
+                "max_position", "max_limited", "limited_window"});
+  if (f.has("max_velocity")) l.max_velocity = bounded(f["max_velocity"], 10.0, "m/s");
+  if (f.has("max_acceleration"))
+    l.max_acceleration = bounded(f["max_acceleration"], 1000.0, "m/s^2");
+  if (f.has("ferror")) l.ferror = bounded(f["ferror"], 1.0, "m");
+  if (f.has("min_ferror")) l.min_ferror = bounded(f["min_ferror"], 1.0, "m");
   if (l.min_ferror > l.ferror) f.fail("min_ferror must not exceed ferror");
+  if (f.has("min_position")) l.min_position = f["min_position"].number();
+  if (f.has("max_position")) l.max_position = f["max_position"].number();
+  if (!(l.min_position < l.max_position))
+    f.fail("the travel needs min_position < max_position");
+  if (f.has("limited_window"))
+    l.limited_window = static_cast<std::uint32_t>(f["limited_window"].count(1, 100000));
+  if (f.has("max_limited"))
+    l.max_limited = static_cast<std::uint32_t>(f["max_limited"].count(0, 100000));
+  if (l.max_limited > l.limited_window) f.fail("max_limited must not exceed limited_window");
 }
 
 }  // namespace

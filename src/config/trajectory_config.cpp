@@ -1,6 +1,7 @@
 #include "pmfbc_motion/config/trajectory_config.hpp"
 
 #include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/config/simulation_config.hpp"
 #include "yaml_field.hpp"
 
 namespace pmfbc_motion {
@@ -20,6 +21,10 @@ TrajectoryConfig parseTrajectoryConfig(const std::string& yaml_text, const std::
   TrajectoryConfig c;
   c.axis_names = machine.machine.axis_names;
   c.sample_time = machine.machine.sample_time;
+  for (const AxisLimits& l : parseSimulationConfig(yaml_text, source).limits) {
+    c.min_position.push_back(l.min_position);
+    c.max_position.push_back(l.max_position);
+  }
   if (c.axis_names.size() > 3)
     top["axes"].fail("the trajectory generator drives at most 3 axes (X, Y, Z), got " +
                      std::to_string(c.axis_names.size()));

@@ -108,10 +108,12 @@ class Field {
     return node_.Scalar();
   }
 
-  // A number or a non-empty list of numbers.
-  std::vector<double> numbers() const {
+  // A number or a non-empty list of at most `max` numbers.
+  std::vector<double> numbers(std::size_t max = 64) const {
     if (node_.IsScalar()) return {number()};
     if (!node_.IsSequence() || node_.size() == 0) fail("expected a non-empty list of numbers");
+    if (node_.size() > max)
+      fail("at most " + std::to_string(max) + " numbers, got " + std::to_string(node_.size()));
     std::vector<double> v;
     for (std::size_t i = 0; i < node_.size(); ++i) v.push_back(at(i).number());
     return v;
@@ -138,15 +140,51 @@ inline std::string readTextFile(const std::string& path) {
   return s.str();
 }
 
+// A key given twice in one map: yaml-cpp keeps both and every lookup takes the first, so the second
+// would be ignored silently.
+inline void refuseDuplicateKeys(const YAML::Node& node, const std::string& path,
+                                const std::string& source, int depth = 0) {
+  if (depth > 32) throw ConfigError(source + ": " + path + ": nested more than 32 levels");
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      refuseDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source, depth + 1);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+    const std::string at = path.empty() ? key : path + "." + key;
+    if (kv.first.IsScalar() && !seen.insert(key).second) {
+      std::ostringstream msg;
+      msg << source << ":" << kv.first.Mark().line + 1 << ": " << at
+          << ": duplicate key (given before in the same map)";
+      throw ConfigError(msg.str());
+    }
+    refuseDuplicateKeys(kv.second, at, source, depth + 1);
+  }
+}
+
 inline YAML::Node parseYamlOnly(const std::string& text, const std::string& source) {
+  YAML::Node node;
   try {
-    return YAML::Load(text);
+    node = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     std::ostringstream msg;
     msg << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1
         << ": YAML syntax error: " << e.msg;
     throw ConfigError(msg.str());
   }
+  refuseDuplicateKeys(node, "", source);
+  return node;
+}
+
+// The top-level keys of a machine config, whichever component reads it: anything else is a typo
+// that would otherwise be ignored.
+inline void requireKnownTopLevel(const Field& top) {
+  top.requireMap({"sample_time", "unacceptable_zero_radius", "transport_delay", "axes",
+                  "nominal_model", "cases", "design_limits", "simulation", "limits",
+                  "trajectory"});
 }
 
 // A config may start from another: `base: FILE` (relative to this file's directory) reads FILE

@@ -25,7 +25,8 @@ SafetySupervisor::SafetySupervisor(std::vector<std::string> axes, std::vector<Ax
     : axes_(std::move(axes)),
       limits_(std::move(limits)),
       ts_(sample_time),
-      last_(axes_.size(), 0.0) {
+      last_(axes_.size(), 0.0),
+      outside_(axes_.size(), false) {
   if (axes_.size() != limits_.size())
     throw std::invalid_argument("safety: one set of limits per axis");
   for (std::size_t i = 0; i < axes_.size(); ++i) {
@@ -36,6 +37,13 @@ SafetySupervisor::SafetySupervisor(std::vector<std::string> axes, std::vector<Ax
                                     " must be finite and > 0");
     if (l.min_ferror > l.ferror)
       throw std::invalid_argument("safety: axis " + axes_[i] + ": min_ferror above ferror");
+    if (!(l.min_position < l.max_position))
+      throw std::invalid_argument("safety: axis " + axes_[i] + ": min_position not below " +
+                                  "max_position");
+    if (l.limited_window == 0 || l.max_limited > l.limited_window)
+      throw std::invalid_argument("safety: axis " + axes_[i] +
+                                  ": max_limited must be in [0, limited_window], the window > 0");
+    windows_.push_back(Window{std::vector<std::uint8_t>(l.limited_window, 0), 0, 0});
   }
   if (!(sample_time > 0.0)) throw std::invalid_argument("safety: sample_time must be > 0");
 }
@@ -70,7 +78,10 @@ bool SafetySupervisor::recover(const std::string& cause_present, std::string* wh
   }
   state_ = BridgeState::kRunning;
   reason_[0] = '\0';
-  std::fill(last_.begin(), last_.end(), 0.0);
+  for (Window& w : windows_) {  // a fault of the limits' rule is not re-raised by its old cycles
+    std::fill(w.limited.begin(), w.limited.end(), 0);
+    w.count = 0;
+  }
   *why = "running";
   return true;
 }
@@ -79,7 +90,7 @@ void SafetySupervisor::process(std::uint64_t cycle, const std::vector<AxisReadin
                                const std::vector<double>& reference,
                                std::vector<double>& commands) noexcept {
   cycle_ = cycle;
-  char buf[200];
+  char buf[256];
   for (std::size_t i = 0; i < axes_.size() && state_ == BridgeState::kRunning; ++i) {
     double& c = commands[i];
     if (!std::isfinite(c)) {
@@ -95,14 +106,52 @@ void SafetySupervisor::process(std::uint64_t cycle, const std::vector<AxisReadin
       break;
     }
     const AxisLimits& l = limits_[i];
+    const double x = feedback[i].position;
+    if (x < l.min_position || x > l.max_position) {
+      if (!outside_[i]) {
+        outside_[i] = true;
+        std::snprintf(buf, sizeof(buf),
+                      "axis %s: position %.4f m outside its travel [%.4f, %.4f] m at cycle %llu",
+                      axes_[i].c_str(), x, l.min_position, l.max_position,
+                      static_cast<unsigned long long>(cycle));
+        fault(buf);
+        break;
+      }
+      if ((x > l.max_position && c > 0.0) || (x < l.min_position && c < 0.0)) {
+        c = 0.0;  // recovered outside the travel: only back in
+        ++counters_.travel_limited;
+      }
+    } else {
+      outside_[i] = false;
+    }
+    bool limited = false;
     if (std::abs(c) > l.max_velocity) {
       c = std::copysign(l.max_velocity, c);
       ++counters_.velocity_saturated;
+      limited = true;
     }
     const double dv = l.max_acceleration * ts_;
     if (std::abs(c - last_[i]) > dv) {
       c = last_[i] + std::copysign(dv, c - last_[i]);
       ++counters_.acceleration_limited;
+      limited = true;
+    }
+    // Counted while the loop follows a reference: an open-loop excitation (no reference) has its
+    // steps rate-limited by design.
+    const bool counted = limited && std::isfinite(reference[i]);
+    Window& w = windows_[i];
+    w.count = w.count - w.limited[w.next] + (counted ? 1u : 0u);
+    w.limited[w.next] = counted ? 1 : 0;
+    w.next = (w.next + 1) % w.limited.size();
+    if (l.max_limited > 0 && w.count > l.max_limited) {
+      std::snprintf(buf, sizeof(buf),
+                    "axis %s: the command was limited (velocity or acceleration) in %u of the last "
+                    "%u cycles at cycle %llu: an unstable or oscillating loop?",
+                    axes_[i].c_str(), static_cast<unsigned>(w.count),
+                    static_cast<unsigned>(w.limited.size()),
+                    static_cast<unsigned long long>(cycle));
+      fault(buf);
+      break;
     }
     if (std::isfinite(reference[i])) {
       const double error = std::abs(reference[i] - feedback[i].position);

@@ -79,6 +79,25 @@ Eigen::Vector3d Segment::point(double s) const {
   return center_ + radius_ * (std::cos(phi) * u_ + std::sin(phi) * v_);
 }
 
+void Segment::bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
+  *lo = start().cwiseMin(end_);
+  *hi = start().cwiseMax(end_);
+  if (!arc_) return;
+  // Along each axis j the arc is c_j + r (u_j cos phi + v_j sin phi): extreme where
+  // tan phi = v_j / u_j, at phi* = atan2(v_j, u_j) and phi* + pi, if within the sweep.
+  constexpr double kPi = 3.14159265358979323846;
+  for (int j = 0; j < 3; ++j) {
+    if (u_[j] == 0.0 && v_[j] == 0.0) continue;
+    const double first = std::atan2(v_[j], u_[j]);
+    for (double phi : {first, first + kPi, first - kPi, first + 2.0 * kPi}) {
+      if (phi < 0.0 || phi > sweep_) continue;
+      const double x = center_[j] + radius_ * (u_[j] * std::cos(phi) + v_[j] * std::sin(phi));
+      (*lo)[j] = std::min((*lo)[j], x);
+      (*hi)[j] = std::max((*hi)[j], x);
+    }
+  }
+}
+
 Eigen::Vector3d Segment::tangent(double s) const {
   if (!arc_) return u_;
   const double phi = std::clamp(s, 0.0, length_) / radius_;

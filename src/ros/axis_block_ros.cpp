@@ -1,10 +1,13 @@
 #include "axis_block_ros.hpp"
 
+#include <ros/names.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "design_conversion.hpp"
+#include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
 #include "typed_param.hpp"
@@ -62,6 +65,22 @@ AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::s
   typedParam(pnh_, "late_after", late_after_, 5e-4);
   if (!(late_after_ > 0.0) || !std::isfinite(late_after_))
     throw std::invalid_argument(pnh_.resolveName("late_after") + ": must be > 0 [s]");
+  // The machine's models, on which every design this block is sent is checked before it runs.
+  std::string config;
+  typedParam(pnh_, "config", config, "");
+  if (config.empty())
+    throw std::invalid_argument(pnh_.resolveName("config") +
+                                ": required (the machine config, whose models every design is "
+                                "checked on)");
+  const MachineConfig cfg = loadMachineConfig(config);
+  const auto axis = std::find(cfg.machine.axis_names.begin(), cfg.machine.axis_names.end(), axis_);
+  if (axis == cfg.machine.axis_names.end())
+    throw std::invalid_argument(pnh_.resolveName("axis") + ": '" + axis_ + "' is not an axis of " +
+                                config);
+  plant_ = loopPlant(cfg.machine, static_cast<std::size_t>(axis - cfg.machine.axis_names.begin()));
+  design_limits_ = cfg.design_limits;
+  typedParam(pnh_, "designer", designer_, "/cell/designer");
+  designer_ = ros::names::resolve(designer_);
   updater_.setHardwareID("cell/" + axis_);
   updater_.add(block_ + " " + axis_, this, &AxisBlockRos::diagnose);
 }
@@ -74,7 +93,13 @@ void AxisBlockRos::start() {
   // before the design subscription, whose callback answers on it.
   ack_pub_ = nh_.advertise<DesignAck>(block_ + "/design_ack", 20, true);
   acknowledge(0, false, "no design yet");  // latched: the designer learns the block is there
-  design_sub_ = nh_.subscribe(topic, 2, &AxisBlockRos::onDesign, this);
+  // With the message's event: its publisher's name, from the connection header.
+  ros::SubscribeOptions design;
+  design.initByFullCallbackType<const ros::MessageEvent<const CellDesignCoefficients>&>(
+      topic, 2, [this](const ros::MessageEvent<const CellDesignCoefficients>& event) {
+        onDesign(event.getConstMessage(), event.getPublisherName());
+      });
+  design_sub_ = nh_.subscribe(design);
   diag_timer_ =
       timer_nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
         // The counters as of now, or, if the queue is busy on another thread, as that thread
@@ -93,12 +118,18 @@ void AxisBlockRos::stopDiagnostics() {
   stopPosted();
 }
 
-void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {
+void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg,
+                            const std::string& publisher) {
   const AxisCoefficients* mine = findAxis(*msg, axis_);
   std::vector<std::string> names;  // the design's axes, sorted
   for (const AxisCoefficients& a : msg->axes) names.push_back(a.axis);
   std::sort(names.begin(), names.end());
   try {
+    // Anyone on the cell's network can publish a design; only the cell designer's are taken (a
+    // name, not a proof: ROS 1 has no authentication), and those only when they pass its checks.
+    if (publisher != designer_)
+      throw DesignError("it is not the cell designer's (" + designer_ + ") but " + publisher +
+                        "'s");
     if (mine == nullptr) throw DesignError("it has no axis '" + axis_ + "'");
     // Every block of the cell runs a design of the same axes, or they would not be matched.
     if (!design_axes_.empty() && names != design_axes_)
@@ -107,7 +138,10 @@ void AxisBlockRos::onDesign(const CellDesignCoefficients::ConstPtr& msg) {
     if (msg->design_id <= design_id_ && design_id_ != 0)
       throw DesignError("its id is not newer than the design in force (" +
                         std::to_string(design_id_) + ")");
-    prepare(fromMessage(*mine, msg->sample_time), msg->max_preview);
+    const AxisRuntimeDesign design = fromMessage(*mine, msg->sample_time);
+    const std::string unfit = checkAxisDesign(design, plant_, msg->max_preview, design_limits_);
+    if (!unfit.empty()) throw DesignError("axis " + axis_ + ": " + unfit);
+    prepare(design, msg->max_preview);
   } catch (const std::exception& e) {
     ++counts_.rejected_designs;
     ROS_ERROR("%s %s: rejected design %u (%s): %s; design %u stays in force", block_.c_str(),

@@ -2,8 +2,11 @@
 // subscription with the switch at the design's cycle, state decimation, and diagnostics (cycles
 // done, dropped, late, invalid, the design in force). Shared by the nodelets and the nodes.
 //
-// Publishes <block>/design_ack (DesignAck, latched): the answer to each design.
-// Parameters (private): axis (string, required); design_topic (string, "/cell/design");
+// Publishes <block>/design_ack (DesignAck, latched): the answer to each design. A design is taken
+// only from the cell designer (~designer) and only when it passes the designer's checks on the
+// machine config's models (control/design_check.hpp): a stable loop, the config's design_limits.
+// Parameters (private): axis (string, required); config (string, required: the machine config);
+// designer (string, "/cell/designer"); design_topic (string, "/cell/design");
 // state_rate (double [Hz], 50; 0 = every cycle); late_after (double [s], 0.0005: a cycle is late
 // when its inputs complete later than this after its first paced input arrived: the feedback, or
 // an output computed from it, not a reference sent ahead); dispatch (string,
@@ -32,6 +35,7 @@
 #include "pmfbc_motion/control/axis_controller.hpp"
 #include "pmfbc_motion/control/crossfade.hpp"
 #include "pmfbc_motion/control/cycle_join.hpp"
+#include "pmfbc_motion/control/design_check.hpp"
 #include "serial_inline_queue.hpp"
 
 namespace pmfbc_motion {
@@ -139,7 +143,7 @@ class AxisBlockRos : private BlockDispatch {
   std::uint32_t design_id_ = 0;  // in force; 0 = none yet
 
  private:
-  void onDesign(const CellDesignCoefficients::ConstPtr& msg);
+  void onDesign(const CellDesignCoefficients::ConstPtr& msg, const std::string& publisher);
   // The block's own counters, written in its order.
   struct Counts {
     std::uint64_t done = 0, late = 0, invalid = 0, no_design = 0, rejected_designs = 0,
@@ -159,6 +163,9 @@ class AxisBlockRos : private BlockDispatch {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void acknowledge(std::uint32_t design_id, bool accepted, const std::string& reason);
 
+  TransferFunction plant_{{0.0, 1.0}, {1.0}, 1.0};  // the axis's loop, as the controllers see it
+  DesignLimits design_limits_;
+  std::string designer_;      // the node whose designs are taken (resolved)
   ros::NodeHandle timer_nh_;  // the manager's queue, for the diagnostics timer
   ros::Subscriber design_sub_;
   ros::Publisher ack_pub_;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <set>
 
+#include "pmfbc_motion/control/design_check.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/identify/commissioning.hpp"
 #include "typed_param.hpp"
@@ -232,7 +233,13 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const Machin
         throw DesignError("axis " + a.name + ": ZPETC needs a preview of " +
                           std::to_string(a.zpetc->preview) + " samples, above max_preview " +
                           std::to_string(max_preview_));
-      makeAxisBlocks(runtimeDesign(a), max_preview_);  // every filter realisable and stable
+    }
+    // What every block checks again before it runs the design (control/design_check.hpp), here on
+    // the models designed on.
+    for (std::size_t i = 0; i < d.axes.size(); ++i) {
+      const std::string unfit = checkAxisDesign(runtimeDesign(d.axes[i]), loopPlant(machine, i),
+                                                max_preview_, cfg_.design_limits);
+      if (!unfit.empty()) throw DesignError("axis " + d.axes[i].name + ": " + unfit);
     }
     std::vector<StabilityMargins> margins;
     std::string margin_text;
@@ -259,6 +266,13 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const Machin
     const std::string description = cfg_.caseSpec(c.case_name).feedback == FeedbackKind::kPmfbc
                                         ? "alpha " + std::to_string(c.alpha)
                                         : std::string("proportional");
+    // Newer than every design a block runs, whoever made it (the blocks take only newer ids).
+    ack_queue_.callAvailable(ros::WallDuration(0));
+    for (const auto& [key, ack] : acks_)
+      if (ack.accepted) design_id_ = std::max(design_id_, ack.design_id);
+    if (design_id_ == UINT32_MAX)
+      throw DesignError("no design id is left above the one in force (" +
+                        std::to_string(design_id_) + "): load the blocks again");
     auto msg = boost::make_shared<CellDesignCoefficients>(
         toMessage(d, ++design_id_, switch_cycle, max_preview_, description));
     msg->blend_cycles = static_cast<std::uint32_t>(blend_cycles_);

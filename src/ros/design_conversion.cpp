@@ -7,6 +7,10 @@
 namespace pmfbc_motion {
 namespace {
 
+// Far above any design's (the paper's longest filter has 12), far below what would take a block
+// long to check or run: a message from anyone may carry a polynomial of any length.
+constexpr std::size_t kMaxCoefficients = 64;
+
 std::vector<double> coefficients(const TransferFunction& tf, bool num) {
   return num ? tf.num().coefficients() : tf.den().coefficients();
 }
@@ -16,6 +20,10 @@ TransferFunction transferFunction(const std::string& axis, const char* name,
                                   double ts) {
   const auto check = [&](const std::vector<double>& c, const char* part) {
     if (c.empty()) throw DesignError("axis " + axis + ": " + name + "_" + part + ": empty");
+    if (c.size() > kMaxCoefficients)
+      throw DesignError("axis " + axis + ": " + name + "_" + part + ": " +
+                        std::to_string(c.size()) + " coefficients, more than " +
+                        std::to_string(kMaxCoefficients));
     for (double x : c)
       if (!std::isfinite(x))
         throw DesignError("axis " + axis + ": " + name + "_" + part + ": non-finite coefficient");
@@ -80,6 +88,12 @@ AxisRuntimeDesign fromMessage(const AxisCoefficients& c, double ts) {
     for (double x : c.fir)
       if (!std::isfinite(x)) throw DesignError("axis " + c.axis + ": fir: non-finite coefficient");
     if (c.fir.empty()) throw DesignError("axis " + c.axis + ": fir: empty");
+    if (c.fir.size() > kMaxCoefficients)
+      throw DesignError("axis " + c.axis + ": fir: more than " + std::to_string(kMaxCoefficients) +
+                        " coefficients");
+    if (c.preview > kMaxCoefficients)
+      throw DesignError("axis " + c.axis + ": preview " + std::to_string(c.preview) +
+                        " is more than " + std::to_string(kMaxCoefficients));
     d.fir = Polynomial(c.fir);
     d.causal = transferFunction(c.axis, "causal", c.causal_num, c.causal_den, ts);
   }

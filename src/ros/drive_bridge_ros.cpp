@@ -4,6 +4,7 @@
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pthread.h>
+#include <ros/names.h>
 #include <sched.h>
 #include <sensor_msgs/JointState.h>
 #include <sys/mman.h>
@@ -125,6 +126,10 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw std::invalid_argument(pnh_.resolveName("min_feedback_subscribers") + ": must be >= 1");
   min_feedback_subscribers_ = static_cast<std::uint32_t>(min_subscribers);
   if (!pnh_.getParam("blocks", blocks_)) blocks_ = {"zpetc", "pmfbc", "ddob"};
+  if (blocks_.empty()) throw std::invalid_argument(pnh_.resolveName("blocks") + ": empty");
+  std::vector<std::string> publishers;
+  pnh_.getParam("command_publishers", publishers);
+  for (const std::string& p : publishers) command_publishers_.insert(ros::names::resolve(p));
   typedParam(pnh_, "machine_frame", machine_frame_, "machine");
   typedParam(pnh_, "tool_frame", tool_frame_, "tool");
   std::string world_frame;
@@ -152,6 +157,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   arrival_.assign(n, 0.0);
   axis_latency_stats_.resize(n);
   reference_now_.assign(n, NAN);
+  applied_position_.assign(n, 0.0);
   references_.resize(n);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   for (std::size_t i = 0; i < n; ++i) {
@@ -160,10 +166,21 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     applied_pub_.push_back(nh_.advertise<AxisCommand>(axes_[i] + "/applied_command", kTopicQueue));
     // Directly from a controller in this manager (intra_topic.hpp), through ROS from elsewhere.
     command_subs_.push_back(std::make_unique<IntraSubscriber<AxisCommand>>());
+    // Through ROS only from the axis's own controller (its last block, a process of its own in
+    // standalone mode), this process (the controllers in this manager, in lockstep), or
+    // ~command_publishers: anyone on the network could publish commands.
     command_subs_.back()->subscribe(
         nh_, axes_[i] + "/command", 100,
         [this, i](const AxisCommand::ConstPtr& m) { onCommand(i, m); }, IntraLinks::kDirectAndRos,
-        hints, &command_queue_, &direct_commands_);
+        hints, &command_queue_, &direct_commands_,
+        [this, own = nh_.resolveName(axes_[i] + "/" + blocks_.back())](const std::string& p) {
+          if (p == ros::this_node::getName() || p == own || command_publishers_.count(p) > 0)
+            return true;
+          // Logged by the diagnostics timer (a log line here would be written by the cycle thread).
+          std::lock_guard<std::mutex> lock(mutex_);
+          std::snprintf(refused_from_.data(), refused_from_.size(), "%s", p.c_str());
+          return false;
+        });
     // The references on the commands' queue too: served by the cycle thread, which takes them
     // while it takes the commands (on the manager's queue each would wake its dispatch thread
     // and a worker, two wake-ups per axis and cycle).
@@ -196,6 +213,14 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
         design_switch_[m->design_id] = m->switch_cycle;
       }));
   had_references_.assign(n, false);
+  // A contour running: no excitation then (it would take the axis off the contour).
+  subs_.push_back(nh_.subscribe<TrajectoryEvent>(
+      "trajectory/events", 10, [this](const TrajectoryEvent::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        contour_running_ = m->event == TrajectoryEvent::STARTED
+                               ? "contour " + std::to_string(m->contour_id) + ", " + m->name
+                               : "";
+      }));
   subs_.push_back(
       nh_.subscribe<std_msgs::Bool>("estop", 10, [this](const std_msgs::Bool::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -218,6 +243,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   updater_.add("drive bridge", this, &DriveBridgeRos::diagnose);
   diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
     watchSources();
+    reportRefusedCommands();
     updater_.force_update();
   });
   ROS_INFO("drive bridge: %zu axes, %s mode, sample time %g s, config %s", n, mode.c_str(), ts_,
@@ -414,6 +440,7 @@ void DriveBridgeRos::apply(std::uint64_t k) {
       }
     }
     last_applied_ = k;
+    for (std::size_t i = 0; i < axes_.size(); ++i) applied_position_[i] = readings_[i].position;
     safety_->process(k, readings_, reference_now_, commands_);
   }
   drive_->enable(safety_->running());
@@ -824,6 +851,22 @@ void DriveBridgeRos::publishStatus(std::uint64_t k) {
   status_pub_.publish(s);
 }
 
+void DriveBridgeRos::reportRefusedCommands() {
+  std::uint64_t refused = 0;
+  for (const auto& sub : command_subs_) refused += sub->refused();
+  if (refused == refused_reported_) return;
+  std::string from;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    from = refused_from_.data();
+  }
+  ROS_ERROR(
+      "drive bridge: refused %lu commands from %s (not a controller of the cell; "
+      "~command_publishers names others to take)",
+      static_cast<unsigned long>(refused - refused_reported_), from.c_str());
+  refused_reported_ = refused;
+}
+
 void DriveBridgeRos::watchSources() {
   // A reference source that has gone (the trajectory generator crashed or unloaded: nobody
   // publishes an axis's reference any more, after someone did) halts the cell: zero commands, the
@@ -881,6 +924,8 @@ bool DriveBridgeRos::onExcite(Excite::Request& req, Excite::Response& res) {
     return refuse(std::string("the bridge is ") + toString(safety_->state()) + " (" +
                   safety_->reason() + ")");
   if (excitation_->active()) return refuse("an excitation is running");
+  if (!contour_running_.empty())
+    return refuse("a contour is running (" + contour_running_ + "): excite once it is done");
   const auto it = std::find(axes_.begin(), axes_.end(), req.axis);
   if (it == axes_.end()) return refuse("unknown axis '" + req.axis + "'");
   const std::size_t a = static_cast<std::size_t>(it - axes_.begin());
@@ -895,10 +940,20 @@ bool DriveBridgeRos::onExcite(Excite::Request& req, Excite::Response& res) {
                                 {"max_following_error", req.max_following_error},
                                 {"gain", req.gain}})
     if (!(std::isfinite(v) && v > 0.0)) return refuse(std::string(name) + " must be > 0");
+  // The excitation may take the axis max_travel either way from where it is: bounded by its travel
+  // (the excitation faults at the bound), refused where there is no room.
+  const AxisLimits& limits = safety_->limits()[a];
+  const double x = applied_position_[a];
+  const double room = std::min(x - limits.min_position, limits.max_position - x);
+  char travel[160];
+  std::snprintf(travel, sizeof(travel), "axis %s at %.4f m has %.4f m to its travel [%.4f, %.4f] m",
+                req.axis.c_str(), x, std::max(room, 0.0), limits.min_position, limits.max_position);
+  if (!(room >= 1e-3)) return refuse(travel);
+  const double max_travel = std::min(req.max_travel, room);
   ExcitationRequest r;
   r.axis = a;
   r.velocity = req.velocity;
-  r.max_travel = req.max_travel;
+  r.max_travel = max_travel;
   r.max_following_error = req.max_following_error;
   r.gain = req.gain;
   res.start_cycle = last_applied_ + 2;  // a cycle whose commands are not applied yet
@@ -906,6 +961,7 @@ bool DriveBridgeRos::onExcite(Excite::Request& req, Excite::Response& res) {
   res.success = true;
   res.message = "axis " + req.axis + ": " + std::to_string(req.velocity.size()) +
                 " samples from cycle " + std::to_string(res.start_cycle);
+  if (max_travel < req.max_travel) res.message += std::string("; max_travel bounded: ") + travel;
   ROS_INFO("drive bridge: excitation of %s", res.message.c_str());
   return true;
 }
@@ -948,6 +1004,9 @@ void DriveBridgeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("cycle", f.cycle);
   stat.add("missing commands", f.missing);
   stat.add("stale commands", stale);
+  std::uint64_t refused = 0;
+  for (const auto& sub : command_subs_) refused += sub->refused();
+  stat.add("commands refused (publisher)", refused);
   stat.add("duplicate commands", duplicate);
   stat.add("overruns", f.overruns);
   stat.add("velocity saturated", counters.velocity_saturated);

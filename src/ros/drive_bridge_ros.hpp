@@ -25,7 +25,8 @@
 //               (the feedback reaches controllers in this manager directly, intra_topic.hpp)
 //   subscribes  /cell/<axis>/command (AxisCommand; directly from a controller in this manager),
 //               /cell/<axis>/reference (AxisReference, for the following error), /cell/estop
-//               (std_msgs/Bool), /cell/design and the blocks' acks
+//               (std_msgs/Bool), /cell/design and the blocks' acks, /cell/trajectory/events (no
+//               excitation while a contour runs)
 //   services    /cell/halt, /cell/recover (std_srvs/Trigger)
 //   stops       every way the bridge stops (unloaded, shut down, SIGINT or SIGTERM, its cycle
 //               thread failing) stops the drives first: zero commands, drives disabled
@@ -41,7 +42,9 @@
 //               in realtime or hal; -1: no request), ~cycles (0 = for ever),
 //               ~min_feedback_subscribers (1: lockstep starts when every feedback topic has that
 //               many subscriber nodes), ~joint_state_rate (50 Hz), ~status_rate (10 Hz), ~blocks
-//               ([zpetc, pmfbc, ddob]), ~max_preview (8), ~record (file of the feedback stream,
+//               ([zpetc, pmfbc, ddob]), ~command_publishers (string list, []: nodes besides each
+//               axis's last block and this process whose commands are taken), ~max_preview (8),
+//               ~record (file of the feedback stream,
 //               flushed every cycle; "" = none), ~inject/<axis>/drive_fault_at,
 //               ~inject/<axis>/freeze_encoder_at, ~inject/cycle_thread_throws_at (cycles, for
 //               tests), ~machine_frame (machine),
@@ -55,6 +58,7 @@
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/DesignAck.h>
 #include <pmfbc_motion/Excite.h>
+#include <pmfbc_motion/TrajectoryEvent.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
@@ -152,8 +156,10 @@ class DriveBridgeRos {
   // histograms under it made that window wait for this normal-priority thread, once a second.
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   std::string causePresent();
-  // On the diagnostics timer: halts the cell when a reference source has gone.
+  // On the diagnostics timer: halts the cell when a reference source has gone; logs the commands
+  // refused for their publisher since the last time.
   void watchSources();
+  void reportRefusedCommands();
   bool onHalt(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onRecover(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onExcite(Excite::Request& req, Excite::Response& res);
@@ -167,6 +173,8 @@ class DriveBridgeRos {
   std::unique_ptr<SafetySupervisor> safety_;
   std::unique_ptr<ExcitationPlayer> excitation_;  // guarded by mutex_; stepped in apply()
   std::uint64_t last_applied_ = 0;                // the last cycle apply() ran (under mutex_)
+  std::vector<double> applied_position_;          // the axes' positions then [m] (under mutex_)
+  std::string contour_running_;                   // "" when none (trajectory/events, mutex_)
   std::vector<std::string> axes_;
   double ts_ = 0.001;
   bool lockstep_ = true;
@@ -182,6 +190,7 @@ class DriveBridgeRos {
   std::uint64_t joint_state_every_ = 20;
   std::uint64_t status_every_ = 100;
   std::vector<std::string> blocks_;
+  std::set<std::string> command_publishers_;  // ~command_publishers, resolved
   std::uint32_t min_feedback_subscribers_ = 1;
   std::string machine_frame_;
   std::string tool_frame_;
@@ -205,6 +214,8 @@ class DriveBridgeRos {
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::Subscriber> reference_subs_;  // per axis, on command_queue_
   std::vector<bool> had_references_;             // watchSources(), on the diagnostics timer
+  std::uint64_t refused_reported_ = 0;           // reportRefusedCommands(), the same
+  std::array<char, 128> refused_from_{};         // the last refused publisher (under mutex_)
   ros::ServiceServer halt_srv_;
   ros::ServiceServer recover_srv_;
   ros::ServiceServer excite_srv_;

@@ -323,23 +323,34 @@ class IntraSubscriber {
   IntraSubscriber& operator=(const IntraSubscriber&) = delete;
   ~IntraSubscriber() { shutdown(); }
 
+  // Whether a message that came through ROS from the publisher named so is taken (the direct ones
+  // are: they are this process's); a refused one is counted (refused()).
+  using Accept = std::function<bool(const std::string& publisher)>;
+
   // Subscribes (once); the callbacks run on `queue` (nullptr: nh's), the direct ones on
   // `direct_queue` (nullptr: `queue`; it must run them on the thread that runs `queue`, or at
   // once: the two kinds share state unlocked). The topic is resolved in nh.
   void subscribe(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue_size,
                  Callback callback, IntraLinks links, const ros::TransportHints& hints,
                  ros::CallbackQueueInterface* queue = nullptr,
-                 ros::CallbackQueueInterface* direct_queue = nullptr) {
+                 ros::CallbackQueueInterface* direct_queue = nullptr, Accept accept = nullptr) {
     state_ = std::make_shared<State>();
     state_->callback = std::move(callback);
+    state_->accept = std::move(accept);
     if (queue == nullptr) queue = nh.getCallbackQueue();
     if (queue == nullptr) queue = ros::getGlobalCallbackQueue();
     const bool direct = links == IntraLinks::kDirectAndRos;
     ros::SubscribeOptions o;
     const std::shared_ptr<State> s = state_;
-    o.initByFullCallbackType<const boost::shared_ptr<const M>&>(
-        topic, queue_size, [s, direct](const boost::shared_ptr<const M>& m) {
-          if (!direct || !s->tookDirectly(m)) s->callback(m);
+    o.initByFullCallbackType<const ros::MessageEvent<const M>&>(
+        topic, queue_size, [s, direct](const ros::MessageEvent<const M>& event) {
+          const boost::shared_ptr<const M>& m = event.getConstMessage();
+          if (direct && s->tookDirectly(m)) return;
+          if (s->accept && !s->accept(event.getPublisherName())) {
+            s->refused.fetch_add(1, std::memory_order_relaxed);
+            return;
+          }
+          s->callback(m);
         });
     o.transport_hints = hints;
     o.callback_queue = queue;
@@ -369,10 +380,13 @@ class IntraSubscriber {
   }
   // Publishers of the topic, through ROS (the direct ones too).
   std::uint32_t getNumPublishers() const { return sub_.getNumPublishers(); }
+  std::string getTopic() const { return sub_.getTopic(); }
   // Messages taken directly, and the copies roscpp then delivered and this dropped (for the tests;
   // read from the subscriber's queue, or once it is quiet).
   std::uint64_t takenDirectly() const { return state_ ? state_->direct : 0; }
   std::uint64_t droppedCopies() const { return state_ ? state_->dropped : 0; }
+  // Messages refused for their publisher (from any thread).
+  std::uint64_t refused() const { return state_ ? state_->refused.load() : 0; }
 
  private:
   // The callback and the messages taken directly that roscpp may deliver again. Both deliveries
@@ -380,6 +394,8 @@ class IntraSubscriber {
   struct State {
     static constexpr std::size_t kRecent = 16;
     Callback callback;
+    Accept accept;
+    std::atomic<std::uint64_t> refused{0};
     std::array<boost::shared_ptr<const M>, kRecent> recent;
     std::size_t next = 0;
     std::uint64_t direct = 0;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -16,6 +17,7 @@
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/path/contours.hpp"
 #include "pmfbc_motion/path/gcode.hpp"
+#include "pmfbc_motion/path/travel.hpp"
 #include "typed_param.hpp"
 
 namespace pmfbc_motion {
@@ -222,6 +224,7 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
                                                           std::string& name) const {
   std::vector<Segment> segments;
   std::vector<double> feeds;
+  std::vector<int> lines;  // of a G-code program's moves
   name = req.contour;
   if (req.contour == "circle" || req.contour == "line") {
     if (!(req.feed > 0.0) || !std::isfinite(req.feed))
@@ -231,6 +234,8 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
       segments.push_back(circleFrom(here, req.radius, req.start_angle, !req.clockwise));
       if (!req.center.empty()) {
         if (req.center.size() != 2) throw std::runtime_error("center: expected x and y");
+        if (!std::isfinite(req.center[0]) || !std::isfinite(req.center[1]))
+          throw std::runtime_error("center: must be finite [m]");
         const Eigen::Vector3d c(req.center[0], req.center[1], here.z());
         if ((segments.back().center() - c).norm() > 1e-6) {
           std::ostringstream msg;
@@ -268,6 +273,7 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
     for (const GcodeMove& m : moves) {
       segments.push_back(m.segment);
       feeds.push_back(m.feed);
+      lines.push_back(m.line);
     }
   } else {
     throw std::runtime_error("contour: unknown '" + req.contour +
@@ -283,6 +289,19 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
         throw std::runtime_error(std::string("the path moves axis ") + "XYZ"[i] +
                                  " but the machine has " + std::to_string(n) + " axes");
     }
+  }
+  // The soft travel limits: no point of the path beyond them (an axis outside may come back in).
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[static_cast<Eigen::Index>(i)] = config_.min_position[i];
+    hi[static_cast<Eigen::Index>(i)] = config_.max_position[i];
+  }
+  if (const auto out = leavesTravel(segments, here, lo, hi)) {
+    if (!lines.empty())
+      throw std::runtime_error("gcode " + (req.file.empty() ? "" : req.file + " ") + "line " +
+                               std::to_string(lines[out->segment]) + ": the path " + out->why);
+    throw std::runtime_error("the " + req.contour + " " + out->why);
   }
   return std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time);
 }

@@ -3,8 +3,10 @@
 // not running, as the trajectory generator will) and the observer. Per scenario (~scenario) a fault
 // is provoked at cycle 500; the bridge must be halted with zero commands and the reason published
 // within the configured cycles, and recover only when the cause is gone. In scenario nan the x
-// DDOB's command is remapped to command_raw and relayed here, with a NaN for cycle 500. In scenario
-// thread_fails the bridge's cycle thread throws at cycle 500 (~inject/cycle_thread_throws_at).
+// DDOB's command is remapped to command_raw and relayed here, with a NaN for cycle 500; in scenario
+// oscillating the same relay sends +-1 m/s from cycle 500 on (what a design that makes the loop
+// oscillate would command), alternating so that the following error stays small. In scenario thread_fails the bridge's cycle thread throws at cycle
+// 500 (~inject/cycle_thread_throws_at).
 // Scenario bad_inputs sends bad messages beside the good ones (a NaN, a repeated and an old
 // reference; an old, a NaN, an absurd feedback and one with an absurd velocity alone; a design for
 // x alone): each is rejected and counted in the blocks' diagnostics (a bad feedback by the PMFBC,
@@ -70,12 +72,17 @@ class Observer {
           [this, i](const AxisFeedback::ConstPtr& m) { onFeedback(i, *m); }, ros::VoidConstPtr(),
           ros::TransportHints().tcpNoDelay()));
     }
-    if (scenario_ == "nan") {
+    if (scenario_ == "nan" || scenario_ == "oscillating") {
       subs_.push_back(nh_.subscribe<AxisCommand>(
           "/cell/x/command_raw", 100,
           [this](const AxisCommand::ConstPtr& m) {
             auto c = boost::make_shared<AxisCommand>(*m);
-            if (c->cycle == kFaultAt) c->velocity = std::nan("");
+            if (scenario_ == "nan" && c->cycle == kFaultAt) c->velocity = std::nan("");
+            // What a design that makes the loop oscillate commands: +-1 m/s, saturated and
+            // rate-limited every cycle, in the order + - - + (the axis stays near the reference:
+            // the following-error limit alone would not see it).
+            if (scenario_ == "oscillating" && c->cycle >= kFaultAt)
+              c->velocity = c->cycle % 4 == 0 || c->cycle % 4 == 3 ? 1.0 : -1.0;
             command_pub_[0].publish(c);
           },
           ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
@@ -380,15 +387,16 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
       counts += block + " x invalid " + std::to_string(counter(o, block + " x", "invalid")) +
                 " stale " + std::to_string(counter(o, block + " x", "stale")) + "; ";
     EXPECT_TRUE(all_counted) << counts;
-    // The design for x alone: refused by every block, so the one in force stays everywhere.
+    // The design for x alone, from this node: refused by every block (not the cell designer's),
+    // so the one in force stays everywhere.
     for (const char* axis : {"x", "y"})
       for (const std::string& block : o.blocks_) {
         const std::string b = std::string(axis) + " " + block;
         EXPECT_EQ(counter(o, block + " " + axis, "rejected designs"), 1) << b;
         ASSERT_TRUE(o.acks_.count(b)) << "no answer from " << b;
         EXPECT_FALSE(o.acks_[b].accepted) << b;
-        EXPECT_NE(o.acks_[b].reason.find(axis[0] == 'x' ? "are not those of the design in force"
-                                                        : "it has no axis 'y'"),
+        EXPECT_NE(o.acks_[b].reason.find("it is not the cell designer's (/cell/designer) but " +
+                                         ros::this_node::getName() + "'s"),
                   std::string::npos)
             << b << ": " << o.acks_[b].reason;
       }
@@ -428,8 +436,18 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
   } else if (scenario == "frozen_encoder") {
     // Detected once the reference has moved the limit away from the frozen reading, which takes as
     // long as this slow circle needs (the limit grows with the command the controllers build up).
+    // The command then grows until it keeps the limits busy, or the following error shows.
     expectSafe(o, 1000);
-    EXPECT_NE(o.first_fault_.reason.find("axis x: following error"), std::string::npos)
+    EXPECT_TRUE(o.first_fault_.reason.find("axis x: following error") != std::string::npos ||
+                o.first_fault_.reason.find("axis x: the command was limited") != std::string::npos)
+        << o.first_fault_.reason;
+    return;
+  } else if (scenario == "oscillating") {
+    // x's commands saturated from cycle 500 on: faulted once 101 of the last 1000 were limited.
+    expectSafe(o, 110);
+    EXPECT_NE(o.first_fault_.reason.find("axis x: the command was limited (velocity or "
+                                         "acceleration) in 101 of the last 1000 cycles"),
+              std::string::npos)
         << o.first_fault_.reason;
     return;
   } else if (scenario == "thread_fails") {

@@ -100,9 +100,17 @@ TEST_F(NodeParams, AControllerWithAParameterSetWrongFailsToLoadNamingTheParamete
     nh_.setParam(name + "/axis", "x");
     expectRefused(name, "pmfbc_motion/PmfbcNodelet", f.parameter, f.value, f.line);
   }
-  // Without its axis, the same.
+  // Without its axis, the same; without the machine config its designs are checked on, or with an
+  // axis the config does not have, too.
   EXPECT_FALSE(load("/params/no_axis", "pmfbc_motion/DdobNodelet"));
   EXPECT_NE(fatalLine("/params/no_axis/axis: required"), "");
+  nh_.setParam("/params/no_config/axis", "x");
+  EXPECT_FALSE(load("/params/no_config", "pmfbc_motion/ZpetcNodelet"));
+  EXPECT_NE(fatalLine("/params/no_config/config: required"), "");
+  nh_.setParam("/params/axis_w/axis", "w");
+  nh_.setParam("/params/axis_w/config", std::string(PMFBC_SOURCE_DIR) + "/config/dyna1007.yaml");
+  EXPECT_FALSE(load("/params/axis_w", "pmfbc_motion/PmfbcNodelet"));
+  EXPECT_NE(fatalLine("/params/axis_w/axis: 'w' is not an axis of"), "");
 }
 
 // The other nodes read through the same helper: the trajectory generator, with its machine config,
@@ -154,6 +162,7 @@ TEST_F(NodeParams, TheBridgeAndTheMonitorWithAParameterOfAnotherTypeFailToLoadNa
 TEST_F(NodeParams, TheSameControllerWithItsParametersRightLoads) {
   const std::string name = "/params/right";
   nh_.setParam(name + "/axis", "x");
+  nh_.setParam(name + "/config", std::string(PMFBC_SOURCE_DIR) + "/config/dyna1007.yaml");
   nh_.setParam(name + "/late_after", 1e-3);
   nh_.setParam(name + "/state_rate", 20);  // an integer, for a rate in Hz: taken as a number
   ASSERT_TRUE(load(name, "pmfbc_motion/PmfbcNodelet"));

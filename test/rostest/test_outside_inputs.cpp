@@ -9,16 +9,24 @@
 //     they met the bridge's cycle thread in a controller's queue: the same deadlock);
 //   - absurd cycle numbers (2^64 - 1, the present cycle + 10^6) on the feedback of both axes, on
 //     x's reference and on x's control: refused and counted by every block and observer, none of
-//     them wedged, the bridge never faulted.
+//     them wedged, the bridge never faulted;
+//   - designs that are not the cell designer's (gains 30 times higher, an id near 2^32): refused
+//     by every block, and the designer's next one taken;
+//   - drive commands: refused by the bridge, counted, never applied.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
+#include <pmfbc_motion/AxisCommand.h>
 #include <pmfbc_motion/AxisControl.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/ContourReport.h>
+#include <pmfbc_motion/DesignAck.h>
 #include <pmfbc_motion/RunContour.h>
+#include <pmfbc_motion/SelectCase.h>
 #include <ros/ros.h>
+#include <ros/topic.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
 
@@ -246,6 +254,81 @@ TEST(OutsideInputs, AbsurdCycleNumbersAreRefusedAndWedgeNothing) {
                          far_before.at("control") + 2);
   cell->counterReaches("trajectory generator", "feedback refused (cycle far off)", 2);
   cell->counterReaches("contour monitor", "feedback refused (cycle far off)", 2);
+}
+
+// A design from another process, even a copy of the designer's with a newer id (its feedback gains
+// 30 times higher, or an id near 2^32): refused by every block, the cell runs on, and the cell
+// designer's next design is taken (its select_case reports every block's acceptance).
+TEST(OutsideInputs, DesignsFromAnotherProcessAreRefusedAndTheDesignersIsTaken) {
+  cell->runningAgain();
+  // The design in force (latched), read through a subscription that is gone before this node
+  // publishes on the topic: a subscriber of its own would count as the link to the cell.
+  const auto latched = ros::topic::waitForMessage<CellDesignCoefficients>("/cell/design", cell->nh_,
+                                                                          ros::Duration(10.0));
+  ASSERT_TRUE(latched) << "no /cell/design";
+  const CellDesignCoefficients in_force = *latched;
+  std::map<std::string, DesignAck> acks;  // "axis block" -> the last answer
+  std::vector<ros::Subscriber> subs;
+  const std::vector<std::string> blocks = cell->fused_
+                                              ? std::vector<std::string>{"chain"}
+                                              : std::vector<std::string>{"zpetc", "pmfbc", "ddob"};
+  for (const char* axis : {"x", "y"})
+    for (const std::string& block : blocks)
+      subs.push_back(cell->nh_.subscribe<DesignAck>(
+          std::string("/cell/") + axis + "/" + block + "/design_ack", 10,
+          [&acks](const DesignAck::ConstPtr& m) { acks[m->axis + " " + m->block] = *m; }));
+  ros::Publisher pub = cell->advertise<CellDesignCoefficients>("/cell/design");
+  for (std::uint32_t id : {in_force.design_id + 1000, 4000000000u}) {
+    CellDesignCoefficients d = in_force;
+    d.design_id = id;
+    d.switch_cycle = cell->status_.cycle + 200;
+    for (AxisCoefficients& a : d.axes)
+      for (double& c : a.feedback_num) c *= 30.0;
+    pub.publish(d);
+    const auto all_refused = [&] {
+      if (acks.size() < 2 * blocks.size()) return false;
+      for (const auto& [name, ack] : acks)
+        if (ack.design_id != id || ack.accepted) return false;
+      return true;
+    };
+    EXPECT_TRUE(test::spinUntil(all_refused, 10.0)) << "design " << id << " not refused by all";
+    for (const auto& [name, ack] : acks)
+      EXPECT_NE(ack.reason.find("is not the cell designer's"), std::string::npos)
+          << name << ": " << ack.reason;
+  }
+  EXPECT_TRUE(cell->cycleGoesOn(2000, 20.0));
+  EXPECT_EQ(cell->status_.state, "running") << cell->status_.reason;
+  SelectCase select;
+  select.request.case_name = "vi";
+  ASSERT_TRUE(ros::service::call("/cell/designer/select_case", select));
+  EXPECT_TRUE(select.response.success) << select.response.message;
+  EXPECT_GT(select.response.design_id, in_force.design_id);
+}
+
+// Drive commands from another process, for the cycles the bridge waits for: refused (only the
+// cell's controllers command the drives), counted, and never applied.
+TEST(OutsideInputs, CommandsFromAnotherProcessNeverReachTheDrives) {
+  cell->runningAgain();
+  constexpr double kForeign = 0.0123;  // [m/s] no controller's command at rest
+  bool applied_foreign = false;
+  ros::Subscriber applied = cell->nh_.subscribe<AxisCommand>(
+      "/cell/x/applied_command", 10000,
+      [&](const AxisCommand::ConstPtr& m) { applied_foreign |= m->velocity == kForeign; });
+  ros::Publisher pub = cell->advertise<AxisCommand>("/cell/x/command");
+  const long before = cell->counter("drive bridge", "commands refused (publisher)").value_or(0);
+  int sent = 0;
+  for (; sent < 500; ++sent) {
+    AxisCommand c;
+    c.cycle = cell->status_.cycle + static_cast<std::uint64_t>(sent % 50);  // about the one awaited
+    c.velocity = kForeign;
+    pub.publish(c);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ros::spinOnce();
+  }
+  EXPECT_TRUE(cell->cycleGoesOn(2000, 20.0));
+  cell->counterReaches("drive bridge", "commands refused (publisher)", before + sent / 2);
+  EXPECT_FALSE(applied_foreign) << "a foreign command reached a drive";
+  EXPECT_EQ(cell->status_.state, "running") << cell->status_.reason;
 }
 
 TEST(OutsideInputs, AContourRunsAfterwards) {

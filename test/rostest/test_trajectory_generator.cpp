@@ -8,6 +8,7 @@
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/BridgeStatus.h>
+#include <pmfbc_motion/Excite.h>
 #include <pmfbc_motion/ProgrammedPath.h>
 #include <pmfbc_motion/RunContour.h>
 #include <pmfbc_motion/TrajectoryEvent.h>
@@ -240,6 +241,20 @@ TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
   refused(c.gcode("G1 X10 F100\nG2 X20 Y5 I5 J0\n"), "inconsistent arc");
   refused(c.gcode("G1 Z5 F100\n"), "moves axis Z");
   refused(c.gcode("(nothing)\n"), "no moves");
+  // The soft travel limits (config/dyna1007.yaml: [-0.5, 0.5] m on both axes), with the line.
+  const RunContour far = c.gcode("G1 X10 F100\nG1 X1e9 Y1e9 F1e9\n");
+  refused(far, "line 2: the path reaches X 1e+06 m, outside the travel [-0.5, 0.5] m");
+  RunContour big;
+  big.request.contour = "circle";
+  big.request.feed = kFeed;
+  big.request.radius = 0.6;
+  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", big));
+  refused(big, "the circle reaches X");
+  RunContour nan_center = big;
+  nan_center.request.radius = 0.01;
+  nan_center.request.center = {std::nan(""), std::nan("")};
+  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", nan_center));
+  refused(nan_center, "center: must be finite");
   RunContour f;
   f.request.contour = "gcode";
   f.request.file = "/nonexistent/part.ngc";
@@ -248,6 +263,44 @@ TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
   c.spinUntil([] { return false; }, 0.2);
   for (const TrajectoryEvent& e : c.events_) EXPECT_NE(e.contour_id, 0u);
   EXPECT_EQ(c.events_.back().event, TrajectoryEvent::DONE) << "nothing started";
+}
+
+// The bridge's excitation (open loop, for identification) is refused while a contour runs (it had
+// aborted the contour), and its max_travel is bounded by the travel (600,000 samples with a
+// max_travel of 1e9 m had moved an axis 77 m).
+TEST(TrajectoryGenerator, AnExcitationIsRefusedDuringAContourAndBoundedByTheTravel) {
+  Cell& c = *cell;
+  Excite e;
+  e.request.axis = "x";
+  e.request.velocity.assign(100, 0.001);
+  e.request.max_travel = 0.01;
+  e.request.max_following_error = 0.005;
+  e.request.gain = 1.0;
+  const RunContour r = c.run("circle", 0.06 / 60.0);  // 60 mm/min: minutes of cycles
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  ASSERT_NE(c.waitFor(TrajectoryEvent::STARTED, r.response.contour_id), nullptr);
+  ASSERT_TRUE(ros::service::call("/cell/excite", e));
+  EXPECT_FALSE(e.response.success);
+  EXPECT_NE(e.response.message.find("a contour is running (contour " +
+                                    std::to_string(r.response.contour_id)),
+            std::string::npos)
+      << e.response.message;
+  EXPECT_EQ(c.events_.back().event, TrajectoryEvent::STARTED) << "the contour was aborted";
+  c.trigger("/cell/halt");  // aborts it
+  ASSERT_NE(c.waitFor(TrajectoryEvent::ABORTED, r.response.contour_id), nullptr);
+  c.trigger("/cell/recover");
+  ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "running"; }, 10.0));
+  e.request.max_travel = 1e9;
+  ASSERT_TRUE(ros::service::call("/cell/excite", e));
+  EXPECT_TRUE(e.response.success) << e.response.message;
+  EXPECT_NE(e.response.message.find("max_travel bounded: axis x at "), std::string::npos)
+      << e.response.message;
+  EXPECT_NE(e.response.message.find("to its travel [-0.5000, 0.5000] m"), std::string::npos)
+      << e.response.message;
+  // 100 samples, then halted ("excitation of axis x done"): recovered for the next tests.
+  ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "halted"; }, 20.0)) << c.status_.state;
+  c.trigger("/cell/recover");
+  ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "running"; }, 10.0));
 }
 
 TEST(TrajectoryGenerator, TheFeedOverrideStretchesTheContourAndBadValuesAreIgnored) {

@@ -173,7 +173,7 @@ TEST(MachineConfig, RejectsBadValuesNamingTheKey) {
   expectRejected("den: \\[1.0, -0.88944678, 0.23980063, -0.19529895\\]", "den: [1.0, -2.5, 1.2]",
                  {"axes.x.nominal", "not stable"});
   expectRejected("  y:\n    plant:", "  y:\n    plantt:", {"axes.y", "missing key 'plant'"});
-  expectRejected("axes:\n", "axes: {}\naxes_old:\n", {"axes", "non-empty map"});
+  expectRejected("axes:\n[\\s\\S]*?\n\n", "axes: {}\n\n", {"axes", "non-empty map"});
   expectRejected("cutoff: 500.0", "cutoff: 3200.0", {"cases.v.ddob.cutoff", "Nyquist"});
   expectRejected("cutoff: 500.0", "cutof: 500.0", {"cases.v.ddob", "unknown key 'cutof'"});
   expectRejected("feedback: pmfbc", "feedback: pid",
@@ -192,6 +192,43 @@ TEST(MachineConfig, RejectsBadValuesNamingTheKey) {
   expectRejected("cases:", "cases: [", {"broken.yaml:", "YAML syntax error"});
   // Found by fuzz_config: a key that is a list used to escape as a yaml-cpp exception.
   expectRejected("cases:\n", "cases:\n  [q]: 1\n", {"cases", "a key must be a name"});
+  expectRejected("design_limits: \\{min_modulus_margin: 0.3\\}",
+                 "design_limits: {min_modulus_margin: 2}",
+                 {"design_limits.min_modulus_margin", "(0, 1]"});
+  expectRejected("design_limits: \\{min_modulus_margin: 0.3\\}",
+                 "design_limits: {min_modulus: 0.3}", {"design_limits", "unknown key"});
+}
+
+// What used to be taken silently: a key given twice (yaml-cpp keeps the first), an unknown
+// top-level key, a polynomial of any length (10^6 coefficients ended in std::bad_alloc).
+TEST(MachineConfig, RefusesDuplicateAndUnknownKeysAndOverlongModelsWithFileLineAndKey) {
+  expectRejected("sample_time: 0.001", "sample_time: 0.001\nsample_time: 0.002",
+                 {"broken.yaml:6: sample_time: duplicate key"});
+  expectRejected("gains: \\{x: 0.07, y: 0.1\\}", "gains: {x: 0.07, y: 0.1, x: 0.2}",
+                 {"cases.i.gains.x: duplicate key"});
+  expectRejected("axes:\n", "axes_old: 1\naxes:\n",
+                 {"broken.yaml:", "(top level): unknown key 'axes_old'"});
+  std::string long_num = "num: [0.0";
+  for (int i = 0; i < 64; ++i) long_num += ", 0.1";
+  expectRejected("num: \\[0.0, -0.0056, 0.0421, 0.1213, 0.0922\\]", long_num + "]",
+                 {"axes.x.plant.num", "at most 64 numbers, got 65"});
+  // Every component reads the top level the same way: the simulation's and trajectory's too.
+  expectRejected("axes:\n", "axes_old: 1\naxes:\n", {"unknown key 'axes_old'"},
+                 &parseSimulationConfig);
+  expectRejected("axes:\n", "axes_old: 1\naxes:\n", {"unknown key 'axes_old'"},
+                 &parseTrajectoryConfig);
+}
+
+TEST(MachineConfig, ReadsTheDesignLimitsAndTheTravel) {
+  EXPECT_DOUBLE_EQ(test::paperConfig().design_limits.min_modulus_margin, 0.3);
+  const CellSimulationConfig sim = loadSimulationConfig(test::sourcePath("config/dyna1007.yaml"));
+  EXPECT_DOUBLE_EQ(sim.limits[0].min_position, -0.5);
+  EXPECT_DOUBLE_EQ(sim.limits[1].max_position, 0.5);
+  EXPECT_EQ(sim.limits[0].max_limited, 100u);
+  EXPECT_EQ(sim.limits[0].limited_window, 1000u);
+  const TrajectoryConfig t = loadTrajectoryConfig(test::sourcePath("config/dyna1007.yaml"));
+  EXPECT_EQ(t.min_position, (std::vector<double>{-0.5, -0.5}));
+  EXPECT_EQ(t.max_position, (std::vector<double>{0.5, 0.5}));
 }
 
 TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {

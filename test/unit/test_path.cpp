@@ -8,6 +8,7 @@
 
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
+#include "pmfbc_motion/path/travel.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -85,6 +86,35 @@ TEST(Path, SegmentsAndExactDistances) {
   EXPECT_THROW(
       Segment::arc(Eigen::Vector3d(0.01, 0, 0.01), Eigen::Vector3d::Zero(), 1.0, true, Plane::kXY),
       DesignError);
+}
+
+// An arc's box includes its extremes between the end points; a path leaving the travel is found
+// with its segment, and an axis that starts outside may come back in but not go further out.
+TEST(Path, BoundsAndTheTravel) {
+  constexpr double kPi = 3.14159265358979323846;
+  // A half circle of radius 0.1 from (0.1, 0) counter-clockwise about the origin: up to y = 0.1.
+  const Segment half =
+      Segment::arc(Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), kPi, true, Plane::kXY);
+  Eigen::Vector3d lo, hi;
+  half.bounds(&lo, &hi);
+  EXPECT_NEAR(lo.x(), -0.1, 1e-12);
+  EXPECT_NEAR(hi.x(), 0.1, 1e-12);
+  EXPECT_NEAR(lo.y(), 0.0, 1e-12);
+  EXPECT_NEAR(hi.y(), 0.1, 1e-12) << "the extreme between the end points";
+  const Eigen::Vector3d tlo(-0.5, -0.05, -1), thi(0.5, 0.05, 1);
+  const std::vector<Segment> path = {
+      Segment::line(Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0.1, 0.01, 0)),
+      Segment::arc(Eigen::Vector3d(0.1, 0.01, 0), Eigen::Vector3d(0, 0.01, 0), kPi, true,
+                   Plane::kXY)};
+  const auto v = leavesTravel(path, path.front().start(), tlo, thi);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->segment, 1u);
+  EXPECT_EQ(v->why, "reaches Y 0.11 m, outside the travel [-0.05, 0.05] m");
+  EXPECT_FALSE(leavesTravel(path, path.front().start(), tlo, Eigen::Vector3d(0.5, 0.11, 1)));
+  // Outside at Y 0.2: back in is fine, further out is not.
+  const Eigen::Vector3d out(0, 0.2, 0);
+  EXPECT_FALSE(leavesTravel({Segment::line(out, Eigen::Vector3d(0, 0.0, 0))}, out, tlo, thi));
+  EXPECT_TRUE(leavesTravel({Segment::line(out, Eigen::Vector3d(0, 0.3, 0))}, out, tlo, thi));
 }
 
 TEST(Path, SCurveReachesTheFeedAndKeepsEveryLimit) {

@@ -167,6 +167,11 @@ TEST(SimulationConfig, LoadsAndRejectsBadValues) {
   rejected("axes: {}", "axes: {x: {drive_fault_at: -3}}", "simulation.axes.x.drive_fault_at");
   rejected("ferror: 0.005, min_ferror: 0.001", "ferror: 0.001, min_ferror: 0.005", "min_ferror");
   rejected("max_velocity: 0.15", "max_velocity: 0", "limits.default.max_velocity");
+  rejected("max_velocity: 0.15", "max_velocity: 1e300", "must be in (0, 10] m/s, got 1e+300");
+  rejected("ferror: 0.005", "ferror: 1e300", "limits.default.ferror");
+  rejected("min_position: -0.5, max_position: 0.5", "min_position: 0.5, max_position: -0.5",
+           "min_position < max_position");
+  rejected("max_limited: 100", "max_limited: 2000", "max_limited must not exceed limited_window");
 }
 
 TEST(SafetySupervisor, LimitsFaultsAndRecovers) {
@@ -211,6 +216,98 @@ TEST(SafetySupervisor, LimitsFaultsAndRecovers) {
   EXPECT_EQ(s.state(), BridgeState::kFaulted) << "a halt does not hide a fault";
   EXPECT_THROW(SafetySupervisor({"x"}, {AxisLimits{0.1, 1.0, 0.001, 0.002}}, kTs),
                std::invalid_argument);
+}
+
+// A halt and a recover between two cycles: the next command is limited from the last one written,
+// not from zero (50 halt/recover pairs mid-contour had stepped x by 0.0282 m/s in one cycle, above
+// the 0.02 m/s per cycle of max_acceleration).
+TEST(SafetySupervisor, RecoverKeepsTheRateLimitsMemory) {
+  SafetySupervisor s({"x"}, {AxisLimits{}}, kTs);
+  std::vector<AxisReading> fb(1);
+  const std::vector<double> no_ref = {NAN};
+  std::vector<double> c = {0.0};
+  for (int k = 0; k < 5; ++k) {
+    c = {-0.05};
+    s.process(static_cast<std::uint64_t>(k), fb, no_ref, c);
+  }
+  ASSERT_DOUBLE_EQ(c[0], -0.05 + 0.0) << "ramped to -0.05 m/s (0.02 per cycle)";
+  std::string why;
+  s.halt("halt requested");
+  ASSERT_TRUE(s.recover("", &why));
+  c = {0.05};
+  s.process(5, fb, no_ref, c);
+  EXPECT_NEAR(c[0], -0.05 + 20.0 * kTs, 1e-12) << "one cycle's step from the last command";
+}
+
+// Soft travel limits: leaving them faults; recovered outside, a command further out is zero and one
+// back in passes; inside again, nothing is limited.
+TEST(SafetySupervisor, TravelLimitsFaultAndLetTheAxisBackIn) {
+  AxisLimits l;
+  l.min_position = -0.1;
+  l.max_position = 0.1;
+  SafetySupervisor s({"x"}, {l}, kTs);
+  std::vector<AxisReading> fb(1);
+  const std::vector<double> no_ref = {NAN};
+  std::vector<double> c = {0.01};
+  fb[0].position = 0.0999;
+  s.process(0, fb, no_ref, c);
+  EXPECT_TRUE(s.running());
+  fb[0].position = 0.1001;
+  s.process(1, fb, no_ref, c);
+  EXPECT_EQ(s.state(), BridgeState::kFaulted);
+  EXPECT_NE(std::string(s.reason()).find(
+                "axis x: position 0.1001 m outside its travel [-0.1000, 0.1000] m at cycle 1"),
+            std::string::npos)
+      << s.reason();
+  std::string why;
+  ASSERT_TRUE(s.recover("", &why));
+  c = {0.01};
+  s.process(2, fb, no_ref, c);
+  EXPECT_TRUE(s.running()) << "recovered outside: no new fault";
+  EXPECT_EQ(c[0], 0.0) << "further out";
+  c = {-0.01};
+  s.process(3, fb, no_ref, c);
+  EXPECT_DOUBLE_EQ(c[0], -0.01) << "back in";
+  EXPECT_EQ(s.counters().travel_limited, 1u);
+  fb[0].position = 0.05;
+  c = {0.01};
+  s.process(4, fb, no_ref, c);
+  EXPECT_DOUBLE_EQ(c[0], 0.01);
+}
+
+// A loop that keeps the limits busy (an accepted design that oscillates: +-0.15 m/s, saturated
+// every cycle) faults once more than max_limited of the last limited_window cycles were limited;
+// a command that stays within the limits never does.
+TEST(SafetySupervisor, ACommandLimitedInTooManyCyclesFaults) {
+  SafetySupervisor s({"x", "y"}, {AxisLimits{}, AxisLimits{}}, kTs);
+  std::vector<AxisReading> fb(2);
+  const std::vector<double> at_rest = {0.0, 0.0};  // the reference: where the axes are
+  const std::vector<double> no_ref = {NAN, NAN};
+  std::vector<double> c;
+  std::uint64_t k = 0;
+  for (; k < 5000; ++k) {
+    c = {0.1 * std::sin(0.01 * static_cast<double>(k)), 0.0};  // within both limits
+    s.process(k, fb, at_rest, c);
+  }
+  ASSERT_TRUE(s.running()) << s.reason();
+  // Open loop (no reference: an excitation), limited every cycle: not counted.
+  for (std::uint64_t i = 0; i < 2000; ++i, ++k) {
+    c = {0.0, i % 2 == 0 ? 1.0 : -1.0};
+    s.process(k, fb, no_ref, c);
+  }
+  ASSERT_TRUE(s.running()) << s.reason();
+  std::uint64_t faulted_at = 0;
+  for (std::uint64_t i = 0; i < 1000 && s.running(); ++i, ++k) {
+    c = {0.0, i % 4 == 0 || i % 4 == 3 ? 1.0 : -1.0};
+    s.process(k, fb, at_rest, c);
+    faulted_at = i;
+  }
+  EXPECT_EQ(s.state(), BridgeState::kFaulted);
+  EXPECT_EQ(faulted_at, 100u) << "the 101st limited cycle";
+  EXPECT_NE(std::string(s.reason()).find("axis y: the command was limited (velocity or "
+                                         "acceleration) in 101 of the last 1000 cycles"),
+            std::string::npos)
+      << s.reason();
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pmfbc_motion/control/design_check.hpp"
 #include "pmfbc_motion/design/cell_designer.hpp"
 
 namespace pmfbc_motion {
@@ -25,13 +26,15 @@ struct MachineConfig {
   bool nominal_match_dc_gain = false;
   std::vector<std::string> case_names;  // in file order
   std::map<std::string, CaseSpec> cases;
+  DesignLimits design_limits;  // design_limits: what every design must meet on the plants
 
   const CaseSpec& caseSpec(const std::string& name) const;  // throws ConfigError naming the cases
 };
 
-// The machine config: sample_time, unacceptable_zero_radius, axes.<name>.{plant, nominal},
-// nominal_model, cases.<name>. Top-level keys owned by other components (simulation, bridge) are
-// ignored here. Throws ConfigError.
+// The machine config: sample_time, unacceptable_zero_radius, transport_delay,
+// axes.<name>.{plant, nominal}, nominal_model, cases.<name>, design_limits. The top-level keys of
+// the other components (simulation, limits, trajectory) are theirs; any other top-level key, and a
+// key given twice anywhere, is an error. Throws ConfigError.
 MachineConfig loadMachineConfig(const std::string& path);
 MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string& source);
 

@@ -1,7 +1,8 @@
 // The trajectory generator's part of the machine config (section `trajectory`): the tangential
 // acceleration and jerk of the feed, per-axis velocity and acceleration limits of the planner (a
 // machine axis per config axis, in order: the first is X, then Y, Z), the rapid feed of G0 and the
-// largest feed override. Validated once, here; errors name the file, line, key and value.
+// largest feed override; the travel of every axis from the `limits` section. Validated once, here;
+// errors name the file, line, key and value.
 #pragma once
 
 #include <string>
@@ -17,6 +18,8 @@ struct TrajectoryConfig {
   PathLimits limits;          // defaults: DESIGN.md's 1 m/s^2 and 20 m/s^3, no axis limits
   double rapid_feed = 0.1;    // [m/s]
   double max_override = 1.5;  // [1] 150 %
+  // Per axis, the soft travel limits of the bridge's `limits` [m] (no path may leave them).
+  std::vector<double> min_position, max_position;
 };
 
 // Throws ConfigError.

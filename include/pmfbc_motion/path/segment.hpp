@@ -31,6 +31,8 @@ class Segment {
   Eigen::Vector3d start() const { return point(0.0); }
   Eigen::Vector3d end() const { return end_; }
   double distance(const Eigen::Vector3d& p) const;
+  // The box the segment lies in, exactly (an arc's extremes along each axis included).
+  void bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const;
   // The point of the segment nearest to p (on an arc's axis: the start point).
   Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
   double radius() const { return radius_; }
