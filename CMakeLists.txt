@@ -41,7 +41,8 @@ add_message_files(FILES
   TrajectoryEvent.msg
   ZpetcState.msg
 )
-add_service_files(FILES ApplyModels.srv Excite.srv Identify.srv RunContour.srv SelectCase.srv)
+add_service_files(FILES ApplyModels.srv Excite.srv Identify.srv ReserveSwitch.srv RunContour.srv
+  SelectCase.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 generate_dynamic_reconfigure_options(cfg/CellDesigner.cfg)
 

@@ -80,6 +80,7 @@ set_target_properties(pmfbc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(pmfbc_config
   ${PMFBC_ROOT}/src/config/design_report.cpp
+  ${PMFBC_ROOT}/src/config/file_access.cpp
   ${PMFBC_ROOT}/src/config/machine_config.cpp
   ${PMFBC_ROOT}/src/config/simulation_config.cpp
   ${PMFBC_ROOT}/src/config/trajectory_config.cpp
@@ -111,6 +112,7 @@ set(PMFBC_UNIT_TESTS
   test_identify
   test_stability_margins
   test_design_check
+  test_file_access
   test_commissioning
   test_minimal_realization
   test_path

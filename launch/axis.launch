@@ -17,11 +17,13 @@
   <arg name="how" value="$(eval 'standalone' if standalone else 'load')"/>
   <!-- No bond between a loader process and the manager: on a busy machine the bond's heartbeat
        can miss its timeout and the manager then silently unloads a controller (seen in the
-       lockstep tests). The manager is required instead (controllers.launch). -->
+       lockstep tests). The manager is required instead (controllers.launch), and so is every
+       loader: one whose nodelet cannot load (a parameter wrong: its FATAL line says which) ends,
+       and the launch with it. -->
   <arg name="where" value="$(eval '' if standalone else manager + ' --no-bond')"/>
 
   <group ns="/cell/$(arg axis)">
-    <node if="$(arg fused)" pkg="nodelet" type="nodelet" name="chain" args="$(arg how) pmfbc_motion/AxisChainNodelet $(arg where)" output="screen">
+    <node if="$(arg fused)" pkg="nodelet" type="nodelet" name="chain" args="$(arg how) pmfbc_motion/AxisChainNodelet $(arg where)" output="screen" required="true">
       <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
       <param name="config" value="$(arg config)"/>
@@ -30,19 +32,19 @@
     </node>
   </group>
   <group unless="$(arg fused)" ns="/cell/$(arg axis)">
-    <node pkg="nodelet" type="nodelet" name="zpetc" args="$(arg how) pmfbc_motion/ZpetcNodelet $(arg where)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="zpetc" args="$(arg how) pmfbc_motion/ZpetcNodelet $(arg where)" output="screen" required="true">
       <param name="axis" value="$(arg axis)"/>
       <param name="config" value="$(arg config)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
       <param name="dispatch" value="$(arg dispatch)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="pmfbc" args="$(arg how) pmfbc_motion/PmfbcNodelet $(arg where)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="pmfbc" args="$(arg how) pmfbc_motion/PmfbcNodelet $(arg where)" output="screen" required="true">
       <param name="axis" value="$(arg axis)"/>
       <param name="config" value="$(arg config)"/>
       <param name="state_rate" value="$(arg state_rate)"/>
       <param name="dispatch" value="$(arg dispatch)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="ddob" args="$(arg how) pmfbc_motion/DdobNodelet $(arg where)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="ddob" args="$(arg how) pmfbc_motion/DdobNodelet $(arg where)" output="screen" required="true">
       <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
       <param name="config" value="$(arg config)"/>

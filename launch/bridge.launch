@@ -18,7 +18,7 @@
   <arg name="blocks" default="[zpetc, pmfbc, ddob]"/>
 
   <group ns="/cell">
-    <node pkg="nodelet" type="nodelet" name="bridge" args="load pmfbc_motion/DriveBridgeNodelet $(arg manager) --no-bond" output="screen">
+    <node pkg="nodelet" type="nodelet" name="bridge" args="load pmfbc_motion/DriveBridgeNodelet $(arg manager) --no-bond" output="screen" required="true">
       <param name="config" value="$(arg config)"/>
       <param name="backend" value="$(arg backend)"/>
       <param name="mode" value="$(arg mode)"/>

@@ -28,9 +28,14 @@
   <arg name="contours" default="[$(arg contour):$(arg feed)]"/>  <!-- ... on every contour -->
   <arg name="csv" default=""/>                  <!-- cell_run appends a row per report here -->
   <arg name="record_dir" default=""/>           <!-- the monitor writes a CSV per contour here -->
+  <arg name="data_dir" default="$(env HOME)/.ros/pmfbc_motion"/>  <!-- identified plants files -->
+  <arg name="program_dirs" default="[$(find pmfbc_motion)/programs]"/>  <!-- G-code files run from -->
   <arg name="record" default=""/>               <!-- the bridge writes the feedback stream here -->
   <arg name="magnification" default="100"/>     <!-- of the error in rviz -->
   <arg name="max_preview" default="8"/>
+  <!-- [cycles] from a new design to the cycle every axis switches at (the bridge's reserve_switch:
+       in lockstep it holds that cycle until every block has the design, so any lead is on time) -->
+  <arg name="switch_lead" default="100"/>
   <arg name="cycles" default="0"/>              <!-- the bridge stops after this many; 0 = runs -->
   <arg name="cpu_dma_latency" default="0"/>     <!-- [us] realtime, hal: idle CPUs poll; -1: halt -->
   <arg name="standalone" default="false"/>      <!-- the blocks as processes of their own (TCPROS) -->
@@ -57,13 +62,11 @@
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="manager_required" value="$(arg manager_required)"/>
+    <arg name="data_dir" value="$(arg data_dir)"/>
     <arg name="fused" value="$(arg fused)"/>
     <arg name="dispatch" value="$(arg dispatch)"/>
     <arg name="manager_priority" value="$(eval 70 if mode == 'realtime' or backend == 'hal' else 0)"/>
-    <!-- Lockstep runs ~5,000 cycles/s: the designer (a node of its own, seeing the cycle over TCP)
-         may lag the bridge by tens of ms on a busy machine; 1000 cycles keep every switch ahead of
-         the running cycle, so all blocks switch together (a late switch lands mid-contour). -->
-    <arg name="switch_lead" value="$(eval 1000 if mode == 'lockstep' and backend != 'hal' else 100)"/>
+    <arg name="switch_lead" value="$(arg switch_lead)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/bridge.launch">
     <arg name="backend" value="$(arg backend)"/>
@@ -76,19 +79,21 @@
   </include>
   <include file="$(find pmfbc_motion)/launch/trajectory.launch">
     <arg name="config" value="$(arg config)"/>
+    <arg name="program_dirs" value="$(arg program_dirs)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="lead" value="$(arg lead)"/>
   </include>
 
   <group ns="/cell">
-    <node pkg="nodelet" type="nodelet" name="monitor" args="load pmfbc_motion/ContourMonitorNodelet /cell/manager --no-bond" output="screen">
+    <node pkg="nodelet" type="nodelet" name="monitor" args="load pmfbc_motion/ContourMonitorNodelet /cell/manager --no-bond" output="screen" required="true">
       <param name="config" value="$(arg config)"/>
       <param name="magnification" value="$(arg magnification)"/>
       <param name="record_dir" value="$(arg record_dir)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="identifier" args="load pmfbc_motion/IdentifierNodelet /cell/manager --no-bond" output="screen">
+    <node pkg="nodelet" type="nodelet" name="identifier" args="load pmfbc_motion/IdentifierNodelet /cell/manager --no-bond" output="screen" required="true">
       <param name="config" value="$(arg config)"/>
       <param name="plot_script" value="$(find pmfbc_motion)/scripts/identify_plot.py"/>
+      <param name="data_dir" value="$(arg data_dir)"/>
     </node>
     <node if="$(arg run)" pkg="pmfbc_motion" type="cell_run" name="run" output="screen" required="true">
       <rosparam param="cases" subst_value="true">$(arg cases)</rosparam>

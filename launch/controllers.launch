@@ -8,6 +8,8 @@
   <arg name="max_preview" default="8"/>    <!-- [samples] the trajectory generator's lead -->
   <arg name="switch_lead" default="100"/>  <!-- [cycles] from a new design to its switch -->
   <arg name="blend_cycles" default="100"/> <!-- [cycles] the blocks blend into a new design -->
+  <!-- Where identified plants files are written and read (/cell/identify, apply_models) -->
+  <arg name="data_dir" default="$(env HOME)/.ros/pmfbc_motion"/>
   <arg name="start_manager" default="true"/>
   <!-- The launch ends when the manager dies (the nodelets are loaded without bonds, axis.launch) -->
   <arg name="manager_required" default="true"/>
@@ -41,6 +43,7 @@
       <param name="switch_lead" value="$(arg switch_lead)"/>
       <param name="blend_cycles" value="$(arg blend_cycles)"/>
       <rosparam param="blocks" subst_value="true">$(eval '[chain]' if fused else '[zpetc, pmfbc, ddob]')</rosparam>
+      <rosparam param="plants_dirs" subst_value="true">[$(find pmfbc_motion)/config/plants, $(arg data_dir)]</rosparam>
     </node>
   </group>
 

@@ -5,12 +5,14 @@
   <arg name="manager" default="/cell/manager"/>
   <arg name="max_preview" default="8"/>  <!-- [samples] as the designer's -->
   <arg name="lead" default="1"/>         <!-- [cycles] references sent ahead of max_preview -->
+  <arg name="program_dirs" default="[$(find pmfbc_motion)/programs]"/>  <!-- G-code files run from -->
 
   <group ns="/cell">
-    <node pkg="nodelet" type="nodelet" name="trajectory_generator" args="load pmfbc_motion/TrajectoryGeneratorNodelet $(arg manager) --no-bond" output="screen">
+    <node pkg="nodelet" type="nodelet" name="trajectory_generator" args="load pmfbc_motion/TrajectoryGeneratorNodelet $(arg manager) --no-bond" output="screen" required="true">
       <param name="config" value="$(arg config)"/>
       <param name="max_preview" value="$(arg max_preview)"/>
       <param name="lead" value="$(arg lead)"/>
+      <rosparam param="program_dirs" subst_value="true">$(arg program_dirs)</rosparam>
     </node>
   </group>
 </launch>

@@ -7,7 +7,9 @@
 
 #include <cstdio>
 #include <set>
+#include <sstream>
 
+#include "pmfbc_motion/config/file_access.hpp"
 #include "pmfbc_motion/control/design_check.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/identify/commissioning.hpp"
@@ -41,16 +43,14 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   switch_lead_ = static_cast<std::uint64_t>(lead);
   std::string initial_case;
   typedParam(pnh_, "case", initial_case, "vi");
-  // The commands the bridge applied (cycle k, sent once k is applied): not its feedback, whose
-  // TCP send to this node would cost the bridge's cycle thread before the controllers compute.
-  typedParam(pnh_, "cycle_topic", cycle_topic_,
-             "/cell/" + cfg_.machine.axis_names.front() + "/applied_command");
+  typedParam(pnh_, "switch_service", switch_service_, "/cell/reserve_switch");
   typedParam(pnh_, "cycle_timeout", cycle_timeout_, 1.0);
   if (!(cycle_timeout_ > 0.0 && cycle_timeout_ <= 60.0))
     throw std::invalid_argument(pnh_.resolveName("cycle_timeout") + ": must be in (0, 60] s, got " +
                                 std::to_string(cycle_timeout_));
   std::string design_topic;
   typedParam(pnh_, "design_topic", design_topic, "/cell/design");
+  pnh_.getParam("plants_dirs", plants_dirs_);
   if (!pnh_.getParam("blocks", blocks_)) blocks_ = {"zpetc", "pmfbc", "ddob"};
   if (blocks_.empty())
     throw std::invalid_argument(pnh_.resolveName("blocks") + ": must name every axis's blocks");
@@ -106,17 +106,13 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw DesignError("the initial case '" + initial_case + "' cannot be designed: " + last_error_);
 }
 
-std::optional<std::uint64_t> CellDesignerRos::currentCycle() {
-  ros::CallbackQueue queue;
-  ros::NodeHandle nh(nh_);
-  nh.setCallbackQueue(&queue);
-  std::optional<std::uint64_t> cycle;
-  ros::Subscriber sub = nh.subscribe<AxisCommand>(
-      cycle_topic_, 1, [&cycle](const AxisCommand::ConstPtr& m) { cycle = m->cycle; });
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(cycle_timeout_);
-  while (!cycle && ros::ok() && ros::WallTime::now() < end)
-    queue.callAvailable(ros::WallDuration(0.01));
-  return cycle;  // sub goes first: no callback runs after this
+std::optional<std::uint64_t> CellDesignerRos::switchCycle() {
+  if (!ros::service::waitForService(switch_service_, ros::Duration(cycle_timeout_)))
+    return std::nullopt;
+  ReserveSwitch r;
+  r.request.lead = static_cast<std::uint32_t>(switch_lead_);
+  if (!ros::service::call(switch_service_, r)) return std::nullopt;
+  return r.response.switch_cycle;
 }
 
 MachineModel CellDesignerRos::models(const std::string& plants_file, double cancel_tolerance,
@@ -128,7 +124,9 @@ MachineModel CellDesignerRos::models(const std::string& plants_file, double canc
   prep.reduce_order = reduce_order;
   *source = plants_file;
   if (reduce_order > 0) *source += " (reduced to " + std::to_string(reduce_order) + ")";
-  return withIdentifiedModels(cfg_.machine, loadPlantsFile(plants_file), prep);
+  const std::string text =
+      readCallerFile(plants_file, plants_dirs_, kMaxPlantsBytes, "plants file");
+  return withIdentifiedModels(cfg_.machine, parsePlantsFile(text, plants_file), prep);
 }
 
 std::uint32_t CellDesignerRos::designInForce() {
@@ -253,16 +251,16 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const Machin
     }
     // The first design is made before the cell runs (the blocks wait for it): it is in force at
     // once. Unless the blocks run one already (this designer started again).
-    std::optional<std::uint64_t> now;
+    std::optional<std::uint64_t> at;
     if (have_in_force_ || accepted_id_ > 0) {
-      now = currentCycle();
-      if (!now)
+      at = switchCycle();
+      if (!at)
         ROS_WARN(
-            "cell designer: no cycle on %s within %g s (no bridge running?): design %u is "
+            "cell designer: no answer from %s within %g s (no bridge running?): design %u is "
             "in force at once",
-            cycle_topic_.c_str(), cycle_timeout_, design_id_ + 1);
+            switch_service_.c_str(), cycle_timeout_, design_id_ + 1);
     }
-    const std::uint64_t switch_cycle = now ? *now + switch_lead_ : 0;
+    const std::uint64_t switch_cycle = at ? *at : 0;
     const std::string description = cfg_.caseSpec(c.case_name).feedback == FeedbackKind::kPmfbc
                                         ? "alpha " + std::to_string(c.alpha)
                                         : std::string("proportional");
@@ -297,7 +295,33 @@ bool CellDesignerRos::designAndPublish(const CellDesignerConfig& c, const Machin
   }
 }
 
+std::string CellDesignerRos::outOfRange(const CellDesignerConfig& c) {
+  // The ranges the parameters' descriptions give (cfg/CellDesigner.cfg, which sets no min or max:
+  // dynamic_reconfigure would clamp silently).
+  const auto range = [](const char* name, double v, double lo, double hi) -> std::string {
+    if (v >= lo && v <= hi) return "";
+    std::ostringstream msg;
+    msg << name << " must be in [" << lo << ", " << hi << "], got " << v;
+    return msg.str();
+  };
+  for (const std::string& why :
+       {range("alpha", c.alpha, 1e-9, 1.0),
+        range("unacceptable_zero_radius", c.unacceptable_zero_radius, 0.01, 1.0),
+        range("lpf_order", c.lpf_order, 1, 12), range("lpf_cutoff", c.lpf_cutoff, 1.0, 3000.0),
+        range("zpetc_terms", c.zpetc_terms, 0, 10), range("zpetc_band", c.zpetc_band, 1.0, 3000.0)})
+    if (!why.empty()) return why;
+  return "";
+}
+
 void CellDesignerRos::onReconfigure(CellDesignerConfig& config, std::uint32_t /*level*/) {
+  if (const std::string why = outOfRange(config); !why.empty()) {
+    ++rejected_;
+    last_error_ = why;
+    ROS_ERROR("cell designer: %s; %s", why.c_str(),
+              have_in_force_ ? "the design in force stays" : "no design");
+    if (have_in_force_) config = in_force_;
+    return;
+  }
   if (have_in_force_ && config.case_name != in_force_.case_name) {
     try {
       config = configForCase(config.case_name, config);

@@ -211,6 +211,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
       design_topic, 10, [this](const CellDesignCoefficients::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex_);
         design_switch_[m->design_id] = m->switch_cycle;
+        arrived_.notify_all();  // a reserved switch cycle waits for it
       }));
   had_references_.assign(n, false);
   // A contour running: no excitation then (it would take the axis off the contour).
@@ -239,6 +240,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   halt_srv_ = nh_.advertiseService("halt", &DriveBridgeRos::onHalt, this);
   recover_srv_ = nh_.advertiseService("recover", &DriveBridgeRos::onRecover, this);
   excite_srv_ = nh_.advertiseService("excite", &DriveBridgeRos::onExcite, this);
+  reserve_srv_ = nh_.advertiseService("reserve_switch", &DriveBridgeRos::onReserveSwitch, this);
   updater_.setHardwareID("cell/drives");
   updater_.add("drive bridge", this, &DriveBridgeRos::diagnose);
   diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
@@ -326,11 +328,44 @@ void DriveBridgeRos::onCommand(std::size_t axis, const AxisCommand::ConstPtr& m)
   arrival_[axis] = monotonicNow();
 }
 
+bool DriveBridgeRos::onReserveSwitch(ReserveSwitch::Request& req, ReserveSwitch::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Held from the next cycle on (the cycle thread may be about to start it: it then holds the one
+  // after), `lead` cycles after that: the references run ahead of the feedback (the generator's
+  // lead), so a block computes cycles before the bridge reaches them.
+  res.switch_cycle = awaited_ + 1 + std::max<std::uint32_t>(req.lead, 1);
+  if (lockstep_) reserved_.push_back(Reservation{awaited_ + 1, res.switch_cycle, monotonicNow()});
+  return true;
+}
+
 bool DriveBridgeRos::waitForDesignAcks(std::uint64_t k) {
   std::unique_lock<std::mutex> lock(mutex_);
+  // From a reservation's hold cycle on, nothing runs until the design of its switch cycle has
+  // come and every block has answered it.
+  const std::size_t expected = axes_.size() * blocks_.size();
+  for (auto it = reserved_.begin(); it != reserved_.end();) {
+    if (it->hold > k) {
+      ++it;
+      continue;
+    }
+    const std::uint64_t at = it->switch_cycle;
+    const auto answered = [&] {
+      for (const auto& [id, cycle] : design_switch_)
+        if (cycle == at && acks_[id].size() + refusals_[id].size() >= expected) return true;
+      return false;
+    };
+    const double until = it->reserved + kReservedWait;
+    while (!stopping() && !answered() && monotonicNow() < until)
+      arrived_.wait_for(lock, std::chrono::milliseconds(10));
+    if (!answered() && !stopping())
+      ROS_WARN(
+          "drive bridge: the design to switch at cycle %lu was not answered by every block "
+          "within %g s of its reservation",
+          static_cast<unsigned long>(at), kReservedWait);
+    it = reserved_.erase(it);
+  }
   for (const auto& [id, at] : design_switch_) {
     if (at > k || designs_cleared_.count(id) != 0) continue;
-    const std::size_t expected = axes_.size() * blocks_.size();
     const auto answered = [&] { return acks_[id].size() + refusals_[id].size(); };
     const bool ok = arrived_.wait_for(lock, std::chrono::seconds(5),
                                       [&] { return stopping() || answered() >= expected; });

@@ -27,7 +27,10 @@
 //               /cell/<axis>/reference (AxisReference, for the following error), /cell/estop
 //               (std_msgs/Bool), /cell/design and the blocks' acks, /cell/trajectory/events (no
 //               excitation while a contour runs)
-//   services    /cell/halt, /cell/recover (std_srvs/Trigger)
+//   services    /cell/halt, /cell/recover (std_srvs/Trigger), /cell/excite (Excite),
+//               /cell/reserve_switch (ReserveSwitch: the cycle a new design switches at; in
+//               lockstep the cycles from the next on are held until the design has come and
+//               every block has answered it)
 //   stops       every way the bridge stops (unloaded, shut down, SIGINT or SIGTERM, its cycle
 //               thread failing) stops the drives first: zero commands, drives disabled
 //               (Drive::stop); a signal reaches roscpp's shutdown only then (stop_signals.hpp). A
@@ -58,6 +61,7 @@
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/DesignAck.h>
 #include <pmfbc_motion/Excite.h>
+#include <pmfbc_motion/ReserveSwitch.h>
 #include <pmfbc_motion/TrajectoryEvent.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
@@ -163,6 +167,7 @@ class DriveBridgeRos {
   bool onHalt(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onRecover(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onExcite(Excite::Request& req, Excite::Response& res);
+  bool onReserveSwitch(ReserveSwitch::Request& req, ReserveSwitch::Response& res);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
@@ -219,6 +224,7 @@ class DriveBridgeRos {
   ros::ServiceServer halt_srv_;
   ros::ServiceServer recover_srv_;
   ros::ServiceServer excite_srv_;
+  ros::ServiceServer reserve_srv_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   diagnostic_updater::Updater updater_;
@@ -236,7 +242,15 @@ class DriveBridgeRos {
   std::uint64_t duplicate_commands_ = 0;
   std::vector<std::array<ReferenceSlot, kReferenceSlots>> references_;
   std::map<std::uint32_t, std::uint64_t> design_switch_;  // design id -> switch cycle
-  std::map<std::uint32_t, std::set<std::string>> acks_;   // design id -> "axis/block"
+  // Lockstep: the switch cycles handed out (reserve_switch), held from the next cycle on.
+  struct Reservation {
+    std::uint64_t hold = 0;          // the first cycle held until the design is answered
+    std::uint64_t switch_cycle = 0;  // the design's
+    double reserved = 0.0;           // [monotonic s] when
+  };
+  std::vector<Reservation> reserved_;
+  static constexpr double kReservedWait = 5.0;           // [s]
+  std::map<std::uint32_t, std::set<std::string>> acks_;  // design id -> "axis/block"
   std::map<std::uint32_t, std::map<std::string, std::string>> refusals_;  // -> block, reason
   std::set<std::uint32_t> designs_cleared_;
   bool estop_ = false;

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "pmfbc_motion/config/file_access.hpp"
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/identify/commissioning.hpp"
 #include "typed_param.hpp"
@@ -38,6 +39,7 @@ IdentifierRos::IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
   if (!pnh.getParam("config", config_path_))
     throw std::invalid_argument(pnh.resolveName("config") + ": required (the machine config)");
   typedParam(pnh, "plot_script", plot_script_, "");
+  typedParam(pnh, "data_dir", data_dir_, "");
   cfg_ = loadMachineConfig(config_path_);
   limits_ = loadSimulationConfig(config_path_).limits;
   subs_.push_back(
@@ -91,6 +93,14 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
     }
   }
   if (!(req.cancel_tolerance >= 0.0)) return refuse("cancel_tolerance: must be >= 0 (0 = 0.05)");
+  std::string file;  // where the models go, checked before anything moves
+  if (!req.plants_file.empty()) {
+    try {
+      file = callerWritePath(req.plants_file, data_dir_, "plants file");
+    } catch (const FileAccessError& e) {
+      return refuse(e.what());
+    }
+  }
   PrbsSpec spec;
   spec.bias = req.bias;
   spec.amplitude = req.amplitude;
@@ -139,11 +149,11 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
     msg << "; " << res.design_message;
   }
   if (!req.plants_file.empty()) {
-    std::ofstream f(req.plants_file);
+    std::ofstream f(file);
     f << yaml.str();
     f.close();
-    if (!f) return refuse("plants_file: cannot write " + req.plants_file);
-    const std::string data = req.plants_file + ".csv";
+    if (!f) return refuse("plants_file: cannot write " + file);
+    const std::string data = file + ".csv";
     std::ofstream d(data);
     d << "axis,sample,u,y\n";
     for (std::size_t j = 0; j < axes.size(); ++j)
@@ -154,10 +164,10 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
       }
     d.close();
     if (!d) return refuse("plants_file: cannot write " + data);
-    msg << "; written to " << req.plants_file << " (data: " << data;
+    msg << "; written to " << file << " (data: " << data;
     if (!plot_script_.empty()) {
-      const std::string png = req.plants_file + ".png";
-      const std::string failed = plot(req.plants_file, png);
+      const std::string png = file + ".png";
+      const std::string failed = plot(file, png);
       if (failed.empty()) {
         res.png_file = png;
         msg << ", responses: " << png;

@@ -16,7 +16,9 @@
 //               contour runs)
 //   parameters  ~config (string, required: axes, sample time, nominal models, bridge limits),
 //               ~plot_script (string, "": scripts/identify_plot.py, run with /usr/bin/python3 to
-//               draw <file>.png beside the plants file; cell.launch sets it)
+//               draw <file>.png beside the plants file; cell.launch sets it), ~data_dir (string,
+//               "": the only directory plants_file may name, a bare name written into it, made
+//               if missing; cell.launch: its data_dir)
 #pragma once
 
 #include <pmfbc_motion/AxisFeedback.h>
@@ -69,6 +71,7 @@ class IdentifierRos {
   OwnCallbackQueue service_queue_{service_nh_, 10};  // the (long) identify requests
   std::string config_path_;
   std::string plot_script_;
+  std::string data_dir_;  // ~data_dir: where plants files are written
   MachineConfig cfg_;
   const MachineModel& machine_ = cfg_.machine;
   std::vector<AxisLimits> limits_;

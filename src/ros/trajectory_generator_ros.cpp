@@ -7,13 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "own_publish.hpp"
 #include "path_conversion.hpp"
+#include "pmfbc_motion/config/file_access.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/path/contours.hpp"
 #include "pmfbc_motion/path/gcode.hpp"
@@ -66,7 +66,8 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
   path_pub_ = nh_.advertise<ProgrammedPath>("path", 1, true);
   display_pub_ = nh_.advertise<nav_msgs::Path>("path_display", 1, true);
   event_pub_ = nh_.advertise<TrajectoryEvent>("trajectory/events", 10, true);
-  run_srv_ = nh_.advertiseService("trajectory/run", &TrajectoryGeneratorRos::onRun, this);
+  pnh_.getParam("program_dirs", program_dirs_);
+  run_srv_ = service_nh_.advertiseService("trajectory/run", &TrajectoryGeneratorRos::onRun, this);
   updater_.setHardwareID("pmfbc_motion");
   updater_.add("trajectory generator", this, &TrajectoryGeneratorRos::diagnose);
   diag_timer_ = nh_.createWallTimer(
@@ -76,7 +77,8 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
 }
 
 TrajectoryGeneratorRos::~TrajectoryGeneratorRos() {
-  queue_.stop();  // before the publishers its callbacks use (own_callback_queue.hpp)
+  service_queue_.stop();  // a request in progress ends first
+  queue_.stop();          // before the publishers its callbacks use (own_callback_queue.hpp)
 }
 
 void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& m) {
@@ -253,11 +255,11 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
     std::string program = req.program;
     if (program.empty()) {
       if (req.file.empty()) throw std::runtime_error("gcode: give program or file");
-      std::ifstream in(req.file);
-      if (!in) throw std::runtime_error("gcode: cannot read file '" + req.file + "'");
-      std::ostringstream s;
-      s << in.rdbuf();
-      program = s.str();
+      try {
+        program = readCallerFile(req.file, program_dirs_, kMaxProgramBytes, "program");
+      } catch (const FileAccessError& e) {
+        throw std::runtime_error(std::string("gcode: ") + e.what());
+      }
       name = "gcode " + req.file;
     }
     GcodeOptions options;
@@ -306,30 +308,42 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
   return std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time);
 }
 
+std::string TrajectoryGeneratorRos::whyNotRunnable() const {
+  if (contour_)
+    return "contour " + std::to_string(contour_->id) + " (" + contour_->name + ") is running";
+  if (bridge_state_.empty()) return "no bridge status yet (bridge_status)";
+  if (bridge_state_ != "running")
+    return "the bridge is " + bridge_state_ +
+           (bridge_reason_.empty() ? "" : " (" + bridge_reason_ + ")") + ": call recover first";
+  if (!hold_valid_ || !next_reference_cycle_) return "no feedback from every axis yet";
+  return "";
+}
+
 bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Response& res) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto refuse = [&](const std::string& why) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const auto refuse = [&](const std::string& why) {  // with the lock held
     ++requests_refused_;
     res.success = false;
     res.message = why;
     ROS_WARN("trajectory generator: %s refused: %s", req.contour.c_str(), why.c_str());
     return true;
   };
-  if (contour_)
-    return refuse("contour " + std::to_string(contour_->id) + " (" + contour_->name +
-                  ") is running");
-  if (bridge_state_.empty()) return refuse("no bridge status yet (bridge_status)");
-  if (bridge_state_ != "running")
-    return refuse("the bridge is " + bridge_state_ +
-                  (bridge_reason_.empty() ? "" : " (" + bridge_reason_ + ")") +
-                  ": call recover first");
-  if (!hold_valid_ || !next_reference_cycle_) return refuse("no feedback from every axis yet");
+  if (const std::string why = whyNotRunnable(); !why.empty()) return refuse(why);
+  const Eigen::Vector3d here = hold_;
+  // Read and planned without the lock, on this service's own thread: the references go on
+  // meanwhile (a long program takes a while), then the state is looked at again.
+  lock.unlock();
   Contour c;
+  std::string failed;
   try {
-    c.trajectory = build(req, hold_, c.name);
+    c.trajectory = build(req, here, c.name);
   } catch (const std::exception& e) {
-    return refuse(e.what());
+    failed = e.what();
   }
+  lock.lock();
+  if (!failed.empty()) return refuse(failed);
+  if (const std::string why = whyNotRunnable(); !why.empty()) return refuse(why);
+  if ((hold_ - here).norm() > 1e-9) return refuse("the axes moved while it was planned: run again");
   c.runner = std::make_unique<TrajectoryRunner>(*c.trajectory, config_.max_override);
   c.runner->setOverride(override_);
   c.id = next_id_++;

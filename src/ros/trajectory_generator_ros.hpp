@@ -14,10 +14,14 @@
 //               trajectory/events (TrajectoryEvent, latched), /diagnostics
 //   services    trajectory/run (RunContour): refused, with the reason, while a contour runs, while
 //               the bridge is not running, before feedback has arrived, or for bad arguments; a
-//               contour that is running when the bridge halts or faults is aborted
+//               contour that is running when the bridge halts or faults is aborted. A program
+//               `file` is read only from ~program_dirs (a bare name is looked for in them), a
+//               regular file of at most 8 MiB (config/file_access.hpp)
 //   parameters  ~config (string, required: the machine config, its `trajectory` section),
 //               ~max_preview (int, 8: as the designer's), ~lead (int, 1, 0-7: cycles further
-//               ahead), ~frame_id (string, machine), ~last_contour_id (int, 0: written by the
+//               ahead), ~frame_id (string, machine), ~program_dirs (string list, []: where
+//               program files may be read; trajectory.launch: the package's programs/),
+//               ~last_contour_id (int, 0: written by the
 //               node at every contour, so that a generator loaded again goes on with new ids)
 #pragma once
 
@@ -62,6 +66,8 @@ class TrajectoryGeneratorRos {
   void onStatus(const BridgeStatus::ConstPtr& msg);
   void onOverride(const std_msgs::Float64::ConstPtr& msg);
   bool onRun(RunContour::Request& req, RunContour::Response& res);
+  // Why no contour can start now ("" when one can); mutex_ held.
+  std::string whyNotRunnable() const;
   // Builds the contour of a request from `here`; throws std::runtime_error (or a
   // DesignError, one) naming what is wrong.
   std::unique_ptr<Trajectory> build(const RunContour::Request& req, const Eigen::Vector3d& here,
@@ -74,6 +80,12 @@ class TrajectoryGeneratorRos {
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   OwnCallbackQueue queue_{nh_};  // before every subscription, timer and service
+  // The run service on a thread of its own: reading and planning a program never holds up the
+  // references (the feedback's callbacks on queue_).
+  ros::NodeHandle service_nh_{nh_};
+  OwnCallbackQueue service_queue_{service_nh_};
+  std::vector<std::string> program_dirs_;                   // ~program_dirs
+  static constexpr std::size_t kMaxProgramBytes = 8 << 20;  // 8 MiB
   TrajectoryConfig config_;
   std::size_t max_preview_ = 8;
   std::string frame_id_;

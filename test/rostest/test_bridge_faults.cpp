@@ -5,8 +5,8 @@
 // within the configured cycles, and recover only when the cause is gone. In scenario nan the x
 // DDOB's command is remapped to command_raw and relayed here, with a NaN for cycle 500; in scenario
 // oscillating the same relay sends +-1 m/s from cycle 500 on (what a design that makes the loop
-// oscillate would command), alternating so that the following error stays small. In scenario thread_fails the bridge's cycle thread throws at cycle
-// 500 (~inject/cycle_thread_throws_at).
+// oscillate would command), alternating so that the following error stays small. In scenario
+// thread_fails the bridge's cycle thread throws at cycle 500 (~inject/cycle_thread_throws_at).
 // Scenario bad_inputs sends bad messages beside the good ones (a NaN, a repeated and an old
 // reference; an old, a NaN, an absurd feedback and one with an absurd velocity alone; a design for
 // x alone): each is rejected and counted in the blocks' diagnostics (a bad feedback by the PMFBC,

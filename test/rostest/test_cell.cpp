@@ -4,6 +4,7 @@
 // tracks below 1/100 of case (i)'s RMS error, case (v) contours below 1/3 of case (i)'s; every
 // report is complete and finite with one sample per cycle; the per-cycle errors and the rviz
 // markers are published with finite values in the machine frame.
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
@@ -14,8 +15,11 @@
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <atomic>
 #include <cmath>
 #include <map>
+#include <thread>
+#include <vector>
 
 #include "run_contour.hpp"
 #include "spin_until.hpp"
@@ -44,6 +48,11 @@ class Cell {
     subs_.push_back(nh_.subscribe<visualization_msgs::MarkerArray>(
         "/cell/contour_markers", 10,
         [this](const visualization_msgs::MarkerArray::ConstPtr& m) { markers_ = *m; }));
+    subs_.push_back(nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+        "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+          for (const auto& st : m->status)
+            for (const auto& kv : st.values) diagnostics_[st.name][kv.key] = kv.value;
+        }));
   }
 
   template <typename Done>
@@ -80,6 +89,7 @@ class Cell {
   std::map<std::uint32_t, std::uint64_t> errors_;  // per contour
   std::uint64_t bad_errors_ = 0;
   visualization_msgs::MarkerArray markers_;
+  std::map<std::string, std::map<std::string, std::string>> diagnostics_;  // status -> key -> value
 };
 
 void expectComplete(const ContourReport& r, const std::string& case_name, std::uint64_t samples) {
@@ -160,6 +170,42 @@ TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
   for (const ContourReport* r : {&v, &vi})
     EXPECT_EQ(c.errors_[r->contour_id], r->samples) << "contour_error of contour " << r->contour_id;
   EXPECT_EQ(c.bad_errors_, 0u);
+}
+
+// In lockstep the bridge holds every new design's switch cycle (reserve_switch) until every block
+// has answered it, so no block ever switches late, however busy the machine: ten switches with
+// both cores kept busy meanwhile (13 late switches per block had been counted under load).
+TEST(Cell, DesignsSwitchOnTimeWithTheMachineBusy) {
+  Cell c;
+  ASSERT_TRUE(c.spinUntil([&] { return c.cycle_ > 100 && !c.designs_.empty(); }));
+  std::atomic<bool> busy{true};
+  std::vector<std::thread> hogs;
+  for (int t = 0; t < 2; ++t)
+    hogs.emplace_back([&busy] {
+      volatile std::uint64_t n = 0;
+      while (busy) ++n;
+    });
+  for (int n = 0; n < 10; ++n) c.select(n % 2 == 0 ? "v" : "vi");
+  busy = false;
+  for (std::thread& h : hogs) h.join();
+  // Every block's diagnostics (the block nodelets, or the fused chains) in the last design.
+  int blocks = 0, behind = 0;
+  ASSERT_TRUE(c.spinUntil(
+      [&] {
+        blocks = behind = 0;
+        for (const auto& [name, values] : c.diagnostics_) {
+          if (!values.count("late design switches")) continue;
+          ++blocks;
+          if (std::stoul(values.at("design id")) != c.designs_.rbegin()->first) ++behind;
+        }
+        return blocks >= 2 && behind == 0;
+      },
+      10.0))
+      << blocks << " blocks' diagnostics, " << behind << " not in the last design";
+  for (const auto& [name, values] : c.diagnostics_) {
+    if (values.count("late design switches") == 0) continue;
+    EXPECT_EQ(values.at("late design switches"), "0") << name;
+  }
 }
 
 }  // namespace

@@ -20,12 +20,15 @@
 #include <pmfbc_motion/DdobState.h>
 #include <pmfbc_motion/DesignAck.h>
 #include <pmfbc_motion/PmfbcState.h>
+#include <pmfbc_motion/ReserveSwitch.h>
 #include <pmfbc_motion/SelectCase.h>
 #include <pmfbc_motion/ZpetcState.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <map>
 
@@ -60,10 +63,6 @@ class LockstepCell {
       plants_.emplace_back(machine_.plants[i]);
       feedback_pub_[i] = nh_.advertise<AxisFeedback>(ns + "/feedback", 100);
       reference_pub_[i] = nh_.advertise<AxisReference>(ns + "/reference", 100);
-      // As the bridge does: the cell designer reads the running cycle from these when it designs.
-      // Latched, because this cycle master stands still while it calls the designer's services:
-      // the designer then reads the last cycle run (from the bridge, which runs on, the next).
-      applied_pub_[i] = nh_.advertise<AxisCommand>(ns + "/applied_command", 100, true);
       subs_.push_back(nh_.subscribe<AxisCommand>(ns + "/command", 100,
                                                  [this, i](const AxisCommand::ConstPtr& m) {
                                                    if (m->cycle == cycle_) {
@@ -84,6 +83,17 @@ class LockstepCell {
     subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
         "/cell/design", 10,
         [this](const CellDesignCoefficients::ConstPtr& m) { designs_[m->design_id] = *m; }));
+    // As the bridge does, the switch cycle of each new design (ReserveSwitch): on a thread of its
+    // own, since this cycle master stands still in the designer's service it calls meanwhile
+    // (this cycle master holds every switch cycle until every block has the design anyway).
+    ros::NodeHandle reserve_nh;
+    reserve_nh.setCallbackQueue(&reserve_queue_);
+    reserve_srv_ = reserve_nh.advertiseService<ReserveSwitch::Request, ReserveSwitch::Response>(
+        "/cell/reserve_switch", [this](ReserveSwitch::Request& req, ReserveSwitch::Response& res) {
+          res.switch_cycle = running_cycle_.load() + req.lead;
+          return true;
+        });
+    reserve_spinner_.start();
     ros::NodeHandle("~").param("blocks", ack_blocks_, {"zpetc", "pmfbc", "ddob"});
     int lead = 0;
     ros::NodeHandle("~").param("reference_lead", lead, 0);
@@ -173,11 +183,8 @@ class LockstepCell {
       for (std::size_t i = 0; i < kAxes.size(); ++i) {
         commands_[i].push_back(command_[i]);
         plants_[i].apply(command_[i] * 1e-3);
-        auto a = boost::make_shared<AxisCommand>();
-        a->cycle = cycle_;
-        a->velocity = command_[i];
-        applied_pub_[i].publish(a);
       }
+      running_cycle_ = cycle_ + 1;
     }
     return true;
   }
@@ -223,9 +230,12 @@ class LockstepCell {
   std::vector<LinearAxis> plants_;
   std::array<ros::Publisher, 2> feedback_pub_;
   std::array<ros::Publisher, 2> reference_pub_;
-  std::array<ros::Publisher, 2> applied_pub_;
   std::vector<ros::Subscriber> subs_;
   std::uint64_t cycle_ = 0;
+  std::atomic<std::uint64_t> running_cycle_{0};  // cycle_, for the reserve_switch thread
+  ros::CallbackQueue reserve_queue_;
+  ros::AsyncSpinner reserve_spinner_{1, &reserve_queue_};
+  ros::ServiceServer reserve_srv_;
   std::array<double, 2> command_{};
   std::array<bool, 2> have_command_{};
   std::array<std::vector<double>, 2> commands_;
@@ -338,6 +348,15 @@ TEST(ClosedLoopLockstep, NodeletsEqualTheCoreSimulationAndSwitchTogether) {
     if (d.name == "alpha") alpha_back = d.value;
   EXPECT_DOUBLE_EQ(alpha_back, 2.2e-5)
       << "the parameters return to the design in force (case v's alpha)";
+  // Out of its range (dynamic_reconfigure used to clamp 0 to 1e-9, which was then designed):
+  // refused, and back to the design in force too.
+  for (const double wrong : {0.0, -1.0, 1e-30}) {
+    rc.request.config.doubles[0].value = wrong;
+    ASSERT_TRUE(ros::service::call("/cell/designer/set_parameters", rc));
+    for (const auto& d : rc.response.config.doubles)
+      if (d.name == "alpha") alpha_back = d.value;
+    EXPECT_DOUBLE_EQ(alpha_back, 2.2e-5) << "alpha " << wrong << " taken";
+  }
   ASSERT_TRUE(cell.run(300));
   EXPECT_EQ(cell.designs_.rbegin()->first, third) << "no design was published";
   for (std::size_t i = 0; i < 2; ++i)

@@ -37,6 +37,13 @@
 namespace pmfbc_motion {
 namespace {
 
+// Where the cell writes and reads identified plants files (identify.test: cell.launch's data_dir).
+std::string dataDir() {
+  std::string dir;
+  ros::NodeHandle("~").getParam("data_dir", dir);
+  return dir;
+}
+
 // Runs the 30 mm circle at 5 m/min from where the axes are (`reports` is filled by the caller's
 // /cell/report subscription).
 ContourReport runCircle(const std::map<std::uint32_t, ContourReport>& reports) {
@@ -106,7 +113,18 @@ TEST(IdentifyCell, BothAxesThroughTheBridgeWithinTenPercentAndTheCellRunsOn) {
   test::spinUntil([] { return false; }, 0.5);  // the statuses of the cycles since
   EXPECT_FALSE(exciting) << "a refused request moved nothing";
 
-  const std::string file = "/tmp/pmfbc_identified_" + std::to_string(getpid()) + ".yaml";
+  // Files only in the cell's data_dir (anyone who reaches the master may call, as root).
+  bad = request(0.02, 0.3, {});
+  bad.request.plants_file = "/etc/cron.d/pmfbc_plants";
+  ASSERT_TRUE(ros::service::call("/cell/identify", bad));
+  EXPECT_FALSE(bad.response.success);
+  EXPECT_NE(bad.response.message.find("is not in the directory plants files are written to"),
+            std::string::npos)
+      << bad.response.message;
+  test::spinUntil([] { return false; }, 0.5);
+  EXPECT_FALSE(exciting) << "a refused request moved nothing";
+
+  const std::string file = dataDir() + "/pmfbc_identified_" + std::to_string(getpid()) + ".yaml";
   Identify id = request(0.02, 0.3, {});
   id.request.plants_file = file;
   {
@@ -183,7 +201,7 @@ TEST(IdentifyCell, TheCellDesignedFromTheIdentifiedModelsWithinTwentyPercentOfTh
   EXPECT_NE(bad.response.message.find("design_case: "), std::string::npos) << bad.response.message;
   EXPECT_NE(bad.response.message.find("no case 'vii'"), std::string::npos) << bad.response.message;
 
-  const std::string file = "/tmp/pmfbc_commission_" + std::to_string(getpid()) + ".yaml";
+  const std::string file = dataDir() + "/pmfbc_commission_" + std::to_string(getpid()) + ".yaml";
   Identify id;
   id.request.bias = 0.03;
   id.request.amplitude = 0.02;
@@ -239,6 +257,12 @@ TEST(IdentifyCell, TheCellDesignedFromTheIdentifiedModelsWithinTwentyPercentOfTh
   const ApplyModels::Response missing = apply("/nonexistent/plants.yaml");
   EXPECT_FALSE(missing.success);
   EXPECT_NE(missing.message.find("/nonexistent/plants.yaml"), std::string::npos) << missing.message;
+  const ApplyModels::Response elsewhere = apply("/etc/shadow");
+  EXPECT_FALSE(elsewhere.success);
+  EXPECT_NE(elsewhere.message.find("is not in a directory plants files are read from"),
+            std::string::npos)
+      << elsewhere.message;
+  EXPECT_EQ(elsewhere.message.find("root:"), std::string::npos) << "quotes the file";
   const std::uint32_t before = designs.rbegin()->first;
   EXPECT_EQ(missing.design_id, before) << "the design in force stays";
 

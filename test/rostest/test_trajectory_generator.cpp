@@ -15,9 +15,11 @@
 #include <ros/ros.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/Trigger.h>
+#include <sys/stat.h>
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 #include "pmfbc_motion/config/trajectory_config.hpp"
@@ -255,11 +257,25 @@ TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
   nan_center.request.center = {std::nan(""), std::nan("")};
   EXPECT_TRUE(ros::service::call("/cell/trajectory/run", nan_center));
   refused(nan_center, "center: must be finite");
-  RunContour f;
-  f.request.contour = "gcode";
-  f.request.file = "/nonexistent/part.ngc";
-  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", f));
-  refused(f, "cannot read file '/nonexistent/part.ngc'");
+  // Program files: only regular files of ~program_dirs, never blocking (a FIFO had held the
+  // service for 205 s), never quoted (/etc/shadow's first line had been echoed).
+  const auto file = [&](const std::string& name) {
+    RunContour f;
+    f.request.contour = "gcode";
+    f.request.file = name;
+    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", f));
+    return f;
+  };
+  refused(file("/nonexistent/part.ngc"), "cannot read it: No such file or directory");
+  const RunContour shadow = file("/etc/shadow");
+  refused(shadow, "program '/etc/shadow' is not in a directory programs are read from");
+  EXPECT_EQ(shadow.response.message.find("root"), std::string::npos) << "quotes the file";
+  std::filesystem::create_directories("/tmp/pmfbc_programs_test");
+  const std::string fifo = "/tmp/pmfbc_programs_test/fifo.ngc";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  refused(file(fifo), "is not a regular file");
+  refused(file("/tmp/pmfbc_programs_test"), "is not in a directory programs are read from");
   c.spinUntil([] { return false; }, 0.2);
   for (const TrajectoryEvent& e : c.events_) EXPECT_NE(e.contour_id, 0u);
   EXPECT_EQ(c.events_.back().event, TrajectoryEvent::DONE) << "nothing started";
@@ -301,6 +317,18 @@ TEST(TrajectoryGenerator, AnExcitationIsRefusedDuringAContourAndBoundedByTheTrav
   ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "halted"; }, 20.0)) << c.status_.state;
   c.trigger("/cell/recover");
   ASSERT_TRUE(c.spinUntil([&] { return c.status_.state == "running"; }, 10.0));
+}
+
+// A program of the package's programs/, by its bare name: the paper's circle.
+TEST(TrajectoryGenerator, AProgramFileRunsByItsName) {
+  Cell& c = *cell;
+  RunContour r;
+  r.request.contour = "gcode";
+  r.request.file = "circle_30mm.ngc";
+  ASSERT_TRUE(ros::service::call("/cell/trajectory/run", r));
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  EXPECT_NE(r.response.message.find("188.496 mm"), std::string::npos) << r.response.message;
+  EXPECT_NE(c.waitFor(TrajectoryEvent::DONE, r.response.contour_id), nullptr);
 }
 
 TEST(TrajectoryGenerator, TheFeedOverrideStretchesTheContourAndBadValuesAreIgnored) {
