@@ -157,6 +157,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/cell_faults.test ARGS fused:=true DEPENDENCIES test_cell_faults)
   pmfbc_add_rostest_gtest(test_cell_stops test/rostest/cell_stops.test
     test/rostest/test_cell_stops.cpp ${catkin_LIBRARIES})
+  pmfbc_add_rostest_gtest(test_two_cells test/rostest/two_cells.test
+    test/rostest/test_two_cells.cpp ${catkin_LIBRARIES})
 
   # The ROS layer's threading pieces, on roscpp's callback interfaces, and its message pool.
   foreach(name test_serial_inline_queue test_deferred_wakes test_message_pool)

@@ -1,4 +1,4 @@
-// Per-cycle cost of the runtime blocks (issue: performance): each block's step() on the paper's
+// Per-cycle cost of the runtime blocks: each block's step() on the paper's
 // designs (PMFBC of the full-order case iii, DDOB with case v's 7th-order Q, ZPETC of case vi with
 // its preview), one axis's whole chain (case vi), and the compute of a full 3-axis cycle (case vi
 // of config/dyna1007_3axis.yaml: three chains and the simulated axes' sampling left out). Target:

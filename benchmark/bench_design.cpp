@@ -1,4 +1,4 @@
-// Design-time benchmark (issue: package foundation, "Speed"): the paper's six cases together, and
+// Design-time benchmark: the paper's six cases together, and
 // PMFBC + DDOB + optimal ZPETC for three axes with 8th-order plants. Targets: < 5 ms and < 20 ms.
 // Run with `make bench`; the config is parsed once, outside the timed loop.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// (c) of the pipeline latency (issue: performance): the core library called directly in one
+// (c) of the pipeline latency: the core library called directly in one
 // thread, paced like the realtime drive bridge, the limit the ROS stack is measured against. Each
 // 1 ms period (absolute clock_nanosleep on CLOCK_MONOTONIC, SCHED_FIFO 80, mlockall and the
 // bridge's CPU wake-up latency request, 0 us by default, where permitted) it applies the commands

@@ -64,6 +64,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/metrics/contour_metrics.cpp
   ${PMFBC_ROOT}/src/path/contours.cpp
   ${PMFBC_ROOT}/src/path/gcode.cpp
+  ${PMFBC_ROOT}/src/path/path_index.cpp
   ${PMFBC_ROOT}/src/path/s_curve.cpp
   ${PMFBC_ROOT}/src/path/segment.cpp
   ${PMFBC_ROOT}/src/path/trajectory.cpp
@@ -116,6 +117,7 @@ set(PMFBC_UNIT_TESTS
   test_commissioning
   test_minimal_realization
   test_path
+  test_path_index
   test_random_designs
   test_machine_config
   test_design_tool

@@ -1,10 +1,11 @@
-<!-- One axis's controller nodelets (ZPETC, PMFBC, DDOB) in namespace /cell/<axis>, loaded into a
+<!-- One axis's controller nodelets (ZPETC, PMFBC, DDOB) in namespace /<cell>/<axis>, loaded into a
      running nodelet manager; with fused:=true the three as one nodelet (AxisChainNodelet, "chain":
      the same loop and topics, one hop from feedback to command instead of three). -->
 <launch>
   <arg name="axis"/>
+  <arg name="cell" default="cell"/>  <!-- the cell's namespace -->
   <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>  <!-- every design is checked on its models -->
-  <arg name="manager" default="/cell/manager"/>
+  <arg name="manager" default="/$(arg cell)/manager"/>
   <arg name="state_rate" default="50"/>  <!-- [Hz] block states for rostopic; 0 = every cycle -->
   <arg name="command_topic" default="command"/>  <!-- where the DDOB publishes the drive command -->
   <!-- true: each block a process of its own (nodelet standalone), talking TCPROS: what a plain ROS
@@ -22,7 +23,7 @@
        and the launch with it. -->
   <arg name="where" value="$(eval '' if standalone else manager + ' --no-bond')"/>
 
-  <group ns="/cell/$(arg axis)">
+  <group ns="/$(arg cell)/$(arg axis)">
     <node if="$(arg fused)" pkg="nodelet" type="nodelet" name="chain" args="$(arg how) pmfbc_motion/AxisChainNodelet $(arg where)" output="screen" required="true">
       <remap from="command" to="$(arg command_topic)"/>
       <param name="axis" value="$(arg axis)"/>
@@ -31,7 +32,7 @@
       <param name="dispatch" value="$(arg dispatch)"/>
     </node>
   </group>
-  <group unless="$(arg fused)" ns="/cell/$(arg axis)">
+  <group unless="$(arg fused)" ns="/$(arg cell)/$(arg axis)">
     <node pkg="nodelet" type="nodelet" name="zpetc" args="$(arg how) pmfbc_motion/ZpetcNodelet $(arg where)" output="screen" required="true">
       <param name="axis" value="$(arg axis)"/>
       <param name="config" value="$(arg config)"/>

@@ -6,11 +6,19 @@
        roslaunch pmfbc_motion cell.launch                          # cell up, idle: use rostopic,
                                                                    # rosservice call /cell/trajectory/run
        roslaunch pmfbc_motion cell.launch run:=true case:=vi contour:=circle feed:=5000
+       roslaunch pmfbc_motion cell.launch run:=true gcode:=circle_30mm.ngc  # from program_dirs
        roslaunch pmfbc_motion cell.launch rviz:=true               # with rviz (rviz/cell.rviz)
        roslaunch pmfbc_motion cell.launch backend:=hal             # through LinuxCNC HAL: the
                                                                    # test machine of hal/sim_machine.hal,
-                                                                   # or hal_file:="" with your own HAL -->
+                                                                   # or hal_file:="" with your own HAL
+       roslaunch pmfbc_motion cell.launch cell:=mill1              # the whole cell under /mill1 -->
 <launch>
+  <!-- The cell's namespace: every node, topic and service of the cell under /<cell>; its tf frames
+       <cell>/machine and <cell>/tool, and in lockstep its sim clock on /<cell>/clock (for the
+       default cell: machine, tool and /clock), so that cells side by side never mix -->
+  <arg name="cell" default="cell"/>
+  <arg name="frame_prefix" default="$(eval '' if str(cell) == 'cell' else str(cell) + '/')"/>
+  <arg name="clock" default="$(eval '/clock' if str(cell) == 'cell' else '/' + str(cell) + '/clock')"/>
   <arg name="backend" default="simulated"/>     <!-- simulated or hal (LinuxCNC HAL, hal/README.md) -->
   <arg name="hal_file" default="$(find pmfbc_motion)/hal/sim_machine.hal"/>  <!-- backend hal: a
        HAL session started for the cell; "" = HAL is run by you (LinuxCNC, halrun) -->
@@ -25,7 +33,9 @@
   <arg name="contour" default="circle"/>        <!-- circle (30 mm) or line (100 mm at 45 deg) -->
   <arg name="feed" default="5000"/>             <!-- [mm/min] -->
   <arg name="cases" default="[$(arg case)]"/>   <!-- cell_run: every case of this list ... -->
-  <arg name="contours" default="[$(arg contour):$(arg feed)]"/>  <!-- ... on every contour -->
+  <!-- a G-code program for cell_run instead of contour and feed: a file of program_dirs -->
+  <arg name="gcode" default=""/>
+  <arg name="contours" default="$(eval '[gcode:' + str(gcode) + ']' if str(gcode) != '' else '[' + str(contour) + ':' + str(feed) + ']')"/>  <!-- ... on every contour -->
   <arg name="csv" default=""/>                  <!-- cell_run appends a row per report here -->
   <arg name="record_dir" default=""/>           <!-- the monitor writes a CSV per contour here -->
   <arg name="data_dir" default="$(env HOME)/.ros/pmfbc_motion"/>  <!-- identified plants files -->
@@ -50,12 +60,15 @@
   <arg name="lead" default="4"/>
 
   <param name="/use_sim_time" value="$(eval mode == 'lockstep' and backend != 'hal')"/>
+  <!-- Every node of the cell publishes and reads its sim clock on the cell's clock topic -->
+  <remap if="$(eval str(clock) != '/clock')" from="/clock" to="$(arg clock)"/>
 
   <node if="$(eval backend == 'hal' and hal_file != '')" pkg="pmfbc_motion" type="hal_machine"
         name="hal" args="$(arg hal_file) $(arg servo_period) $(arg watchdog_periods)"
         output="screen" required="true"/>
 
   <include file="$(find pmfbc_motion)/launch/controllers.launch">
+    <arg name="cell" value="$(arg cell)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="case" value="$(arg case)"/>
     <arg name="z" value="$(arg z)"/>
@@ -69,6 +82,8 @@
     <arg name="switch_lead" value="$(arg switch_lead)"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/bridge.launch">
+    <arg name="cell" value="$(arg cell)"/>
+    <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     <arg name="backend" value="$(arg backend)"/>
     <arg name="record" value="$(arg record)"/>
     <arg name="config" value="$(arg config)"/>
@@ -78,19 +93,22 @@
     <arg name="blocks" value="$(eval '[chain]' if fused else '[zpetc, pmfbc, ddob]')"/>
   </include>
   <include file="$(find pmfbc_motion)/launch/trajectory.launch">
+    <arg name="cell" value="$(arg cell)"/>
+    <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="program_dirs" value="$(arg program_dirs)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="lead" value="$(arg lead)"/>
   </include>
 
-  <group ns="/cell">
-    <node pkg="nodelet" type="nodelet" name="monitor" args="load pmfbc_motion/ContourMonitorNodelet /cell/manager --no-bond" output="screen" required="true">
+  <group ns="/$(arg cell)">
+    <node pkg="nodelet" type="nodelet" name="monitor" args="load pmfbc_motion/ContourMonitorNodelet /$(arg cell)/manager --no-bond" output="screen" required="true">
       <param name="config" value="$(arg config)"/>
       <param name="magnification" value="$(arg magnification)"/>
+      <param name="frame_id" value="$(arg frame_prefix)machine"/>
       <param name="record_dir" value="$(arg record_dir)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="identifier" args="load pmfbc_motion/IdentifierNodelet /cell/manager --no-bond" output="screen" required="true">
+    <node pkg="nodelet" type="nodelet" name="identifier" args="load pmfbc_motion/IdentifierNodelet /$(arg cell)/manager --no-bond" output="screen" required="true">
       <param name="config" value="$(arg config)"/>
       <param name="plot_script" value="$(find pmfbc_motion)/scripts/identify_plot.py"/>
       <param name="data_dir" value="$(arg data_dir)"/>
@@ -100,7 +118,6 @@
       <rosparam param="contours" subst_value="true">$(arg contours)</rosparam>
       <param name="csv" value="$(arg csv)"/>
     </node>
+    <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pmfbc_motion)/rviz/cell.rviz"/>
   </group>
-
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pmfbc_motion)/rviz/cell.rviz"/>
 </launch>

@@ -2,6 +2,7 @@
      the cell designer. Axes x and y (the paper's machine), plus z with z:=true and a 3-axis config. -->
 <launch>
   <arg name="config" default="$(find pmfbc_motion)/config/dyna1007.yaml"/>
+  <arg name="cell" default="cell"/>        <!-- the cell's namespace -->
   <arg name="case" default="vi"/>          <!-- i .. vi -->
   <arg name="z" default="false"/>
   <arg name="state_rate" default="50"/>    <!-- [Hz]; 0 = every cycle -->
@@ -16,7 +17,7 @@
   <!-- SCHED_FIFO priority of the manager's threads (scripts/rt_exec; 0 = normal scheduling): in
        realtime mode the controllers must not wait behind other work on a busy core -->
   <arg name="manager_priority" default="0"/>
-  <arg name="manager" default="/cell/manager"/>
+  <arg name="manager" default="/$(arg cell)/manager"/>
   <arg name="x_command_topic" default="command"/>  <!-- tests put a relay between x's DDOB and the bridge -->
   <arg name="standalone" default="false"/>  <!-- each block its own process (TCPROS) -->
   <arg name="fused" default="false"/>       <!-- each axis's three blocks as one nodelet -->
@@ -26,7 +27,7 @@
        a quarter more cycles/s here); the separate blocks keep two (x and y in parallel). -->
   <arg name="workers" default="$(eval 1 if fused else 2)"/>
 
-  <group ns="/cell">
+  <group ns="/$(arg cell)">
     <!-- Required: the nodelets are loaded without bonds (axis.launch), so the launch ends when the
          manager dies. -->
     <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg manager_required)"
@@ -49,6 +50,7 @@
 
   <include file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="x"/>
+    <arg name="cell" value="$(arg cell)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
@@ -59,6 +61,7 @@
   </include>
   <include file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="y"/>
+    <arg name="cell" value="$(arg cell)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>
@@ -68,6 +71,7 @@
   </include>
   <include if="$(arg z)" file="$(find pmfbc_motion)/launch/axis.launch">
     <arg name="axis" value="z"/>
+    <arg name="cell" value="$(arg cell)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="state_rate" value="$(arg state_rate)"/>

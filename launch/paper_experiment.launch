@@ -6,7 +6,9 @@
   <arg name="csv" default=""/>         <!-- a row per report -->
   <arg name="record_dir" default=""/>  <!-- the monitor's CSV per contour -->
   <arg name="fused" default="false"/>
+  <arg name="cell" default="cell"/>    <!-- the cell's namespace -->
   <include file="$(find pmfbc_motion)/launch/cell.launch">
+    <arg name="cell" value="$(arg cell)"/>
     <arg name="run" value="true"/>
     <arg name="case" value="i"/>
     <arg name="cases" value="[i, ii, iii, iv, v, vi]"/>

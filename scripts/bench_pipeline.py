@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Pipeline latency and lockstep throughput of the ROS stack (issue: performance).
+"""Pipeline latency and lockstep throughput of the ROS stack.
 
 usage: bench_pipeline.py CYCLES LOCKSTEP_RUNS OUT_MARKDOWN PIPELINE_CORE [REPEATS (1)]
 

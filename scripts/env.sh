@@ -7,6 +7,11 @@ PMFBC_CORE_BUILD="$PMFBC_BUILD/core"
 mkdir -p "$PMFBC_BUILD"  # every script logs into it, on a fresh clone too
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
 export PYTHONNOUSERSITE=1
+# Every master and node the scripts start (roscore, roslaunch, rostest's own master) binds to
+# loopback: ROS 1 has no authentication (docs/network.md). ROS_HOSTNAME would take precedence.
+export ROS_IP=127.0.0.1
+export ROS_MASTER_URI="${ROS_MASTER_URI:-http://127.0.0.1:11311}"
+unset ROS_HOSTNAME
 unset PYTHONPATH PYENV_VERSION
 PMFBC_JOBS="${PMFBC_JOBS:-$(nproc)}"
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Measured against identified frequency responses (issue: identification).
+"""Measured against identified frequency responses.
 
 usage: identify_plot.py PLANTS.yaml OUT.png [CONFIG.yaml]
 

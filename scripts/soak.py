@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Soak: the simulated cell in lockstep running the 5 m/min circle with case (vi) over and over
-(issue: reliability, "Load and endurance"). Not part of `make test` (minutes of wall time).
+"""Soak: the simulated cell in lockstep running the 5 m/min circle with case (vi) over and over.
+Not part of `make test` (minutes of wall time).
 
 usage: soak.py CYCLES
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Realtime stress: the simulated cell in realtime mode at 1 kHz, running the 5 m/min circle with
-case (vi) over and over for SECONDS of wall time, while a CPU hog keeps one core busy (issue:
-reliability, "Load and endurance"). Not part of `make test` (ten minutes by default).
+case (vi) over and over for SECONDS of wall time, while a CPU hog keeps one core busy.
+Not part of `make test` (ten minutes by default).
 
 usage: stress.py SECONDS OUT.md
 

@@ -8,19 +8,26 @@
 
 namespace pmfbc_motion {
 
-ContourMetrics::ContourMetrics(std::vector<Segment> path) : path_(std::move(path)) {
-  if (path_.empty()) throw DesignError("contour metrics: empty path");
-  circle_ = path_.size() == 1 && path_[0].isArc() && path_[0].sweep() >= 2.0 * M_PI - 1e-12;
+namespace {
+PathIndex indexOf(std::vector<Segment> path) {
+  if (path.empty()) throw DesignError("contour metrics: empty path");
+  return PathIndex(std::move(path));
+}
+}  // namespace
+
+ContourMetrics::ContourMetrics(std::vector<Segment> path) : index_(indexOf(std::move(path))) {
+  const std::vector<Segment>& p = index_.segments();
+  circle_ = p.size() == 1 && p[0].isArc() && p[0].sweep() >= 2.0 * M_PI - 1e-12;
   rmin_ = std::numeric_limits<double>::infinity();
   rmax_ = 0.0;
 }
 
 double ContourMetrics::distance(const Eigen::Vector3d& p) const {
-  return distanceToPath(path_, p);
+  return index_.distance(p);
 }
 
 Eigen::Vector3d ContourMetrics::closest(const Eigen::Vector3d& p) const {
-  return closestOnPath(path_, p);
+  return index_.closest(p);
 }
 
 double ContourMetrics::add(const Eigen::Vector3d& r, const Eigen::Vector3d& a) {
@@ -33,7 +40,7 @@ double ContourMetrics::add(const Eigen::Vector3d& r, const Eigen::Vector3d& a) {
   tracking_max_ = std::max(tracking_max_, t.norm());
   tracking_sq_axis_ += t.cwiseAbs2();
   if (circle_) {
-    const Segment& c = path_[0];
+    const Segment& c = index_.segments()[0];
     const Eigen::Vector3d q = a - c.center();
     const Eigen::Vector3d u = (c.start() - c.center()).normalized();
     const Eigen::Vector3d v = c.tangent(0.0);

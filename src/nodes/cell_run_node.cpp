@@ -1,9 +1,9 @@
 // cell_run: runs contours on the cell and prints their reports, the way an operator would from the
-// command line: for every case of ~cases it selects the case (/cell/designer/select_case), waits
-// until every block has switched to it, and runs every contour of ~contours through
-// /cell/trajectory/run, waiting for each one's /cell/report. A line is followed by the same line
-// back (not reported), so a series of runs stays where it began. Exits 0 when every report is
-// complete, 1 otherwise; with required="true" in a launch file it ends the launch.
+// command line: for every case of ~cases it selects the case (designer/select_case), waits until
+// every block has switched to it, and runs every contour of ~contours through trajectory/run,
+// waiting for each one's report (names in the node's namespace: the cell's). A line is followed by
+// the same line back (not reported), so a series of runs stays where it began. Exits 0 when every
+// report is complete, 1 otherwise; with required="true" in a launch file it ends the launch.
 //
 // Parameters: ~cases (list of strings, [vi]); ~contours (list of "circle:<feed mm/min>" or
 // "line:<feed mm/min>", [circle:5000]): the paper's 30 mm circle (counter-clockwise from the 0 deg
@@ -32,15 +32,20 @@ namespace {
 
 struct Contour {
   std::string name;
-  double feed;  // [m/s]
+  double feed;       // [m/s]; the program's own for gcode
+  std::string file;  // gcode: the program, a file of the generator's program_dirs
 };
 
 Contour parseContour(const std::string& text) {
   const std::size_t colon = text.find(':');
-  Contour c{text.substr(0, colon), 0.0};
+  Contour c{text.substr(0, colon), 0.0, ""};
+  if (c.name == "gcode" && colon != std::string::npos && colon + 1 < text.size()) {
+    c.file = text.substr(colon + 1);
+    return c;
+  }
   if (colon == std::string::npos || (c.name != "circle" && c.name != "line"))
-    throw std::invalid_argument("~contours: expected circle:<mm/min> or line:<mm/min>, got '" +
-                                text + "'");
+    throw std::invalid_argument(
+        "~contours: expected circle:<mm/min>, line:<mm/min> or gcode:<file>, got '" + text + "'");
   try {
     c.feed = std::stod(text.substr(colon + 1)) / 6e4;
   } catch (const std::exception&) {
@@ -81,17 +86,16 @@ class CellRun {
     typedParam(pnh_, "csv", csv_, "");
     typedParam(pnh_, "timeout", timeout_, 600.0);
     subs_.push_back(nh_.subscribe<ContourReport>(
-        "/cell/report", 10,
-        [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
+        "report", 10, [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
     // The cycle from the bridge's status (every 100 cycles, ~status_rate): a per-cycle topic would
     // cost the bridge a TCP send every cycle.
-    subs_.push_back(nh_.subscribe<BridgeStatus>("/cell/bridge_status", 10,
-                                                [this](const BridgeStatus::ConstPtr& m) {
-                                                  status_ = *m;
-                                                  cycle_ = m->cycle;
-                                                }));
+    subs_.push_back(
+        nh_.subscribe<BridgeStatus>("bridge_status", 10, [this](const BridgeStatus::ConstPtr& m) {
+          status_ = *m;
+          cycle_ = m->cycle;
+        }));
     subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
-        "/cell/design", 10, [this](const CellDesignCoefficients::ConstPtr& m) {
+        "design", 10, [this](const CellDesignCoefficients::ConstPtr& m) {
           designs_[m->design_id] = *m;
           in_force_ = m->design_id;
         }));
@@ -108,7 +112,7 @@ class CellRun {
       if (!select(c)) return false;
       for (const Contour& contour : contours_) {
         if (!runOne(c, contour, true)) return false;
-        if (contour.name == "line" && !runOne(c, Contour{"line back", 5.0 / 60.0}, false))
+        if (contour.name == "line" && !runOne(c, Contour{"line back", 5.0 / 60.0, ""}, false))
           return false;
       }
     }
@@ -131,7 +135,7 @@ class CellRun {
     if (designs_.count(in_force_) && designs_[in_force_].case_name == name) return true;
     SelectCase s;
     s.request.case_name = name;
-    if (!ros::service::call("/cell/designer/select_case", s) || !s.response.success) {
+    if (!ros::service::call("designer/select_case", s) || !s.response.success) {
       ROS_ERROR("cell_run: case %s: %s", name.c_str(), s.response.message.c_str());
       return false;
     }
@@ -149,12 +153,13 @@ class CellRun {
 
   bool runOne(const std::string& case_name, const Contour& c, bool report) {
     RunContour r;
-    r.request.contour = c.name == "circle" ? "circle" : "line";
+    r.request.contour = c.name == "circle" ? "circle" : c.name == "gcode" ? "gcode" : "line";
+    r.request.file = c.file;
     r.request.feed = c.feed;
     r.request.radius = 0.03;
     r.request.length = 0.1;
     r.request.angle = c.name == "line back" ? 5.0 * M_PI / 4.0 : M_PI / 4.0;
-    if (!ros::service::call("/cell/trajectory/run", r) || !r.response.success) {
+    if (!ros::service::call("trajectory/run", r) || !r.response.success) {
       ROS_ERROR("cell_run: %s refused: %s", c.name.c_str(), r.response.message.c_str());
       return false;
     }
@@ -170,12 +175,17 @@ class CellRun {
       return false;
     }
     if (!report) return true;
+    const double feed = c.name == "gcode" ? rep.feed : c.feed;  // a program's: the report's
+    if (c.name == "gcode")
+      std::printf("case %-3s gcode  %s: %.2f s at 100 %%, %lu cycles\n", case_name.c_str(),
+                  c.file.c_str(), r.response.duration,
+                  static_cast<unsigned long>(r.response.end_cycle - r.response.start_cycle + 1));
     std::printf(
         "case %-3s %-6s %5.0f mm/min: contour RMS %.4f mm, max %.4f mm; tracking RMS %.4f mm; "
         "roundness %.4f mm; circular deviation %.4f mm (%lu samples)\n",
-        case_name.c_str(), c.name.c_str(), c.feed * 6e4, rep.contour_rms * 1e3,
-        rep.contour_max * 1e3, rep.tracking_rms * 1e3, rep.roundness * 1e3,
-        rep.circular_deviation * 1e3, static_cast<unsigned long>(rep.samples));
+        case_name.c_str(), c.name.c_str(), feed * 6e4, rep.contour_rms * 1e3, rep.contour_max * 1e3,
+        rep.tracking_rms * 1e3, rep.roundness * 1e3, rep.circular_deviation * 1e3,
+        static_cast<unsigned long>(rep.samples));
     std::fflush(stdout);
     if (!csv_.empty()) {
       const bool fresh = !std::ifstream(csv_).good();
@@ -185,7 +195,7 @@ class CellRun {
                "roundness_mm,circular_deviation_mm,tracking_max_mm,samples,contour_id\n";
       char row[400];
       std::snprintf(row, sizeof(row), "%s,%s,%.0f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%lu,%u\n",
-                    case_name.c_str(), c.name.c_str(), c.feed * 6e4, rep.contour_rms * 1e3,
+                    case_name.c_str(), c.name.c_str(), feed * 6e4, rep.contour_rms * 1e3,
                     rep.contour_max * 1e3, rep.tracking_rms * 1e3,
                     rep.circle ? rep.roundness * 1e3 : 0.0,
                     rep.circle ? rep.circular_deviation * 1e3 : 0.0, rep.tracking_max * 1e3,

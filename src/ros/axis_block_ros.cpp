@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "cell_names.hpp"
 #include "design_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
@@ -79,15 +80,15 @@ AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::s
                                 config);
   plant_ = loopPlant(cfg.machine, static_cast<std::size_t>(axis - cfg.machine.axis_names.begin()));
   design_limits_ = cfg.design_limits;
-  typedParam(pnh_, "designer", designer_, "/cell/designer");
+  typedParam(pnh_, "designer", designer_, inNamespace(cellOfAxis(nh_), "designer"));
   designer_ = ros::names::resolve(designer_);
-  updater_.setHardwareID("cell/" + axis_);
+  updater_.setHardwareID(hardwareId(cellOfAxis(nh_)) + "/" + axis_);
   updater_.add(block_ + " " + axis_, this, &AxisBlockRos::diagnose);
 }
 
 void AxisBlockRos::start() {
   std::string topic;
-  typedParam(pnh_, "design_topic", topic, "/cell/design");
+  typedParam(pnh_, "design_topic", topic, inNamespace(cellOfAxis(nh_), "design"));
   // Latched, one topic per block (all blocks of a manager share a process, and a latched topic
   // keeps one message per process): a late listener sees every block's last answer. Advertised
   // before the design subscription, whose callback answers on it.

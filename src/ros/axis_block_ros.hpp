@@ -6,7 +6,7 @@
 // only from the cell designer (~designer) and only when it passes the designer's checks on the
 // machine config's models (control/design_check.hpp): a stable loop, the config's design_limits.
 // Parameters (private): axis (string, required); config (string, required: the machine config);
-// designer (string, "/cell/designer"); design_topic (string, "/cell/design");
+// designer (string, "<cell>/designer"); design_topic (string, "<cell>/design");
 // state_rate (double [Hz], 50; 0 = every cycle); late_after (double [s], 0.0005: a cycle is late
 // when its inputs complete later than this after its first paced input arrived: the feedback, or
 // an output computed from it, not a reference sent ahead); dispatch (string,
@@ -95,8 +95,8 @@ class AxisBlockRos : private BlockDispatch {
   // Late detection: a paced input (one the cycle master's feedback drives, not a reference sent
   // ahead) that arrived and left its cycle waiting for another input starts the cycle's clock;
   // cycleDone() counts the cycle, and as late if that clock ran longer than late_after. A cycle
-  // completed by its first paced input reads no clock. (The clock used to start at any input, and
-  // a reference held ahead for the next cycle made every PMFBC cycle late by about a period.)
+  // completed by its first paced input reads no clock. A reference held ahead for the next cycle
+  // does not start the clock: it would make every PMFBC cycle late by about a period.
   void inputWaiting(std::uint64_t cycle);
   void cycleDone(std::uint64_t cycle);
   // The cycle master restarted after `last_cycle`: counted and logged; a pending design switches

@@ -1,5 +1,6 @@
 #include "cell_designer_ros.hpp"
 
+#include "cell_names.hpp"
 #include "design_conversion.hpp"
 
 #include <ros/callback_queue.h>
@@ -43,13 +44,13 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   switch_lead_ = static_cast<std::uint64_t>(lead);
   std::string initial_case;
   typedParam(pnh_, "case", initial_case, "vi");
-  typedParam(pnh_, "switch_service", switch_service_, "/cell/reserve_switch");
+  typedParam(pnh_, "switch_service", switch_service_, nh_.resolveName("reserve_switch"));
   typedParam(pnh_, "cycle_timeout", cycle_timeout_, 1.0);
   if (!(cycle_timeout_ > 0.0 && cycle_timeout_ <= 60.0))
     throw std::invalid_argument(pnh_.resolveName("cycle_timeout") + ": must be in (0, 60] s, got " +
                                 std::to_string(cycle_timeout_));
   std::string design_topic;
-  typedParam(pnh_, "design_topic", design_topic, "/cell/design");
+  typedParam(pnh_, "design_topic", design_topic, nh_.resolveName("design"));
   pnh_.getParam("plants_dirs", plants_dirs_);
   if (!pnh_.getParam("blocks", blocks_)) blocks_ = {"zpetc", "pmfbc", "ddob"};
   if (blocks_.empty())
@@ -89,7 +90,7 @@ CellDesignerRos::CellDesignerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
 
   design_pub_ = nh_.advertise<CellDesignCoefficients>(design_topic, 1, true);
-  updater_.setHardwareID("cell");
+  updater_.setHardwareID(hardwareId(nh_.getNamespace()));
   updater_.add("cell designer", this, &CellDesignerRos::diagnose);
   diag_timer_ = nh_.createWallTimer(
       ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });

@@ -15,10 +15,10 @@
 //               ~max_preview (int, 8 [samples], the trajectory generator's lead),
 //               ~switch_lead (int, 100 [cycles] after the cycle read for the design),
 //               ~blend_cycles (int, 100 [cycles] over which the blocks blend into a new design),
-//               ~switch_service (string, "/cell/reserve_switch": the cycle master's,
+//               ~switch_service (string, "<cell>/reserve_switch": the cycle master's,
 //               ReserveSwitch), ~cycle_timeout (double, 1.0 [s] of wall time to wait for it; none:
 //               switch at once; also how long a designer starting waits for the blocks' answers),
-//               ~design_topic (string, "/cell/design"), ~blocks (string list, [zpetc, pmfbc,
+//               ~design_topic (string, "<cell>/design"), ~blocks (string list, [zpetc, pmfbc,
 //               ddob]: every axis's blocks, whose answers (<axis>/<block>/design_ack) it reads),
 //               ~ack_timeout (double, 2.0 [s]: how long select_case, apply_models and a
 //               reconfigure wait for every block's answer), ~plants_dirs (string list, []: where

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "cell_names.hpp"
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
@@ -84,7 +85,7 @@ ContourMonitorRos::ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : 
   error_pub_ = nh_.advertise<ContourError>("contour_error", 10000);
   report_pub_ = nh_.advertise<ContourReport>("report", 10, true);
   marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("contour_markers", 2);
-  updater_.setHardwareID("pmfbc_motion");
+  updater_.setHardwareID(hardwareId(nh_.getNamespace()));
   updater_.add("contour monitor", this, &ContourMonitorRos::diagnose);
   diag_timer_ = nh_.createWallTimer(
       ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });

@@ -14,12 +14,12 @@
 // needs an observer's output, e.g. a reference at start-up, is then not held up).
 //
 // In lockstep the bridge's scope runs the noted consumers' work at its end, on its own thread
-// (DeferWakes::kRun), instead of waking them: the cycle has no deadline there, only a rate, and the
-// woken generator's thread used to run into the next cycle, contending with the bridge's thread for
-// the PMFBC blocks' queues and roscpp's publication lock (lockstep 20,400 / 17,800 / 28,100 ->
-// 27,700 / 26,300 / 27,800 cycles/s, fused 25,700 / 25,700 -> 31,600 / 34,600: interleaved pairs).
-// A consumer busy on its own thread (the generator in its run service) is rung as before: the
-// scope never waits for it. Not in realtime: three pairs gave no better p50 or p99.9 there.
+// (DeferWakes::kRun), instead of waking them: the cycle has no deadline there, only a rate, and a
+// woken generator's thread would run into the next cycle, contending with the bridge's thread for
+// the PMFBC blocks' queues and roscpp's publication lock (about a quarter fewer cycles/s,
+// scripts/lockstep_rate). A consumer busy on its own thread (the generator in its run service) is
+// rung as usual: the scope never waits for it. In realtime the consumers are woken: running their
+// work on the cycle thread made neither p50 nor p99.9 better there.
 //
 // A Doorbell is shared (std::shared_ptr): a scope notes weak references, so a queue destroyed
 // meanwhile (a nodelet unloaded) is simply not rung.

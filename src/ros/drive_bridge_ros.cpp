@@ -17,6 +17,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "cell_names.hpp"
 #include "deferred_wakes.hpp"
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
@@ -206,7 +207,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     }
   }
   std::string design_topic;
-  typedParam(pnh_, "design_topic", design_topic, "/cell/design");
+  typedParam(pnh_, "design_topic", design_topic, nh_.resolveName("design"));
   subs_.push_back(nh_.subscribe<CellDesignCoefficients>(
       design_topic, 10, [this](const CellDesignCoefficients::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -241,7 +242,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   recover_srv_ = nh_.advertiseService("recover", &DriveBridgeRos::onRecover, this);
   excite_srv_ = nh_.advertiseService("excite", &DriveBridgeRos::onExcite, this);
   reserve_srv_ = nh_.advertiseService("reserve_switch", &DriveBridgeRos::onReserveSwitch, this);
-  updater_.setHardwareID("cell/drives");
+  updater_.setHardwareID(hardwareId(nh_.getNamespace()) + "/drives");
   updater_.add("drive bridge", this, &DriveBridgeRos::diagnose);
   diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
     watchSources();

@@ -55,7 +55,8 @@ IdentifierRos::IdentifierRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
         contour_running_ = m->event == TrajectoryEvent::STARTED;
       }));
   identify_srv_ = service_nh_.advertiseService("identify", &IdentifierRos::onIdentify, this);
-  ROS_INFO("identifier: %zu axes, /cell/identify ready", machine_.axis_names.size());
+  ROS_INFO("identifier: %zu axes, %s ready", machine_.axis_names.size(),
+           service_nh_.resolveName("identify").c_str());
 }
 
 IdentifierRos::~IdentifierRos() {
@@ -125,8 +126,8 @@ bool IdentifierRos::onIdentify(Identify::Request& req, Identify::Response& res) 
     return refuse(e.what());
   }
   std::ostringstream yaml, msg;
-  yaml << "# Identified by /cell/identify (PRBS, bias " << spec.bias << " m/s, amplitude "
-       << spec.amplitude << " m/s, " << spec.register_bits << " bits)\n";
+  yaml << "# Identified by " << service_nh_.resolveName("identify") << " (PRBS, bias " << spec.bias
+       << " m/s, amplitude " << spec.amplitude << " m/s, " << spec.register_bits << " bits)\n";
   yaml << "sample_time: " << machine_.sample_time << "\naxes:\n";
   for (std::size_t j = 0; j < axes.size(); ++j) {
     const std::size_t a = axes[j];

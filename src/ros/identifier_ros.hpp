@@ -1,4 +1,4 @@
-// The identification service (issue: identification): /cell/identify (Identify.srv) excites one
+// The identification service: /cell/identify (Identify.srv) excites one
 // axis at a time through the drive bridge (/cell/excite: a PRBS around a bias velocity, open loop,
 // the bridge's travel and following-error checks on), records the axis's feedback (the command as
 // the drive applied it and the measured velocity), fits V(z^-1) (identify/fit.hpp: orders

@@ -90,8 +90,8 @@ class DeferObservers {
     s.held.emplace_back(pub, m, &publishAs<M>);
   }
   // The same for an IntraPublisher's `pub`, and within a scope deliver(m) first, at once: one
-  // look at the thread's state for both. The held publish borrows `pub` (no copy: a call into
-  // roscpp and a cold reference count per hop, 7 % of the realtime window at 524bcdc), which
+  // look at the thread's state for both. The held publish borrows `pub` (no copy: a copy is a call
+  // into roscpp and a cold reference count per hop, a few per cent of the realtime window), which
   // stays until the publish is done: its IntraPublisher waits for drain() before it goes.
   template <typename M, typename Deliver>
   static void publishBorrowed(const ros::Publisher& pub, const boost::shared_ptr<const M>& m,

@@ -1,7 +1,7 @@
-// Per-cycle messages reused once nobody holds them any more (issue: performance). A block's output,
-// the bridge's feedback: one message per cycle, allocated on the cycle's critical path and freed
-// after its observers took it, where malloc and free, cold after each period's sleep, were about a
-// tenth of the realtime window (perf, at 93a2f05).
+// Per-cycle messages reused once nobody holds them any more. A block's output, the bridge's
+// feedback: one message per cycle, allocated on the cycle's critical path and freed after its
+// observers took it, where malloc and free, cold after each period's sleep, cost about a tenth of
+// the realtime window (perf).
 //
 // take() hands out the next of a few messages in turn, reset to its defaults, if the pool holds the
 // only reference left to it (every subscriber's queue, roscpp's intra-process delivery and

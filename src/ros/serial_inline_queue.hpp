@@ -67,8 +67,8 @@ class SerialInlineQueue : public ros::CallbackQueueInterface, public DirectCallQ
   // A direct link's delivery (direct_call_queue.hpp): at once when the queue is idle (nothing
   // pending, no thread running it), with no callback object or queue entry; then what other
   // threads added meanwhile, as addCallback() would. The idle case takes no lock: it is every
-  // hop of the realtime window (three per axis and cycle), where the two lock/unlock pairs it took
-  // were part of the tenth of the window the mutexes cost (perf, at fba0222).
+  // hop of the realtime window (three per axis and cycle), where a lock/unlock pair per hop is a
+  // measurable share of the window (perf).
   bool callNow(std::uint64_t owner_id, void (*call)(void*), void* context) override {
     if (pending_count_.load() != 0 || !acquire()) return false;  // queued behind what runs or waits
     if (pending_count_.load() != 0) {  // added between the two looks: it goes first

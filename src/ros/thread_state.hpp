@@ -2,12 +2,11 @@
 // realtime window (DeferObservers, DeferWakes).
 //
 // A thread_local of a library loaded with dlopen (the nodelets) is reached through
-// __tls_get_addr, a call that checks the thread's TLS generation: about 7 % of the realtime window
-// (perf, at 93a2f05: a dozen lookups per cycle, cold after each period's sleep), and still 3 % for
-// DeferWakes' one lookup per cycle (at fba0222). A pointer of the initial-exec model is one load
-// relative to the thread pointer. glibc keeps static TLS room for such variables of dlopen'ed
-// libraries (a few hundred bytes; each T takes 8), and dlopen fails loudly ("cannot allocate
-// memory in static TLS block") where there is none.
+// __tls_get_addr, a call that checks the thread's TLS generation: a few per cent of the realtime
+// window per lookup (perf: cold after each period's sleep). A pointer of the initial-exec model is
+// one load relative to the thread pointer. glibc keeps static TLS room for such variables of
+// dlopen'ed libraries (a few hundred bytes; each T takes 8), and dlopen fails loudly ("cannot
+// allocate memory in static TLS block") where there is none.
 #pragma once
 
 namespace pmfbc_motion {

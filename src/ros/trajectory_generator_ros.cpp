@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cell_names.hpp"
 #include "own_publish.hpp"
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/file_access.hpp"
@@ -68,7 +69,7 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
   event_pub_ = nh_.advertise<TrajectoryEvent>("trajectory/events", 10, true);
   pnh_.getParam("program_dirs", program_dirs_);
   run_srv_ = service_nh_.advertiseService("trajectory/run", &TrajectoryGeneratorRos::onRun, this);
-  updater_.setHardwareID("pmfbc_motion");
+  updater_.setHardwareID(hardwareId(nh_.getNamespace()));
   updater_.add("trajectory generator", this, &TrajectoryGeneratorRos::diagnose);
   diag_timer_ = nh_.createWallTimer(
       ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });

@@ -174,7 +174,7 @@ TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
 
 // In lockstep the bridge holds every new design's switch cycle (reserve_switch) until every block
 // has answered it, so no block ever switches late, however busy the machine: ten switches with
-// both cores kept busy meanwhile (13 late switches per block had been counted under load).
+// both cores kept busy meanwhile.
 TEST(Cell, DesignsSwitchOnTimeWithTheMachineBusy) {
   Cell c;
   ASSERT_TRUE(c.spinUntil([&] { return c.cycle_ > 100 && !c.designs_.empty(); }));
@@ -206,6 +206,50 @@ TEST(Cell, DesignsSwitchOnTimeWithTheMachineBusy) {
     if (values.count("late design switches") == 0) continue;
     EXPECT_EQ(values.at("late design switches"), "0") << name;
   }
+}
+
+// A program of 1,000 arcs (a wave of 1 mm semicircles, 20 rows of 50): the monitor measures the
+// contour error against every segment of the path each cycle, and still measures every cycle of
+// the program: the report has exactly one sample per cycle and the monitor lost none. (With a
+// linear scan of the path per cycle it fell behind the lockstep cell and lost about a quarter.)
+// Only the report and the diagnostics are watched here: a subscriber to a per-cycle topic would
+// slow the lockstep cell down to the monitor's pace.
+TEST(Cell, AProgramOfAThousandArcsIsMeasuredEveryCycle) {
+  ros::NodeHandle nh;
+  std::map<std::uint32_t, ContourReport> reports;
+  std::map<std::string, std::string> monitor;
+  ros::Subscriber report_sub = nh.subscribe<ContourReport>(
+      "/cell/report", 10, [&](const ContourReport::ConstPtr& m) { reports[m->contour_id] = *m; });
+  ros::Subscriber diag_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 100, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+        for (const auto& st : m->status)
+          if (st.name.size() >= 15 &&
+              st.name.compare(st.name.size() - 15, 15, "contour monitor") == 0)
+            for (const auto& kv : st.values) monitor[kv.key] = kv.value;
+      });
+  std::string program = "G21 G17 G91 F3000\n";
+  for (int row = 0; row < 20; ++row) {
+    const int d = row % 2 == 0 ? 1 : -1;
+    for (int k = 0; k < 50; ++k)
+      program += std::string(k % 2 == 0 ? "G2" : "G3") + " X" + std::to_string(2 * d) + " I" +
+                 std::to_string(d) + " J0\n";
+    if (row < 19) program += "G1 Y2\n";
+  }
+  RunContour r;
+  r.request.contour = "gcode";
+  r.request.program = program;
+  ASSERT_TRUE(
+      test::spinUntil([&] { return ros::service::exists("/cell/trajectory/run", false); }, 30.0));
+  const ContourReport report = test::runContour(r, reports, 240.0);
+  EXPECT_EQ(report.status, "complete");
+  EXPECT_EQ(report.name, "gcode");
+  const std::uint64_t cycles = r.response.end_cycle - r.response.start_cycle + 1;
+  EXPECT_EQ(report.samples, cycles + 300) << "one sample per cycle of the program's " << cycles;
+  EXPECT_LT(report.contour_rms, 5e-6);
+  ASSERT_TRUE(test::spinUntil(
+      [&] { return monitor.count("reports") && monitor.at("reports") != "0"; }, 5.0))
+      << "no monitor diagnostics";
+  EXPECT_EQ(monitor.at("samples lost"), "0");
 }
 
 }  // namespace

@@ -348,7 +348,7 @@ TEST(ClosedLoopLockstep, NodeletsEqualTheCoreSimulationAndSwitchTogether) {
     if (d.name == "alpha") alpha_back = d.value;
   EXPECT_DOUBLE_EQ(alpha_back, 2.2e-5)
       << "the parameters return to the design in force (case v's alpha)";
-  // Out of its range (dynamic_reconfigure used to clamp 0 to 1e-9, which was then designed):
+  // Out of its range (dynamic_reconfigure would clamp 0 to 1e-9 and design it):
   // refused, and back to the design in force too.
   for (const double wrong : {0.0, -1.0, 1e-30}) {
     rc.request.config.doubles[0].value = wrong;

@@ -294,9 +294,11 @@ TEST_F(HalCell, TheWatchdogStopsTheAxesWhenTheRosSideFreezesAndRecoverRunsAgain)
   const std::string enable = halcmd("getp pmfbc-bridge.0.axis.0.enable");
   const std::string command = halcmd("getp pmfbc-bridge.0.axis.1.velocity-cmd");
   const std::string reason = halcmd("getp pmfbc-bridge.0.fault-reason");
+  // Read while the manager is stopped: once it goes on, it writes commands again.
+  const unsigned long long periods = x->fault_cycle - x->applied_cycle;
   ASSERT_EQ(kill(manager, SIGCONT), 0);
   ASSERT_TRUE(tripped) << "the watchdog did not trip: fault " << x->fault_code;
-  EXPECT_EQ(x->fault_cycle - x->applied_cycle, static_cast<unsigned long long>(watchdog_ + 1))
+  EXPECT_EQ(periods, static_cast<unsigned long long>(watchdog_ + 1))
       << "the watchdog trips the period after watchdog-periods periods without a command";
   EXPECT_EQ(reason, "1");
   EXPECT_EQ(enable, "FALSE");

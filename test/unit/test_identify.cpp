@@ -1,4 +1,4 @@
-// The identification core (issue: identification): maximal-length PRBS, excitations that respect
+// The identification core: maximal-length PRBS, excitations that respect
 // the user's limits and refuse what does not fit, and fits of the velocity loop from a simulated
 // axis (quantising encoder, measurement noise) against the true plant's frequency response:
 // within 3 % up to 1000 rad/s with friction off for the paper's X and Y axes and a hidden plant of

@@ -190,7 +190,8 @@ TEST(MachineConfig, RejectsBadValuesNamingTheKey) {
   expectRejected("\\{method: given\\}", "{method: balanced_truncation, order: 3, match_dc_gain: 1}",
                  {"nominal_model.match_dc_gain", "true or false"});
   expectRejected("cases:", "cases: [", {"broken.yaml:", "YAML syntax error"});
-  // Found by fuzz_config: a key that is a list used to escape as a yaml-cpp exception.
+  // A key that is a list must give a config error, not escape as a yaml-cpp exception
+  // (fuzz_config).
   expectRejected("cases:\n", "cases:\n  [q]: 1\n", {"cases", "a key must be a name"});
   expectRejected("design_limits: \\{min_modulus_margin: 0.3\\}",
                  "design_limits: {min_modulus_margin: 2}",
@@ -199,7 +200,7 @@ TEST(MachineConfig, RejectsBadValuesNamingTheKey) {
                  "design_limits: {min_modulus: 0.3}", {"design_limits", "unknown key"});
 }
 
-// What used to be taken silently: a key given twice (yaml-cpp keeps the first), an unknown
+// What must not be taken silently: a key given twice (yaml-cpp keeps the first), an unknown
 // top-level key, a polynomial of any length (10^6 coefficients ended in std::bad_alloc).
 TEST(MachineConfig, RefusesDuplicateAndUnknownKeysAndOverlongModelsWithFileLineAndKey) {
   expectRejected("sample_time: 0.001", "sample_time: 0.001\nsample_time: 0.002",

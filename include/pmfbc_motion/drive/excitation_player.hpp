@@ -1,7 +1,7 @@
-// Plays an identification excitation open loop on one axis of the drive bridge (issue:
-// identification): from its start cycle, the axis's command is the next velocity of the sequence
-// and every other axis's is zero; afterwards the player reports done. Safety: the axis leaving
-// max_travel from its position at the start, or a following error
+// Plays an identification excitation open loop on one axis of the drive bridge: from its start
+// cycle, the axis's command is the next velocity of the sequence and every other axis's is zero;
+// afterwards the player reports done. Safety: the axis leaving max_travel from its position at the
+// start, or a following error
 //   |x(k) - x0 - gain · T · sum_{j<k} v(j)|  (gain: the axis's expected DC gain)
 // above max_following_error, reports a fault with the reason. ROS-free; step() is noexcept and
 // never allocates.

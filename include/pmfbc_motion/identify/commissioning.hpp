@@ -1,5 +1,5 @@
-// From identified models to a design, before anything is used (issue: identification, "excite,
-// record, fit, reduce, design, show, and only then use"): the machine with the identified velocity
+// From identified models to a design, before anything is used ("excite, record, fit, reduce,
+// design, show, and only then use"): the machine with the identified velocity
 // loops in place of the config's, a controller case designed on it, and each axis's predicted
 // stability margins (design/stability_margins.hpp) on the identified model. Nothing here touches a
 // running cell: the identifier reports the prediction, the cell designer applies it on request.

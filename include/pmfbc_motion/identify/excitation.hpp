@@ -1,4 +1,4 @@
-// Excitation signals for identifying an axis's velocity loop V(z^-1) (issue: identification):
+// Excitation signals for identifying an axis's velocity loop V(z^-1):
 // a velocity command per sample around a bias velocity, so that the axis never stops and friction
 // stays on its Coulomb level instead of dominating the response. Velocities in m/s.
 //   PRBS: a maximal-length pseudo-random binary sequence (LFSR of `register_bits` bits, period

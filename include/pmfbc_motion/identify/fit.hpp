@@ -1,5 +1,5 @@
 // Fits of an axis's velocity loop V(z^-1) = z^-d B(z^-1) / A(z^-1) from a recorded command u (per
-// sample, as the drive takes it) and measured velocity y (issue: identification), ROS-free:
+// sample, as the drive takes it) and measured velocity y, ROS-free:
 //   fitArx         least squares on y(k) + a1 y(k-1) + ... = b0 u(k-d) + ... (equation error);
 //   fitOutputError the Steiglitz-McBride iteration: on the commanded and measured positions (the
 //                  sums of u and y, where encoder noise is white), least squares with a constant

@@ -7,14 +7,15 @@
 //   circular deviation (ISO 230-4 G) max - min of |a(k) - c_ls| about the least-squares centre
 //                   c_ls of the actual points (Kasa fit in the circle's plane), i.e. the radial
 //                   width of the band of concentric circles enclosing the actual path.
-// RMS values are over every sample added. Lengths in m. Per-cycle add() is O(segments), no
-// allocation beyond the first contour's.
+// RMS values are over every sample added. Lengths in m. Per-cycle add() takes about O(log
+// segments) (path/path_index.hpp), and allocates only for a circle's points.
 #pragma once
 
 #include <Eigen/Dense>
 #include <cstdint>
 #include <vector>
 
+#include "pmfbc_motion/path/path_index.hpp"
 #include "pmfbc_motion/path/segment.hpp"
 
 namespace pmfbc_motion {
@@ -40,10 +41,10 @@ class ContourMetrics {
   double distance(const Eigen::Vector3d& p) const;
   Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
   ContourFigures figures() const;
-  const std::vector<Segment>& path() const { return path_; }
+  const std::vector<Segment>& path() const { return index_.segments(); }
 
  private:
-  std::vector<Segment> path_;
+  PathIndex index_;
   bool circle_ = false;
   std::uint64_t n_ = 0;
   double contour_sq_ = 0.0, contour_max_ = 0.0;
