@@ -161,7 +161,8 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_two_cells.cpp ${catkin_LIBRARIES})
 
   # The ROS layer's threading pieces, on roscpp's callback interfaces, and its message pool.
-  foreach(name test_serial_inline_queue test_deferred_wakes test_message_pool)
+  foreach(name test_serial_inline_queue test_deferred_wakes test_message_pool
+      test_network_exposure)
     catkin_add_gtest(${name} test/unit/${name}.cpp)
     target_include_directories(${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(${name} ${catkin_LIBRARIES} GTest::gtest_main)

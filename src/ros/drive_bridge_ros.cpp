@@ -4,7 +4,9 @@
 #include <pmfbc_motion/AxisFeedback.h>
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pthread.h>
+#include <ros/master.h>
 #include <ros/names.h>
+#include <ros/network.h>
 #include <sched.h>
 #include <sensor_msgs/JointState.h>
 #include <sys/mman.h>
@@ -19,6 +21,7 @@
 
 #include "cell_names.hpp"
 #include "deferred_wakes.hpp"
+#include "network_exposure.hpp"
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/drive/monotonic_clock.hpp"
 #include "pmfbc_motion/drive/simulated_drive.hpp"
@@ -251,6 +254,13 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   });
   ROS_INFO("drive bridge: %zu axes, %s mode, sample time %g s, config %s", n, mode.c_str(), ts_,
            path.c_str());
+  network_exposure_ = networkExposure(ros::network::getHost(), ros::master::getURI());
+  if (!network_exposure_.empty())
+    ROS_WARN(
+        "drive bridge: the cell's ROS graph is reachable from the network: %s. ROS 1 has no "
+        "authentication: anyone who reaches it can move an axis (excite), recover or stop the "
+        "cell. Bind to loopback (ROS_IP=127.0.0.1) behind a firewall: docs/network.md",
+        network_exposure_.c_str());
   if (hal_ != nullptr)
     ROS_INFO("drive bridge: HAL servo period %g s, deadline %g s, component watchdog %u periods",
              period_, deadline_, hal_->watchdogPeriods());
@@ -1031,6 +1041,7 @@ void DriveBridgeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
                                      : diagnostic_msgs::DiagnosticStatus::ERROR,
       state == BridgeState::kRunning ? "running" : std::string(toString(state)) + ": " + reason);
   stat.add("mode", mode_);
+  stat.add("network", network_exposure_.empty() ? "loopback" : "exposed: " + network_exposure_);
   if (hal_ != nullptr) {
     stat.add("HAL servo period [us]", period_ * 1e6);
     stat.add("HAL late commands", late);

@@ -174,6 +174,7 @@ class DriveBridgeRos {
   std::unique_ptr<Drive> drive_;
   HalDrive* hal_ = nullptr;            // drive_, with the hal backend
   std::string mode_;                   // lockstep, realtime or hal
+  std::string network_exposure_;       // "" on loopback (network_exposure.hpp)
   std::uint64_t skipped_periods_ = 0;  // hal: servo periods the bridge did not take (too late)
   std::unique_ptr<SafetySupervisor> safety_;
   std::unique_ptr<ExcitationPlayer> excitation_;  // guarded by mutex_; stepped in apply()
