@@ -3,13 +3,19 @@
 case (vi) over and over for SECONDS of wall time, while a CPU hog keeps one core busy.
 Not part of `make test` (ten minutes by default).
 
-usage: stress.py SECONDS OUT.md
+usage: stress.py SECONDS OUT.md WAKE_FLOOR
 
 Prints and writes to OUT.md the bridge's figures over the whole run: cycles, overruns (a command
 not in at the start of the next period), missing commands, wake-up jitter p99 / p99.9 / max, the
 pipeline latency p50 / p99.9 / max (feedback(k) published to every command(k) held), the faults
 (the bridge is recovered after each and the run goes on) and every contour's report status. Exits 1
 when the bridge faulted or a contour was not complete.
+
+First, under the same hog for the same SECONDS, this machine's floor (WAKE_FLOOR, the program of
+benchmark/wake_floor.cpp): a bare SCHED_FIFO thread that only wakes at the period, and the events
+that would fault the bridge by its rule (more than overrun_hold = 3 consecutive wake-ups later than
+a period). The target: the cell's overrun faults at most the floor's events + 10 %, and at least
+95 % of the circles complete.
 """
 import os
 import platform
@@ -24,8 +30,25 @@ from pmfbc_motion.srv import RunContour
 from std_srvs.srv import Trigger
 
 
+def floor(wake_floor, seconds, cores):
+    """The floor's key=value line as a dict, run under its own hog on the last core."""
+    hog = subprocess.Popen(["taskset", "-c", str(cores - 1), "/usr/bin/python3", "-c",
+                            "while True: pass"], start_new_session=True)
+    try:
+        line = subprocess.run([wake_floor, "%g" % seconds], check=True, capture_output=True,
+                              text=True).stdout.strip()
+    finally:
+        os.killpg(hog.pid, signal.SIGKILL)
+        hog.wait()
+    return dict(kv.split("=", 1) for kv in line.split())
+
+
 def main():
-    seconds, out = float(sys.argv[1]), sys.argv[2]
+    seconds, out, wake_floor = float(sys.argv[1]), sys.argv[2], sys.argv[3]
+    cores = os.cpu_count() or 1
+    print("stress: the machine's floor under the hog, %.0f s" % seconds)
+    fl = floor(wake_floor, seconds, cores)
+    print("stress: floor %s" % fl)
     master = subprocess.Popen(["roscore"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
     time.sleep(3.0)
@@ -34,7 +57,6 @@ def main():
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
     # The load: a busy loop pinned to the second core (the bridge's thread may run on either).
-    cores = os.cpu_count() or 1
     hog = subprocess.Popen(["taskset", "-c", str(cores - 1), "/usr/bin/python3", "-c",
                             "while True: pass"], start_new_session=True)
     ok = True
@@ -85,6 +107,19 @@ def main():
             % (s.cycle, s.overruns, s.missing_commands, s.jitter_p99 * 1e6, s.jitter_p999 * 1e6,
                s.jitter_max * 1e6, s.latency_p50 * 1e6, s.latency_p999 * 1e6, s.latency_max * 1e6,
                len(faults), len(ids), len(ids) - len(incomplete)),
+            "",
+            "The machine's floor under the same hog, measured first for as long "
+            "(`benchmark/wake_floor`: a bare SCHED_FIFO 80 thread waking at 1 kHz, CPU latency %s): "
+            "%s cycles, %s wake-ups later than a period, **%s events of more than 3 in a row** (what "
+            "would fault the bridge); jitter p99 / p99.9 / max %s / %s / %s us." % (
+                fl["cpu_latency"], fl["cycles"], fl["late"], fl["events"], fl["jitter_p99_us"],
+                fl["jitter_p999_us"], fl["jitter_max_us"]),
+            "",
+            "Target: overrun faults <= the floor's events + 10 %% (%d <= %.1f: %s), circles complete "
+            ">= 95 %% (%d of %d: %s)." % (
+                len(faults), int(fl["events"]) * 1.1, "met" if len(faults) <= int(fl["events"]) * 1.1
+                else "**not met**", len(ids) - len(incomplete), len(ids),
+                "met" if ids and len(ids) - len(incomplete) >= 0.95 * len(ids) else "**not met**"),
             "",
             "Contour RMS of the complete circles: %s." % (
                 "%.4f to %.4f mm" % (min(vi) * 1e3, max(vi) * 1e3) if vi else "none"),

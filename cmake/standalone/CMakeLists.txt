@@ -59,6 +59,10 @@ add_executable(handoff_latency ${PMFBC_ROOT}/benchmark/handoff_latency.cpp)
 target_include_directories(handoff_latency PRIVATE ${PMFBC_ROOT}/include)
 target_link_libraries(handoff_latency PRIVATE Threads::Threads)
 target_compile_options(handoff_latency PRIVATE ${PMFBC_WARNINGS})
+# The realtime cell's floor: a bare SCHED_FIFO thread waking at the period (scripts/stress).
+add_executable(wake_floor ${PMFBC_ROOT}/benchmark/wake_floor.cpp)
+target_include_directories(wake_floor PRIVATE ${PMFBC_ROOT}/include)
+target_compile_options(wake_floor PRIVATE ${PMFBC_WARNINGS})
 # (c) of the pipeline latency: the core called directly in one thread, paced at 1 kHz (not a test).
 add_executable(pipeline_core ${PMFBC_ROOT}/benchmark/pipeline_core.cpp)
 target_link_libraries(pipeline_core PRIVATE pmfbc_config Threads::Threads)

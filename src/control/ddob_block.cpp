@@ -29,7 +29,6 @@ void DdobBlock::reset() noexcept {
   v_history_.fill(0.0);
   e_history_.fill(0.0);
   estimate_ = 0.0;
-  residual_ = 0.0;
 }
 
 void DdobBlock::initializeFrom(const DdobBlock& old) noexcept {
@@ -41,7 +40,6 @@ void DdobBlock::initializeFrom(const DdobBlock& old) noexcept {
     q_.reset();
   }
   estimate_ = old.estimate_;
-  residual_ = old.residual_;
 }
 
 }  // namespace pmfbc_motion

@@ -59,7 +59,6 @@ void SafetySupervisor::fault(const char* reason) noexcept {
   if (state_ == BridgeState::kFaulted) return;  // the first cause is the one reported
   state_ = BridgeState::kFaulted;
   fault_cycle_ = cycle_;
-  ++counters_.faults;
   setReason("%s", reason);
 }
 

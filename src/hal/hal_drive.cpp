@@ -21,8 +21,8 @@ std::string hex(int key) {
 
 }  // namespace
 
-HalDrive::HalDrive(std::vector<std::string> axes, double sample_time, int key, double timeout)
-    : axes_(std::move(axes)), sample_time_(sample_time) {
+HalDrive::HalDrive(std::vector<std::string> axes, int key, double timeout)
+    : axes_(std::move(axes)) {
   if (axes_.empty() || axes_.size() > PMFBC_HAL_MAX_AXES)
     throw HalError("hal backend: 1 to " + std::to_string(PMFBC_HAL_MAX_AXES) + " axes, got " +
                    std::to_string(axes_.size()));

@@ -67,7 +67,7 @@ DriveBridgeRos::DriveBridgeRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (backend == "hal") {
     int key = PMFBC_HAL_KEY;
     typedParam(pnh_, "hal_key", key, PMFBC_HAL_KEY);
-    auto hal = std::make_unique<HalDrive>(axes_, ts_, key, startup_timeout_);
+    auto hal = std::make_unique<HalDrive>(axes_, key, startup_timeout_);
     hal_ = hal.get();
     drive_ = std::move(hal);
   } else {

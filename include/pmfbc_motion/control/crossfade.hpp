@@ -53,7 +53,6 @@ class Crossfade {
     fade_done_ = fade_length_;
   }
 
-  bool blending() const noexcept { return fade_done_ < fade_length_; }
   Block& current() noexcept { return current_; }
   const Block& current() const noexcept { return current_; }
 

@@ -30,14 +30,12 @@ class DdobBlock {
     double w = 0.0;
     for (std::size_t i = 0; i < dn_size_; ++i) w += dn_[i] * v_history_[i];
     for (std::size_t i = 1; i < nn_size_; ++i) w -= nn_[i] * e_history_[i - 1];
-    residual_ = w;
     estimate_ = enabled_ ? q_.step(w) : 0.0;
     const double e = u - estimate_;
     e_history_.push(e);
     return e;
   }
   double estimate() const noexcept { return estimate_; }  // d^(k) [m per sample]
-  double residual() const noexcept { return residual_; }  // D_n·v - N_n·e, Q's input
   bool enabled() const noexcept { return enabled_; }
   void reset() noexcept;
 
@@ -57,7 +55,6 @@ class DdobBlock {
   History<kMaxNominalOrder + 1> v_history_;
   History<kMaxNominalOrder + 1> e_history_;
   double estimate_ = 0.0;
-  double residual_ = 0.0;
 };
 
 }  // namespace pmfbc_motion

@@ -22,8 +22,6 @@ struct AxisReading {
 class Drive {
  public:
   virtual ~Drive() = default;
-  virtual const std::vector<std::string>& axisNames() const = 0;
-  virtual double sampleTime() const = 0;  // [s]
   // Samples every axis; `out` has one entry per axis.
   virtual void read(std::vector<AxisReading>& out) noexcept = 0;
   // Applies every axis's velocity command [m/s] (all finite: the bridge checks) together.

@@ -39,7 +39,6 @@ class ExcitationPlayer {
   }
   bool active() const noexcept { return active_; }
   void cancel() noexcept { active_ = false; }
-  std::uint64_t startCycle() const noexcept { return start_; }
   std::size_t axis() const noexcept { return request_.axis; }
   const char* reason() const noexcept { return reason_; }
 

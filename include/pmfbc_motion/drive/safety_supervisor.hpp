@@ -40,7 +40,6 @@ struct SafetyCounters {
   std::uint64_t velocity_saturated = 0;
   std::uint64_t acceleration_limited = 0;
   std::uint64_t travel_limited = 0;  // commands outward beyond the travel, zeroed
-  std::uint64_t faults = 0;
   double max_following_error = 0.0;  // [m] over the run
 };
 

@@ -10,8 +10,7 @@ class SimulatedDrive : public Drive {
  public:
   SimulatedDrive(std::vector<std::string> names, const std::vector<SimulatedAxisParams>& axes);
 
-  const std::vector<std::string>& axisNames() const override { return names_; }
-  double sampleTime() const override { return ts_; }
+  double sampleTime() const { return ts_; }  // [s]
   void read(std::vector<AxisReading>& out) noexcept override;
   void write(const std::vector<double>& velocity) noexcept override;
   void enable(bool on) noexcept override { enabled_ = on && !stopped_; }

@@ -43,8 +43,7 @@ class HalDrive : public Drive {
   // Attaches to the component's segment under `key`, waiting up to `timeout` [s] for it to appear
   // (HAL may start after the bridge). Throws HalError naming the key when it does not, or when it
   // is not the component's (magic, version) or its axis count is not axes.size().
-  HalDrive(std::vector<std::string> axes, double sample_time, int key = PMFBC_HAL_KEY,
-           double timeout = 10.0);
+  explicit HalDrive(std::vector<std::string> axes, int key = PMFBC_HAL_KEY, double timeout = 10.0);
   ~HalDrive() override;
   HalDrive(const HalDrive&) = delete;
   HalDrive& operator=(const HalDrive&) = delete;
@@ -58,8 +57,6 @@ class HalDrive : public Drive {
   // Why the component faulted ("" when it has not), naming the axis for a drive fault.
   std::string componentFault() const;
 
-  const std::vector<std::string>& axisNames() const override { return axes_; }
-  double sampleTime() const override { return sample_time_; }
   void read(std::vector<AxisReading>& out) noexcept override;
   // The commands of the cycle of the last feedback taken.
   void write(const std::vector<double>& velocity) noexcept override;
@@ -77,7 +74,6 @@ class HalDrive : public Drive {
   bool copyFeedback(HalFeedback& out) const noexcept;  // false for a torn copy
 
   std::vector<std::string> axes_;
-  double sample_time_;
   int shm_id_ = -1;
   pmfbc_hal_exchange* x_ = nullptr;
   HalFeedback fb_;
