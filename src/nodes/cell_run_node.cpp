@@ -180,12 +180,15 @@ class CellRun {
       std::printf("case %-3s gcode  %s: %.2f s at 100 %%, %lu cycles\n", case_name.c_str(),
                   c.file.c_str(), r.response.duration,
                   static_cast<unsigned long>(r.response.end_cycle - r.response.start_cycle + 1));
+    char round[120] = "";  // a full circle's figures only
+    if (rep.circle)
+      std::snprintf(round, sizeof(round), "; roundness %.4f mm; circular deviation %.4f mm",
+                    rep.roundness * 1e3, rep.circular_deviation * 1e3);
     std::printf(
-        "case %-3s %-6s %5.0f mm/min: contour RMS %.4f mm, max %.4f mm; tracking RMS %.4f mm; "
-        "roundness %.4f mm; circular deviation %.4f mm (%lu samples)\n",
+        "case %-3s %-6s %5.0f mm/min: contour RMS %.4f mm, max %.4f mm; tracking RMS %.4f mm%s "
+        "(%lu samples)\n",
         case_name.c_str(), c.name.c_str(), feed * 6e4, rep.contour_rms * 1e3, rep.contour_max * 1e3,
-        rep.tracking_rms * 1e3, rep.roundness * 1e3, rep.circular_deviation * 1e3,
-        static_cast<unsigned long>(rep.samples));
+        rep.tracking_rms * 1e3, round, static_cast<unsigned long>(rep.samples));
     std::fflush(stdout);
     if (!csv_.empty()) {
       const bool fresh = !std::ifstream(csv_).good();
