@@ -80,7 +80,6 @@ def params_read(path):
     for m in READ.finditer(text):
         if m.group(1):
             name = m.group(1)
-            rest = text[m.end():]
             # typedParam(nh, "name", var, DEFAULT) / listParam(nh, "name", DEFAULT)
             default = code_default(text, m.end())
             found.setdefault(name, literal(default) if default is not None else None)
@@ -113,6 +112,13 @@ def tables(doc):
     return out
 
 
+def compare_default(problems, name, file, row_default, want, source):
+    """One row's default against the code's or the .cfg's literal `want`."""
+    got = doc_value(row_default, type(want))
+    if got != want:
+        problems.append(f"{name} ({file}): {DOC.name} says default {row_default}, {source}")
+
+
 def main():
     problems = []
     docs = tables(DOC.read_text())
@@ -127,12 +133,9 @@ def main():
                 if name not in rows:
                     problems.append(f"{file} reads ~{name}: no row in {DOC.name}")
                     continue
-                if default is None or rows[name][1] == "required":
-                    continue
-                got = doc_value(rows[name][1], type(default))
-                if got != default:
-                    problems.append(f"~{name} ({file}): {DOC.name} says default "
-                                    f"{rows[name][1]}, the code {default!r}")
+                if default is not None and rows[name][1] != "required":
+                    compare_default(problems, "~" + name, file, rows[name][1], default,
+                                    f"the code {default!r}")
             for name in rows:
                 if name not in code:
                     problems.append(f"{DOC.name}: ~{name} is not read by {file}")
@@ -147,11 +150,8 @@ def main():
                 if rows[name][0] != types.get(typ, typ):
                     problems.append(f"{name} ({file}): {DOC.name} says {rows[name][0]}, "
                                     f"the .cfg {typ}")
-                want = literal(default)
-                got = doc_value(rows[name][1], type(want))
-                if got != want:
-                    problems.append(f"{name} ({file}): {DOC.name} says default "
-                                    f"{rows[name][1]}, the .cfg {default}")
+                compare_default(problems, name, file, rows[name][1], literal(default),
+                                f"the .cfg {default}")
             for name in rows:
                 if name not in cfg:
                     problems.append(f"{DOC.name}: {name} is not in {file}")

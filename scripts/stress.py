@@ -30,10 +30,15 @@ from pmfbc_motion.srv import RunContour
 from std_srvs.srv import Trigger
 
 
+def start_hog(cores):
+    """The load: a busy loop pinned to the last core (the bridge's thread may run on either)."""
+    return subprocess.Popen(["taskset", "-c", str(cores - 1), "/usr/bin/python3", "-c",
+                             "while True: pass"], start_new_session=True)
+
+
 def floor(wake_floor, seconds, cores):
-    """The floor's key=value line as a dict, run under its own hog on the last core."""
-    hog = subprocess.Popen(["taskset", "-c", str(cores - 1), "/usr/bin/python3", "-c",
-                            "while True: pass"], start_new_session=True)
+    """The floor's key=value line as a dict, run under its own hog."""
+    hog = start_hog(cores)
     try:
         line = subprocess.run([wake_floor, "%g" % seconds], check=True, capture_output=True,
                               text=True).stdout.strip()
@@ -56,9 +61,7 @@ def main():
                                "mode:=realtime"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
-    # The load: a busy loop pinned to the second core (the bridge's thread may run on either).
-    hog = subprocess.Popen(["taskset", "-c", str(cores - 1), "/usr/bin/python3", "-c",
-                            "while True: pass"], start_new_session=True)
+    hog = start_hog(cores)
     ok = True
     try:
         rospy.init_node("stress", anonymous=True, disable_signals=True)

@@ -80,7 +80,7 @@ AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::s
                                 config);
   plant_ = loopPlant(cfg.machine, static_cast<std::size_t>(axis - cfg.machine.axis_names.begin()));
   design_limits_ = cfg.design_limits;
-  typedParam(pnh_, "designer", designer_, inNamespace(cellOfAxis(nh_), "designer"));
+  typedParam(pnh_, "designer", designer_, ros::names::append(cellOfAxis(nh_), "designer"));
   designer_ = ros::names::resolve(designer_);
   updater_.setHardwareID(hardwareId(cellOfAxis(nh_)) + "/" + axis_);
   updater_.add(block_ + " " + axis_, this, &AxisBlockRos::diagnose);
@@ -88,7 +88,7 @@ AxisBlockRos::AxisBlockRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::s
 
 void AxisBlockRos::start() {
   std::string topic;
-  typedParam(pnh_, "design_topic", topic, inNamespace(cellOfAxis(nh_), "design"));
+  typedParam(pnh_, "design_topic", topic, ros::names::append(cellOfAxis(nh_), "design"));
   // Latched, one topic per block (all blocks of a manager share a process, and a latched topic
   // keeps one message per process): a late listener sees every block's last answer. Advertised
   // before the design subscription, whose callback answers on it.

@@ -15,11 +15,6 @@ inline std::string cellOfAxis(const ros::NodeHandle& axis_nh) {
   return ros::names::parentNamespace(axis_nh.getNamespace());
 }
 
-// `leaf` in namespace `ns`: "/cell" + "design" -> "/cell/design".
-inline std::string inNamespace(const std::string& ns, const std::string& leaf) {
-  return ros::names::append(ns, leaf);
-}
-
 // The diagnostics hardware id of a cell's namespace: "/mill1" -> "mill1" (the root: "root").
 inline std::string hardwareId(const std::string& ns) {
   const std::string id = ns.empty() || ns[0] != '/' ? ns : ns.substr(1);

@@ -24,6 +24,7 @@
 
 #include "pmfbc_motion/config/trajectory_config.hpp"
 #include "pmfbc_motion/path/contours.hpp"
+#include "run_contour.hpp"
 #include "spin_until.hpp"
 
 namespace pmfbc_motion {
@@ -71,6 +72,12 @@ class Cell {
     return test::spinUntil(done, timeout);
   }
 
+  // `r` through /cell/trajectory/run, with its answer.
+  static RunContour call(RunContour r) {
+    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r)) << "service call failed";
+    return r;
+  }
+
   RunContour run(const std::string& contour, double feed = kFeed) {
     RunContour r;
     r.request.contour = contour;
@@ -78,16 +85,14 @@ class Cell {
     r.request.radius = 0.03;
     r.request.length = 0.02;
     r.request.angle = M_PI / 4.0;
-    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r)) << "service call failed";
-    return r;
+    return call(r);
   }
 
   RunContour gcode(const std::string& program) {
     RunContour r;
     r.request.contour = "gcode";
     r.request.program = program;
-    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
-    return r;
+    return call(r);
   }
 
   // Until the feedback of cycle k and the references of k + max_preview of both axes are in
@@ -229,12 +234,7 @@ TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
     EXPECT_FALSE(r.response.success) << "accepted: " << part;
     EXPECT_NE(r.response.message.find(part), std::string::npos) << r.response.message;
   };
-  RunContour r;
-  r.request.contour = "circle";
-  r.request.feed = kFeed;
-  r.request.radius = 0.0;
-  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", r));
-  refused(r, "radius must be finite and > 0");
+  refused(c.call(test::circle(0.0, kFeed)), "radius must be finite and > 0");
   refused(c.run("line", 0.0), "feed must be finite and > 0");
   refused(c.run("line", std::nan("")), "feed");
   refused(c.run("spiral"), "unknown 'spiral'");
@@ -246,25 +246,17 @@ TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
   // The soft travel limits (config/dyna1007.yaml: [-0.5, 0.5] m on both axes), with the line.
   const RunContour far = c.gcode("G1 X10 F100\nG1 X1e9 Y1e9 F1e9\n");
   refused(far, "line 2: the path reaches X 1e+06 m, outside the travel [-0.5, 0.5] m");
-  RunContour big;
-  big.request.contour = "circle";
-  big.request.feed = kFeed;
-  big.request.radius = 0.6;
-  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", big));
-  refused(big, "the circle reaches X");
-  RunContour nan_center = big;
-  nan_center.request.radius = 0.01;
+  refused(c.call(test::circle(0.6, kFeed)), "the circle reaches X");
+  RunContour nan_center = test::circle(0.01, kFeed);
   nan_center.request.center = {std::nan(""), std::nan("")};
-  EXPECT_TRUE(ros::service::call("/cell/trajectory/run", nan_center));
-  refused(nan_center, "center: must be finite");
+  refused(c.call(nan_center), "center: must be finite");
   // Program files: only regular files of ~program_dirs, never blocking (a FIFO had held the
   // service for 205 s), never quoted (/etc/shadow's first line had been echoed).
   const auto file = [&](const std::string& name) {
     RunContour f;
     f.request.contour = "gcode";
     f.request.file = name;
-    EXPECT_TRUE(ros::service::call("/cell/trajectory/run", f));
-    return f;
+    return c.call(f);
   };
   refused(file("/nonexistent/part.ngc"), "cannot read it: No such file or directory");
   const RunContour shadow = file("/etc/shadow");
