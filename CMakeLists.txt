@@ -35,6 +35,7 @@ add_message_files(FILES
   ContourReport.msg
   DdobState.msg
   DesignAck.msg
+  PartProgramEvent.msg
   PathSegment.msg
   PmfbcState.msg
   ProgrammedPath.msg
@@ -48,7 +49,7 @@ generate_dynamic_reconfigure_options(cfg/CellDesigner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pmfbc_config pmfbc_core pmfbc_hal
+  LIBRARIES pmfbc_config pmfbc_core pmfbc_hal pmfbc_program
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime
                  nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_ros
                  visualization_msgs
@@ -91,7 +92,11 @@ add_library(${PROJECT_NAME}_ros
   src/ros/zpetc_ros.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_ros PUBLIC pmfbc_config pmfbc_hal ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC pmfbc_config pmfbc_hal pmfbc_program
+  ${catkin_LIBRARIES})
+# The trajectory generator runs part programs through this helper (~interpreter).
+target_compile_definitions(${PROJECT_NAME}_ros PRIVATE PMFBC_RS274="$<TARGET_FILE:pmfbc_rs274>")
+add_dependencies(${PROJECT_NAME}_ros pmfbc_rs274)
 target_compile_options(${PROJECT_NAME}_ros PRIVATE ${PMFBC_WARNINGS})
 pmfbc_bind_locally(${PROJECT_NAME}_ros)
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
@@ -194,8 +199,9 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
 endif()
 
-install(TARGETS cell_designer cell_run drive_bridge pmfbc_design RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS cell_designer cell_run drive_bridge pmfbc_design pmfbc_rs274 RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS pmfbc_config pmfbc_core pmfbc_hal ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
+  pmfbc_program
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

@@ -15,7 +15,7 @@ format: ## clang-format every C++ file in place
 
 tidy:   ## clang-tidy (ROS naming, bugprone, performance) over the ROS-free core
 	@cmake -S cmake/standalone -B build/core -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
-	@clang-tidy -p build/core $$(find src/design src/control src/plant src/drive src/path src/metrics src/identify src/config -name '*.cpp')
+	@clang-tidy -p build/core $$(find src/design src/control src/plant src/drive src/path src/metrics src/identify src/config src/program -name '*.cpp' -not -path '*/rs274/*')
 
 clean:
 	rm -rf build

@@ -63,7 +63,6 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/identify/fit.cpp
   ${PMFBC_ROOT}/src/metrics/contour_metrics.cpp
   ${PMFBC_ROOT}/src/path/contours.cpp
-  ${PMFBC_ROOT}/src/path/gcode.cpp
   ${PMFBC_ROOT}/src/path/path_index.cpp
   ${PMFBC_ROOT}/src/path/s_curve.cpp
   ${PMFBC_ROOT}/src/path/segment.cpp
@@ -90,6 +89,31 @@ target_link_libraries(pmfbc_config PUBLIC pmfbc_core yaml-cpp)
 target_compile_options(pmfbc_config PRIVATE ${PMFBC_WARNINGS})
 set_target_properties(pmfbc_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Part programs: LinuxCNC's RS274NGC interpreter in a helper process (pmfbc_rs274, linked with
+# librs274 from linuxcnc-uspace), its records into path segments and events (pmfbc_program).
+add_library(pmfbc_program
+  ${PMFBC_ROOT}/src/program/canonical_records.cpp
+  ${PMFBC_ROOT}/src/program/child_process.cpp
+  ${PMFBC_ROOT}/src/program/part_program.cpp
+)
+target_link_libraries(pmfbc_program PUBLIC pmfbc_core)
+target_compile_options(pmfbc_program PRIVATE ${PMFBC_WARNINGS})
+set_target_properties(pmfbc_program PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+find_library(PMFBC_RS274_LIB rs274 PATHS /usr/lib /usr/lib/x86_64-linux-gnu)
+find_path(PMFBC_LINUXCNC_INCLUDE interp_base.hh PATHS /usr/include/linuxcnc)
+if(NOT PMFBC_RS274_LIB OR NOT PMFBC_LINUXCNC_INCLUDE)
+  message(FATAL_ERROR "LinuxCNC's interpreter (librs274, interp_base.hh) not found: install "
+    "linuxcnc-uspace and linuxcnc-uspace-dev (bash scripts/install_deps)")
+endif()
+add_executable(pmfbc_rs274 ${PMFBC_ROOT}/src/program/rs274/canon.cpp
+  ${PMFBC_ROOT}/src/program/rs274/pmfbc_rs274.cpp)
+target_include_directories(pmfbc_rs274 SYSTEM PRIVATE ${PMFBC_LINUXCNC_INCLUDE})
+# LinuxCNC's headers need linuxcnc.h first (LINELEN and friends).
+target_compile_options(pmfbc_rs274 PRIVATE ${PMFBC_WARNINGS} -include linuxcnc.h)
+target_link_libraries(pmfbc_rs274 PRIVATE ${PMFBC_RS274_LIB} tooldata pyplugin linuxcncini
+  linuxcnchal)
+
 add_executable(pmfbc_design ${PMFBC_ROOT}/src/tools/pmfbc_design.cpp)
 target_link_libraries(pmfbc_design PRIVATE pmfbc_config)
 target_compile_options(pmfbc_design PRIVATE ${PMFBC_WARNINGS})
@@ -109,7 +133,7 @@ set(PMFBC_UNIT_TESTS
   test_simulated_axis
   test_cpu_latency_request
   test_paper_designs
-  test_gcode
+  test_part_program
   test_identify
   test_stability_margins
   test_design_check
@@ -127,10 +151,11 @@ if(NOT PMFBC_BUILD_TESTS)
 endif()
 foreach(t ${PMFBC_UNIT_TESTS})
   pmfbc_add_unit_test(${t} ${PMFBC_ROOT}/test/unit/${t}.cpp)
-  target_link_libraries(${t} pmfbc_config)
+  target_link_libraries(${t} pmfbc_config pmfbc_program)
   target_compile_options(${t} PRIVATE ${PMFBC_WARNINGS})
   target_compile_definitions(${t} PRIVATE
     PMFBC_SOURCE_DIR="${PMFBC_ROOT}"
-    PMFBC_DESIGN_TOOL="$<TARGET_FILE:pmfbc_design>")
-  add_dependencies(${t} pmfbc_design)
+    PMFBC_DESIGN_TOOL="$<TARGET_FILE:pmfbc_design>"
+    PMFBC_RS274="$<TARGET_FILE:pmfbc_rs274>")
+  add_dependencies(${t} pmfbc_design pmfbc_rs274)
 endforeach()

@@ -36,9 +36,9 @@ add_test(NAME core_includes_std_and_eigen_only
   COMMAND ${CMAKE_COMMAND} -DROOT=${PMFBC_ROOT} -P ${PMFBC_ROOT}/cmake/check_core_includes.cmake)
 
 if(${PROJECT_NAME}_FUZZ)
-  foreach(f fuzz_gcode fuzz_config)
+  foreach(f fuzz_records fuzz_config)
     add_executable(${f} ${PMFBC_ROOT}/fuzz/${f}.cpp)
-    target_link_libraries(${f} PRIVATE pmfbc_config)
+    target_link_libraries(${f} PRIVATE pmfbc_config pmfbc_program)
     target_link_options(${f} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()

@@ -33,7 +33,7 @@ std::string list(const std::vector<std::string>& dirs) {
 }  // namespace
 
 std::string readCallerFile(const std::string& name, const std::vector<std::string>& dirs,
-                           std::size_t max_bytes, const std::string& what) {
+                           std::size_t max_bytes, const std::string& what, std::string* found) {
   if (dirs.empty())
     throw FileAccessError(what + " '" + name + "': no directory is configured to read from");
   std::string path;
@@ -75,6 +75,7 @@ std::string readCallerFile(const std::string& name, const std::vector<std::strin
   }
   close(fd);
   content.resize(got);
+  if (found) *found = path;
   return content;
 }
 

@@ -62,18 +62,26 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
 }
 
 Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
-                       const PathLimits& limits, double sample_time)
-    : segments_(std::move(segments)), ts_(sample_time) {
+                       const PathLimits& limits, double sample_time, std::vector<double> dwells)
+    : segments_(std::move(segments)), dwells_(std::move(dwells)), ts_(sample_time) {
   if (segments_.empty()) throw DesignError("trajectory: no segments");
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw DesignError("trajectory: sample_time must be > 0");
   if (feeds.size() != segments_.size()) throw DesignError("trajectory: one feed per segment");
-  starts_.push_back(0.0);
+  if (dwells_.empty()) dwells_.assign(segments_.size() + 1, 0.0);
+  if (dwells_.size() != segments_.size() + 1)
+    throw DesignError("trajectory: one dwell per segment and one after the last");
+  for (double d : dwells_)
+    if (!(d >= 0.0) || !std::isfinite(d))
+      throw DesignError("trajectory: a dwell must be finite and >= 0 s");
+  double t = 0.0;
   for (std::size_t i = 0; i < segments_.size(); ++i) {
     limits_.push_back(segmentLimits(segments_[i], feeds[i], limits));
     moves_.emplace_back(segments_[i].length(), limits_.back().motion);
-    starts_.push_back(starts_.back() + moves_.back().duration());
+    starts_.push_back(t + dwells_[i]);
+    t = starts_.back() + moves_.back().duration();
   }
+  duration_ = t + dwells_.back();
   // A bound before the conversion to a count: 1e10 cycles are 116 days at 1 kHz.
   if (!(duration() / ts_ < 1e10))
     throw DesignError("trajectory: " + std::to_string(duration()) +
@@ -89,7 +97,7 @@ Trajectory::Trajectory(const std::vector<Segment>& segments, const MotionLimits&
 
 Eigen::Vector3d Trajectory::at(std::int64_t k) const {
   const double t = static_cast<double>(k) * ts_;
-  if (t <= 0.0) return segments_.front().start();
+  if (t <= starts_.front()) return segments_.front().start();
   if (t >= duration()) return segments_.back().end();
   const std::size_t i = static_cast<std::size_t>(
                             std::upper_bound(starts_.begin(), starts_.end(), t) - starts_.begin()) -
@@ -110,9 +118,28 @@ double Trajectory::distance(const Eigen::Vector3d& p) const {
 TrajectoryRunner::TrajectoryRunner(const Trajectory& trajectory, double max_override)
     : trajectory_(trajectory),
       max_override_(max_override),
-      move_(trajectory.segments().front().length(), trajectory.limits().front().motion) {
+      pauses_(trajectory.segments().size(), false),
+      move_(trajectory.segments().front().length(), trajectory.limits().front().motion),
+      move_start_(trajectory.dwellBefore(0)) {
   if (!(max_override >= 1.0) || !std::isfinite(max_override))
     throw DesignError("trajectory runner: max_override must be finite and >= 1");
+}
+
+void TrajectoryRunner::pauseBefore(std::size_t segment) {
+  if (segment >= pauses_.size())
+    throw DesignError("trajectory runner: no segment " + std::to_string(segment) +
+                      " to pause before");
+  pauses_[segment] = true;
+  if (segment == 0 && k_ == 0) paused_ = true;
+}
+
+// At rest at the start of segment_, at time t: its dwell, then its pause.
+void TrajectoryRunner::enter(double t) noexcept {
+  move_start_ = t + trajectory_.dwellBefore(segment_);
+  move_offset_ = 0.0;
+  // From rest: a plan always exists.
+  move_ = *SCurve::fromState(trajectory_.segments()[segment_].length(), 0.0, 0.0, target(segment_));
+  if (pauses_[segment_]) paused_ = true;
 }
 
 void TrajectoryRunner::setOverride(double scale) {
@@ -133,6 +160,10 @@ MotionLimits TrajectoryRunner::target(std::size_t i) const {
 
 void TrajectoryRunner::replan(double t) noexcept {
   const Segment& seg = trajectory_.segments()[segment_];
+  if (t < move_start_) {  // in a dwell, at rest: the move from rest at the new feed, on time
+    move_ = *SCurve::fromState(seg.length() - move_offset_, 0.0, 0.0, target(segment_));
+    return;
+  }
   const SCurve::State x = move_.at(t - move_start_);
   try {
     std::optional<SCurve> next =
@@ -149,27 +180,38 @@ void TrajectoryRunner::replan(double t) noexcept {
 Eigen::Vector3d TrajectoryRunner::next() noexcept {
   const std::vector<Segment>& segs = trajectory_.segments();
   const double t = static_cast<double>(k_++) * trajectory_.sampleTime();
+  if (paused_ && segment_ < segs.size()) return heldAtStart(t);
   while (segment_ < segs.size() && move_.reachesEnd() && t >= move_start_ + move_.duration()) {
-    move_start_ += move_.duration();
-    move_offset_ = 0.0;
+    const double end = move_start_ + move_.duration();
     done_length_ += segs[segment_].length();
     if (++segment_ < segs.size()) {
-      // From rest: a plan always exists.
-      move_ = *SCurve::fromState(segs[segment_].length(), 0.0, 0.0, target(segment_));
+      enter(end);
+      if (paused_) return heldAtStart(t);
+    } else {
+      end_time_ = end + trajectory_.dwellBefore(segs.size());
     }
   }
   if (segment_ >= segs.size()) {
     path_position_ = done_length_;
+    end_reached_ = t >= end_time_;
     return segs.back().end();
   }
   if (replan_) {
     replan_ = false;
     replan(t);
   }
-  const double s = move_offset_ + move_.position(t - move_start_);
+  const double s = move_offset_ + move_.position(std::max(0.0, t - move_start_));  // 0 in a dwell
   path_position_ = done_length_ + s;
   if (t <= 0.0) return segs.front().start();
   return segs[segment_].point(s);
+}
+
+// Paused at rest on the segment's start: its move (after what is left of its dwell) begins with
+// the first sample after resume().
+Eigen::Vector3d TrajectoryRunner::heldAtStart(double t) noexcept {
+  move_start_ = std::max(move_start_, t + trajectory_.sampleTime());
+  path_position_ = done_length_;
+  return trajectory_.segments()[segment_].start();
 }
 
 }  // namespace pmfbc_motion

@@ -2,8 +2,12 @@
 
 #include <nav_msgs/Path.h>
 #include <pmfbc_motion/AxisReference.h>
+#include <pmfbc_motion/PartProgramEvent.h>
 #include <pmfbc_motion/ProgrammedPath.h>
 #include <pmfbc_motion/TrajectoryEvent.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +21,6 @@
 #include "pmfbc_motion/config/file_access.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/path/contours.hpp"
-#include "pmfbc_motion/path/gcode.hpp"
 #include "pmfbc_motion/path/travel.hpp"
 #include "typed_param.hpp"
 
@@ -67,8 +70,31 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
   path_pub_ = nh_.advertise<ProgrammedPath>("path", 1, true);
   display_pub_ = nh_.advertise<nav_msgs::Path>("path_display", 1, true);
   event_pub_ = nh_.advertise<TrajectoryEvent>("trajectory/events", 10, true);
+  program_event_pub_ = nh_.advertise<PartProgramEvent>("trajectory/program_events", 100);
   pnh_.getParam("program_dirs", program_dirs_);
+  typedParam(pnh_, "interpreter", interpreter_.interpreter, PMFBC_RS274);
+  if (access(interpreter_.interpreter.c_str(), X_OK) != 0)
+    throw std::invalid_argument(pnh_.resolveName("interpreter") + ": " + interpreter_.interpreter +
+                                " is not an executable");
+  typedParam(pnh_, "tool_table", interpreter_.tool_table, "");
+  typedParam(pnh_, "parameter_file", interpreter_.parameters, "");
+  for (const auto& [param, file] :
+       {std::pair<const char*, const std::string&>{"tool_table", interpreter_.tool_table},
+        {"parameter_file", interpreter_.parameters}}) {
+    struct stat st {};
+    if (!file.empty() && (stat(file.c_str(), &st) != 0 || !S_ISREG(st.st_mode)))
+      throw std::invalid_argument(pnh_.resolveName(param) + ": " + file +
+                                  " is not a readable file");
+  }
+  typedParam(pnh_, "interpreter_timeout", interpreter_.timeout, 30.0);
+  if (!(interpreter_.timeout > 0.0) || !(interpreter_.timeout <= 3600.0))
+    throw std::invalid_argument(pnh_.resolveName("interpreter_timeout") +
+                                ": must be in (0, 3600] s, got " +
+                                std::to_string(interpreter_.timeout));
+  typedParam(pnh_, "optional_stop", optional_stop_, true);
   run_srv_ = service_nh_.advertiseService("trajectory/run", &TrajectoryGeneratorRos::onRun, this);
+  resume_srv_ =
+      service_nh_.advertiseService("trajectory/resume", &TrajectoryGeneratorRos::onResume, this);
   updater_.setHardwareID(hardwareId(nh_.getNamespace()));
   updater_.add("trajectory generator", this, &TrajectoryGeneratorRos::diagnose);
   diag_timer_ = nh_.createWallTimer(
@@ -168,6 +194,7 @@ void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
     Eigen::Vector3d r = hold_;
     if (contour_) {
       r = contour_->runner->next();
+      programEvents(cycle);
       if (contour_->runner->done()) {
         hold_ = r;
         ++contours_done_;
@@ -222,13 +249,42 @@ void TrajectoryGeneratorRos::onOverride(const std_msgs::Float64::ConstPtr& m) {
   ROS_INFO("trajectory generator: feed override %.0f %%", override_ * 100.0);
 }
 
-std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Request& req,
-                                                          const Eigen::Vector3d& here,
-                                                          std::string& name) const {
+PartProgram TrajectoryGeneratorRos::interpret(const RunContour::Request& req,
+                                              const Eigen::Vector3d& here,
+                                              std::string& name) const {
+  std::string program = req.program;
+  InterpreterOptions interpreter = interpreter_;
+  if (!program_dirs_.empty()) interpreter.directory = program_dirs_.front();
+  ProgramOptions options;
+  options.label = "gcode";
+  if (program.empty()) {
+    if (req.file.empty()) throw ProgramError("gcode", 0, "give program or file");
+    std::string path;
+    try {
+      program = readCallerFile(req.file, program_dirs_, kMaxProgramBytes, "program", &path);
+    } catch (const FileAccessError& e) {
+      throw ProgramError("gcode", 0, e.what());
+    }
+    // Subroutine files (o<name> call) are looked for beside the program, as LinuxCNC does.
+    interpreter.directory = path.substr(0, path.find_last_of('/'));
+    name = "gcode " + req.file;
+    options.label = name;
+  }
+  options.start = here;
+  options.axes = config_.axis_names.size();
+  options.ignore_axes = req.ignore_axes;
+  options.rapid_feed = config_.rapid_feed;
+  PartProgram p = interpretProgram(program, options, interpreter);
+  if (p.moves.empty()) throw ProgramError(options.label, 0, "the program has no moves");
+  return p;
+}
+
+void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::Vector3d& here,
+                                   Contour& c) const {
   std::vector<Segment> segments;
   std::vector<double> feeds;
-  std::vector<int> lines;  // of a G-code program's moves
-  name = req.contour;
+  std::vector<double> dwells;
+  c.name = req.contour;
   if (req.contour == "circle" || req.contour == "line") {
     if (!(req.feed > 0.0) || !std::isfinite(req.feed))
       throw std::runtime_error("feed must be finite and > 0 [m/s], got " +
@@ -239,12 +295,12 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
         if (req.center.size() != 2) throw std::runtime_error("center: expected x and y");
         if (!std::isfinite(req.center[0]) || !std::isfinite(req.center[1]))
           throw std::runtime_error("center: must be finite [m]");
-        const Eigen::Vector3d c(req.center[0], req.center[1], here.z());
-        if ((segments.back().center() - c).norm() > 1e-6) {
+        const Eigen::Vector3d centre(req.center[0], req.center[1], here.z());
+        if ((segments.back().center() - centre).norm() > 1e-6) {
           std::ostringstream msg;
-          msg << "center (" << c.x() << ", " << c.y() << ") m is not radius " << req.radius
-              << " m from the axes at (" << here.x() << ", " << here.y() << ") m at start_angle "
-              << req.start_angle << " rad";
+          msg << "center (" << centre.x() << ", " << centre.y() << ") m is not radius "
+              << req.radius << " m from the axes at (" << here.x() << ", " << here.y()
+              << ") m at start_angle " << req.start_angle << " rad";
           throw std::runtime_error(msg.str());
         }
       }
@@ -253,31 +309,24 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
     }
     feeds.push_back(req.feed);
   } else if (req.contour == "gcode") {
-    std::string program = req.program;
-    if (program.empty()) {
-      if (req.file.empty()) throw std::runtime_error("gcode: give program or file");
-      try {
-        program = readCallerFile(req.file, program_dirs_, kMaxProgramBytes, "program");
-      } catch (const FileAccessError& e) {
-        throw std::runtime_error(std::string("gcode: ") + e.what());
-      }
-      name = "gcode " + req.file;
-    }
-    GcodeOptions options;
-    options.start = here;
-    options.rapid_feed = config_.rapid_feed;
-    std::vector<GcodeMove> moves;
-    try {
-      moves = parseGcode(program, options);
-    } catch (const GcodeError& e) {
-      throw std::runtime_error("gcode " + (req.file.empty() ? "" : req.file + " ") + e.what());
-    }
-    if (moves.empty()) throw std::runtime_error("gcode: the program has no moves");
-    for (const GcodeMove& m : moves) {
+    const PartProgram p = interpret(req, here, c.name);
+    dwells.assign(p.moves.size() + 1, 0.0);
+    for (const ProgramMove& m : p.moves) {
       segments.push_back(m.segment);
       feeds.push_back(m.feed);
-      lines.push_back(m.line);
+      c.lines.push_back(m.line);
     }
+    for (const ProgramEvent& e : p.events)
+      if (e.kind == ProgramEvent::kDwell) dwells[e.before_move] += e.seconds;
+    c.events = p.events;
+    for (const ProgramMove& m : p.moves)
+      if (m.mode == PathMode::kContinuous) {
+        ROS_WARN(
+            "trajectory generator: %s line %d: G64 asks for blending, which is not planned yet: "
+            "every move ends at rest (as G61.1)",
+            c.name.c_str(), m.line);
+        break;
+      }
   } else {
     throw std::runtime_error("contour: unknown '" + req.contour +
                              "' (expected circle, line or gcode)");
@@ -301,12 +350,67 @@ std::unique_ptr<Trajectory> TrajectoryGeneratorRos::build(const RunContour::Requ
     hi[static_cast<Eigen::Index>(i)] = config_.max_position[i];
   }
   if (const auto out = leavesTravel(segments, here, lo, hi)) {
-    if (!lines.empty())
-      throw std::runtime_error("gcode " + (req.file.empty() ? "" : req.file + " ") + "line " +
-                               std::to_string(lines[out->segment]) + ": the path " + out->why);
+    if (!c.lines.empty())
+      throw std::runtime_error(c.name + " line " + std::to_string(c.lines[out->segment]) +
+                               ": the path " + out->why);
     throw std::runtime_error("the " + req.contour + " " + out->why);
   }
-  return std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time);
+  c.trajectory =
+      std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time, dwells);
+}
+
+void TrajectoryGeneratorRos::programEvents(std::uint64_t cycle) {
+  Contour& c = *contour_;
+  const std::size_t at = c.runner->segment();
+  for (; c.next_event < c.events.size() && c.events[c.next_event].before_move <= at;
+       ++c.next_event) {
+    const ProgramEvent& e = c.events[c.next_event];
+    std::string kind = e.kind;
+    if (kind == ProgramEvent::kOptionalPause && optional_stop_) kind = ProgramEvent::kPause;
+    publishProgramEvent(e, kind, cycle);
+    if (kind == ProgramEvent::kPause && c.runner->paused()) {
+      c.paused_line = e.line;
+      ROS_WARN("trajectory generator: %s line %d: %s: paused, call trajectory/resume to go on",
+               c.name.c_str(), e.line, e.text.c_str());
+    } else if (kind != ProgramEvent::kDwell) {
+      ROS_INFO("trajectory generator: %s line %d: %s %s%s", c.name.c_str(), e.line, kind.c_str(),
+               e.text.c_str(),
+               kind == "spindle" || kind == "coolant" || kind == "tool" || kind == "output" ||
+                       kind == "input" || kind == "other"
+                   ? " (no machine for it here)"
+                   : "");
+    }
+  }
+}
+
+void TrajectoryGeneratorRos::publishProgramEvent(const ProgramEvent& e, const std::string& kind,
+                                                 std::uint64_t cycle) {
+  auto m = boost::make_shared<PartProgramEvent>();
+  m->contour_id = contour_ ? contour_->id : 0;
+  m->line = static_cast<std::uint32_t>(std::max(e.line, 0));
+  m->kind = kind;
+  m->text = e.text;
+  m->seconds = e.seconds;
+  m->cycle = cycle;
+  program_event_pub_.publish(m);
+}
+
+bool TrajectoryGeneratorRos::onResume(std_srvs::Trigger::Request&,
+                                      std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!contour_ || !contour_->runner->paused()) {
+    res.success = false;
+    res.message = contour_ ? contour_->name + " is not paused" : "no program runs";
+    return true;
+  }
+  contour_->runner->resume();
+  const ProgramEvent resumed{0, contour_->paused_line, PartProgramEvent::RESUMED, "", 0.0};
+  publishProgramEvent(resumed, resumed.kind, next_reference_cycle_ ? *next_reference_cycle_ : 0);
+  res.success = true;
+  res.message = contour_->name + ": resumed after line " + std::to_string(contour_->paused_line);
+  ROS_INFO("trajectory generator: %s", res.message.c_str());
+  contour_->paused_line = 0;
+  return true;
 }
 
 std::string TrajectoryGeneratorRos::whyNotRunnable() const {
@@ -337,7 +441,7 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   Contour c;
   std::string failed;
   try {
-    c.trajectory = build(req, here, c.name);
+    build(req, here, c);
   } catch (const std::exception& e) {
     failed = e.what();
   }
@@ -347,6 +451,11 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   if ((hold_ - here).norm() > 1e-9) return refuse("the axes moved while it was planned: run again");
   c.runner = std::make_unique<TrajectoryRunner>(*c.trajectory, config_.max_override);
   c.runner->setOverride(override_);
+  for (const ProgramEvent& e : c.events)
+    if (e.before_move < c.trajectory->segments().size() &&
+        (e.kind == ProgramEvent::kPause ||
+         (e.kind == ProgramEvent::kOptionalPause && optional_stop_)))
+      c.runner->pauseBefore(e.before_move);
   c.id = next_id_++;
   pnh_.setParam("last_contour_id", static_cast<int>(c.id));
   c.start_cycle = *next_reference_cycle_;
@@ -419,6 +528,13 @@ void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrappe
   stat.add("cycle master restarts", restarts_);
   stat.add("feedback refused (cycle far off)", feedback_refused_);
   stat.add("last event", last_event_);
+  if (contour_ && !contour_->lines.empty()) {
+    const std::size_t seg = std::min(contour_->runner->segment(), contour_->lines.size() - 1);
+    stat.add("program line", contour_->lines[seg]);
+    stat.add("paused", contour_->runner->paused()
+                           ? "yes, at line " + std::to_string(contour_->paused_line)
+                           : "no");
+  }
   stat.add("bridge", bridge_state_);
 }
 

@@ -1,28 +1,35 @@
-// The trajectory generator: runs a named contour (circle, line) or a G-code program from where the
-// axes are, and feeds every axis's reference ahead of the cycle by the preview ZPETC needs. When
-// every axis's feedback of cycle k is in (a join by cycle index), it publishes the references up to
-// cycle k + max_preview + lead: ZPETC needs r(k + max_preview) for cycle k, and with lead >= 1 it
-// has it a cycle early, so neither the generator nor ZPETC is on the cycle's critical path
-// (feedback -> PMFBC -> DDOB -> bridge). With no contour running a reference is the hold position;
-// while the bridge is halted or faulted, the axes' actual position (recovering steps nothing).
+// The trajectory generator: runs a named contour (circle, line) or a part program (RS274NGC through
+// LinuxCNC's interpreter, program/part_program.hpp) from where the axes are, and feeds every axis's
+// reference ahead of the cycle by the preview ZPETC needs. When every axis's feedback of cycle k is
+// in (a join by cycle index), it publishes the references up to cycle k + max_preview + lead: ZPETC
+// needs r(k + max_preview) for cycle k, and with lead >= 1 it has it a cycle early, so neither the
+// generator nor ZPETC is on the cycle's critical path (feedback -> PMFBC -> DDOB -> bridge). With
+// no contour running a reference is the hold position; while the bridge is halted or faulted, the
+// axes' actual position (recovering steps nothing).
 //
 //   subscribes  <axis>/feedback (AxisFeedback), bridge_status (BridgeStatus), feed_override
 //               (std_msgs/Float64: a scale, 1 = 100 %, in [0, trajectory.max_override]; 0 = feed
 //               hold; stays in force for the next contours)
 //   publishes   <axis>/reference (AxisReference, cycle k + max_preview), path (ProgrammedPath,
 //               latched: the exact geometry), path_display (nav_msgs/Path, latched, for rviz),
-//               trajectory/events (TrajectoryEvent, latched), /diagnostics
+//               trajectory/events (TrajectoryEvent, latched), trajectory/program_events
+//               (PartProgramEvent: a program's spindle, coolant, tool, pause, ... as the reference
+//               reaches them), /diagnostics
 //   services    trajectory/run (RunContour): refused, with the reason, while a contour runs, while
 //               the bridge is not running, before feedback has arrived, or for bad arguments; a
 //               contour that is running when the bridge halts or faults is aborted. A program
 //               `file` is read only from ~program_dirs (a bare name is looked for in them), a
-//               regular file of at most 8 MiB (config/file_access.hpp)
+//               regular file of at most 8 MiB (config/file_access.hpp).
+//               trajectory/resume (std_srvs/Trigger): goes on after a program's M0 (or M1)
 //   parameters  ~config (string, required: the machine config, its `trajectory` section),
 //               ~max_preview (int, 8: as the designer's), ~lead (int, 1, 0-7: cycles further
 //               ahead), ~frame_id (string, machine), ~program_dirs (string list, []: where
 //               program files may be read; trajectory.launch: the package's programs/),
 //               ~last_contour_id (int, 0: written by the
-//               node at every contour, so that a generator loaded again goes on with new ids)
+//               node at every contour, so that a generator loaded again goes on with new ids),
+//               ~interpreter (string, the built pmfbc_rs274), ~tool_table (string, "": a LinuxCNC
+//               tool table), ~parameter_file (string, "": a LinuxCNC .var file to start from),
+//               ~interpreter_timeout (double, 30 s), ~optional_stop (bool, true: M1 pauses)
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -31,6 +38,7 @@
 #include <pmfbc_motion/RunContour.h>
 #include <ros/ros.h>
 #include <std_msgs/Float64.h>
+#include <std_srvs/Trigger.h>
 
 #include <array>
 #include <memory>
@@ -43,6 +51,7 @@
 #include "pmfbc_motion/config/trajectory_config.hpp"
 #include "pmfbc_motion/control/cycle_join.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
+#include "pmfbc_motion/program/part_program.hpp"
 
 namespace pmfbc_motion {
 
@@ -60,18 +69,28 @@ class TrajectoryGeneratorRos {
     std::unique_ptr<TrajectoryRunner> runner;
     std::uint32_t id = 0;
     std::uint64_t start_cycle = 0;
+    std::vector<int> lines;            // a program's: the line of each segment
+    std::vector<ProgramEvent> events;  // a program's, in order
+    std::size_t next_event = 0;        // the first not yet published
+    int paused_line = 0;               // the line of the pause the runner holds at (0: none)
   };
 
   void onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& msg);
   void onStatus(const BridgeStatus::ConstPtr& msg);
   void onOverride(const std_msgs::Float64::ConstPtr& msg);
   bool onRun(RunContour::Request& req, RunContour::Response& res);
+  bool onResume(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   // Why no contour can start now ("" when one can); mutex_ held.
   std::string whyNotRunnable() const;
   // Builds the contour of a request from `here`; throws std::runtime_error (or a
   // DesignError, one) naming what is wrong.
-  std::unique_ptr<Trajectory> build(const RunContour::Request& req, const Eigen::Vector3d& here,
-                                    std::string& name) const;
+  void build(const RunContour::Request& req, const Eigen::Vector3d& here, Contour& c) const;
+  // A program's segments, feeds and events, from `here`; throws ProgramError.
+  PartProgram interpret(const RunContour::Request& req, const Eigen::Vector3d& here,
+                        std::string& name) const;
+  // Publishes the program events the runner has reached at reference `cycle`; mutex_ held.
+  void programEvents(std::uint64_t cycle);
+  void publishProgramEvent(const ProgramEvent& e, const std::string& kind, std::uint64_t cycle);
   void publishReferences(std::uint64_t cycle);
   void publish(std::uint64_t cycle, const Eigen::Vector3d& reference);
   void publishEvent(const std::string& event, std::uint64_t cycle, const std::string& message);
@@ -84,7 +103,9 @@ class TrajectoryGeneratorRos {
   // references (the feedback's callbacks on queue_).
   ros::NodeHandle service_nh_{nh_};
   OwnCallbackQueue service_queue_{service_nh_};
-  std::vector<std::string> program_dirs_;                   // ~program_dirs
+  std::vector<std::string> program_dirs_;  // ~program_dirs
+  InterpreterOptions interpreter_;
+  bool optional_stop_ = true;
   static constexpr std::size_t kMaxProgramBytes = 8 << 20;  // 8 MiB
   TrajectoryConfig config_;
   std::size_t max_preview_ = 8;
@@ -121,7 +142,9 @@ class TrajectoryGeneratorRos {
   ros::Publisher path_pub_;
   ros::Publisher display_pub_;
   ros::Publisher event_pub_;
+  ros::Publisher program_event_pub_;
   ros::ServiceServer run_srv_;
+  ros::ServiceServer resume_srv_;
   diagnostic_updater::Updater updater_;
   ros::WallTimer diag_timer_;
 };

@@ -9,6 +9,7 @@
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pmfbc_motion/Excite.h>
+#include <pmfbc_motion/PartProgramEvent.h>
 #include <pmfbc_motion/ProgrammedPath.h>
 #include <pmfbc_motion/RunContour.h>
 #include <pmfbc_motion/TrajectoryEvent.h>
@@ -20,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "pmfbc_motion/config/trajectory_config.hpp"
@@ -238,13 +240,16 @@ TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
   refused(c.run("line", 0.0), "feed must be finite and > 0");
   refused(c.run("line", std::nan("")), "feed");
   refused(c.run("spiral"), "unknown 'spiral'");
-  refused(c.gcode("G1 X10 F100\nG1 Q5\n"), "line 2, column 4: unknown word 'Q'");
-  refused(c.gcode("G1 X10 F0\n"), "F must be > 0");
-  refused(c.gcode("G1 X10 F100\nG2 X20 Y5 I5 J0\n"), "inconsistent arc");
-  refused(c.gcode("G1 Z5 F100\n"), "moves axis Z");
+  // LinuxCNC's interpreter's own words, with the line.
+  refused(c.gcode("G1 X10 F100\nG1 Q5\n"), "gcode line 2: Q word with no G5");
+  refused(c.gcode("G1 X10 F0\n"), "gcode line 1: Cannot do g1 with zero feed rate");
+  refused(c.gcode("G1 X10 F100\nG2 X20 Y5 I5 J0\n"),
+          "gcode line 2: Radius to end of arc differs from radius to start");
+  refused(c.gcode("G1 X1 F100\nG1 Z5\n"),
+          "gcode line 2: the program moves Z, which this cell (axes X Y) does not have");
   refused(c.gcode("(nothing)\n"), "no moves");
   // The soft travel limits (config/dyna1007.yaml: [-0.5, 0.5] m on both axes), with the line.
-  const RunContour far = c.gcode("G1 X10 F100\nG1 X1e9 Y1e9 F1e9\n");
+  const RunContour far = c.gcode("G1 X10 F100\nG1 X1000000000 Y1000000000 F1000000000\n");
   refused(far, "line 2: the path reaches X 1e+06 m, outside the travel [-0.5, 0.5] m");
   refused(c.call(test::circle(0.6, kFeed)), "the circle reaches X");
   RunContour nan_center = test::circle(0.01, kFeed);
@@ -271,6 +276,69 @@ TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
   c.spinUntil([] { return false; }, 0.2);
   for (const TrajectoryEvent& e : c.events_) EXPECT_NE(e.contour_id, 0u);
   EXPECT_EQ(c.events_.back().event, TrajectoryEvent::DONE) << "nothing started";
+}
+
+// A part program's commands with no machine here are published as the references reach them; M0
+// holds the axes at rest until /cell/trajectory/resume; a Z move on this 2-axis cell runs with
+// ignore_axes: Z; subroutine files are found beside the program.
+TEST(TrajectoryGenerator, AProgramsEventsPauseAndResume) {
+  Cell& c = *cell;
+  std::vector<PartProgramEvent> events;
+  ros::Subscriber sub = c.nh_.subscribe<PartProgramEvent>(
+      "/cell/trajectory/program_events", 100,
+      [&](const PartProgramEvent::ConstPtr& m) { events.push_back(*m); });
+  ASSERT_TRUE(c.spinUntil([&] { return sub.getNumPublishers() > 0; }, 10.0));
+  EXPECT_NE(c.trigger("/cell/trajectory/resume").find("no program runs"), std::string::npos);
+  const auto find = [&](const std::string& kind) -> const PartProgramEvent* {
+    for (const PartProgramEvent& e : events)
+      if (e.kind == kind) return &e;
+    return nullptr;
+  };
+  RunContour r;
+  r.request.contour = "gcode";
+  r.request.program = "G21 G91 S1000 M3\nG1 X5 F3000\nG0 Z5\nM0\nG1 X5\nG4 P0.2\nM5\nM2\n";
+  r = c.call(r);
+  EXPECT_FALSE(r.response.success) << "Z on a 2-axis cell";
+  r.request.ignore_axes = "Z";
+  r = c.call(r);
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  const std::uint32_t id = r.response.contour_id;
+  ASSERT_TRUE(c.spinUntil([&] { return find(PartProgramEvent::PAUSE) != nullptr; }));
+  const PartProgramEvent& pause = *find(PartProgramEvent::PAUSE);
+  EXPECT_EQ(pause.line, 4u);
+  EXPECT_EQ(pause.contour_id, id);
+  ASSERT_NE(find("spindle"), nullptr);
+  EXPECT_EQ(find("spindle")->line, 1u);
+  // Held: 2,000 cycles later the references still stand where the first move ended.
+  const std::uint64_t k = pause.cycle;
+  ASSERT_TRUE(c.reach(k + 2000));
+  for (std::uint64_t i = k; i < k + 2000; ++i)
+    ASSERT_EQ(c.references_[0].at(i), c.references_[0].at(k)) << "cycle " << i;
+  EXPECT_EQ(c.events_.back().event, TrajectoryEvent::STARTED) << "not done while paused";
+  const std::string resumed = c.trigger("/cell/trajectory/resume");
+  EXPECT_NE(resumed.find("resumed after line 4"), std::string::npos) << resumed;
+  const TrajectoryEvent* done = c.waitFor(TrajectoryEvent::DONE, id);
+  ASSERT_NE(done, nullptr);
+  ASSERT_NE(find(PartProgramEvent::RESUMED), nullptr);
+  ASSERT_NE(find(PartProgramEvent::DWELL), nullptr);
+  EXPECT_EQ(find(PartProgramEvent::DWELL)->seconds, 0.2);
+  ASSERT_TRUE(c.spinUntil([&] { return find(PartProgramEvent::END) != nullptr; }, 5.0));
+  EXPECT_EQ(find(PartProgramEvent::END)->line, 8u);
+  EXPECT_GT(done->cycle, r.response.end_cycle + 2000) << "the pause took its time";
+
+  // A subroutine in a file of its own, beside the program.
+  std::filesystem::create_directories("/tmp/pmfbc_programs_test");
+  std::ofstream("/tmp/pmfbc_programs_test/square.ngc")
+      << "o<square> sub\nG91 G1 X#1 F3000\nG1 Y#1\nG1 X-#1\nG1 Y-#1\nG90\no<square> endsub\nM2\n";
+  std::ofstream("/tmp/pmfbc_programs_test/squares.ngc")
+      << "G21\no<square> call [5]\no<square> call [2]\nM2\n";
+  RunContour f;
+  f.request.contour = "gcode";
+  f.request.file = "/tmp/pmfbc_programs_test/squares.ngc";
+  f = c.call(f);
+  ASSERT_TRUE(f.response.success) << f.response.message;
+  EXPECT_NE(f.response.message.find("8 segments, 28 mm"), std::string::npos) << f.response.message;
+  ASSERT_NE(c.waitFor(TrajectoryEvent::DONE, f.response.contour_id), nullptr);
 }
 
 // The bridge's excitation (open loop, for identification) is refused while a contour runs (it had

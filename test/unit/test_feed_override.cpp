@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "pmfbc_motion/design/design_error.hpp"
-#include "pmfbc_motion/path/gcode.hpp"
+#include "pmfbc_motion/program/part_program.hpp"
 #include "trajectory_check.hpp"
 
 namespace pmfbc_motion {
@@ -29,8 +29,12 @@ Segment line45() {
 Trajectory program() {
   std::vector<Segment> segs;
   std::vector<double> feeds;
-  for (const GcodeMove& g :
-       parseGcode("G1 X10 F3000\nG3 X20 Y10 I0 J10\nG1 Y20\nG2 X10 Y30 R-10\nG0 X0 Y0\n")) {
+  InterpreterOptions interpreter;
+  interpreter.interpreter = PMFBC_RS274;
+  for (const ProgramMove& g :
+       interpretProgram("G21 G1 X10 F3000\nG3 X20 Y10 I0 J10\nG1 Y20\nG2 X10 Y30 R-10\nG0 X0 Y0\n",
+                        {}, interpreter)
+           .moves) {
     segs.push_back(g.segment);
     feeds.push_back(g.feed);
   }
@@ -126,6 +130,56 @@ TEST(FeedOverride, PerAxisLimitsHoldOnLinesArcsAndAProgramAtAnyOverride) {
     test::expectWithinLimits(x, test::Bounds{vcap, 1.0, 20.0, axes}, kTs);
     EXPECT_LT((x.p.back() - Eigen::Vector3d::Zero()).norm(), 1e-15);
   }
+}
+
+// G4: at rest before a segment and after the last; the runner at 100 % is still the trajectory.
+TEST(FeedOverride, DwellsHoldAtRestAndTheRunnerIsTheTrajectory) {
+  const Segment a = line45();
+  const Segment b = Segment::line(a.end(), a.end() + Eigen::Vector3d(0.0, 0.02, 0.0));
+  const Trajectory plain({a, b}, MotionLimits{kFeed, 1.0, 20.0}, kTs);
+  const Trajectory tr({a, b}, {kFeed, kFeed}, PathLimits{}, kTs, {0.1, 0.25, 0.05});
+  EXPECT_NEAR(tr.duration(), plain.duration() + 0.4, 1e-12);
+  TrajectoryRunner run(tr);
+  for (std::int64_t k = 0; k < static_cast<std::int64_t>(tr.cycles()) + 5; ++k) {
+    ASSERT_EQ(run.next(), tr.at(k)) << "cycle " << k;
+    ASSERT_EQ(run.done(), k + 1 >= static_cast<std::int64_t>(tr.cycles())) << "cycle " << k;
+  }
+  EXPECT_EQ(tr.at(99), a.start()) << "the first dwell: on the start";
+  EXPECT_THROW(Trajectory({a, b}, {kFeed, kFeed}, PathLimits{}, kTs, {0.1, -1.0, 0.0}),
+               DesignError);
+  EXPECT_THROW(Trajectory({a, b}, {kFeed, kFeed}, PathLimits{}, kTs, {0.1}), DesignError);
+}
+
+// M0: held at rest on the start of the segment until resumed, under any override; the limits hold
+// and the end is exact.
+TEST(FeedOverride, APauseHoldsUntilResumed) {
+  const Segment a = line45();
+  const Segment b = Segment::line(a.end(), a.end() + Eigen::Vector3d(0.0, 0.02, 0.0));
+  const Trajectory tr({a, b}, {kFeed, kFeed}, PathLimits{}, kTs, {0.0, 0.2, 0.0});
+  std::int64_t paused_at = -1;
+  const test::Samples x = test::sample(tr, [&](TrajectoryRunner& r, std::int64_t k) {
+    if (k == 0) r.pauseBefore(1);
+    if (k == 500) r.setOverride(0.5);  // while it moves, then in the pause
+    if (r.paused() && paused_at < 0) paused_at = k;
+    if (paused_at >= 0 && k == paused_at + 1000) {
+      EXPECT_EQ(r.segment(), 1u);
+      r.setOverride(1.2);
+      r.resume();
+    }
+  });
+  ASSERT_GT(paused_at, 0);
+  const std::size_t from = static_cast<std::size_t>(paused_at) + 3;
+  for (std::size_t k = from; k < from + 1000; ++k)
+    ASSERT_EQ(x.p[k], a.end()) << "held on the segment's start, cycle " << k - 3;
+  EXPECT_NE(x.p[from + 1000 + 200 + 20], a.end()) << "on again after the dwell";
+  EXPECT_GT(x.p.size(), tr.cycles() + 1000) << "the pause took its time";
+  EXPECT_EQ(x.p.back(), b.end());
+  test::expectWithinLimits(x, test::Bounds{1.2 * kFeed, 1.0, 20.0, PathLimits{}}, kTs);
+  TrajectoryRunner r(tr);
+  EXPECT_THROW(r.pauseBefore(2), DesignError);
+  r.pauseBefore(0);
+  EXPECT_TRUE(r.paused()) << "a pause before the first segment holds from the start";
+  EXPECT_EQ(r.next(), a.start());
 }
 
 TEST(FeedOverride, BadOverridesAreRefused) {

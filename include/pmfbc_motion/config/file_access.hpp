@@ -20,9 +20,11 @@ class FileAccessError : public std::runtime_error {
 };
 
 // The content of `name` (a path, or a bare name looked for in `dirs`). `what` names the kind of
-// file in messages ("program", "plants file"). Throws FileAccessError.
+// file in messages ("program", "plants file"); `path`, when given, receives where the file was
+// found (every link resolved). Throws FileAccessError.
 std::string readCallerFile(const std::string& name, const std::vector<std::string>& dirs,
-                           std::size_t max_bytes, const std::string& what);
+                           std::size_t max_bytes, const std::string& what,
+                           std::string* path = nullptr);
 
 // Where to write `name` (a bare name, or a path in `dir`): the path in `dir`, made if missing. A
 // name that resolves elsewhere, or is a symbolic link, is refused. Throws FileAccessError.

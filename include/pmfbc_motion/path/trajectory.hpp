@@ -1,7 +1,9 @@
 // A path of segments run as jerk-limited moves, rest to rest (exact stop at every segment end, as
-// G61), sampled at the cycle time: the reference r(k) of every cycle. Before the start it is the
+// G61.1), sampled at the cycle time: the reference r(k) of every cycle. Before the start it is the
 // start point, after the end the end point, so a trajectory can be sampled ahead by the ZPETC
-// preview. TrajectoryRunner samples the same moves cycle by cycle under a feed override.
+// preview. A dwell (G4) holds at rest before a segment or after the last. TrajectoryRunner samples
+// the same moves cycle by cycle under a feed override, and holds before a segment until resumed
+// (M0, M1).
 //
 // Not here: blending through tangent-continuous joints (every segment ends at rest).
 #pragma once
@@ -39,21 +41,25 @@ SegmentLimits segmentLimits(const Segment& segment, double feed, const PathLimit
 
 class Trajectory {
  public:
-  // One feed per segment. Throws DesignError for no segments, a feed that is not finite and > 0,
-  // invalid limits, or a sample time that is not > 0.
+  // One feed per segment; `dwells` empty or one per segment and one more: [s] at rest before
+  // segment i (dwells[n]: after the last). Throws DesignError for no segments, a feed that is not
+  // finite and > 0, a dwell that is not finite and >= 0, invalid limits, or a sample time that is
+  // not > 0.
   Trajectory(std::vector<Segment> segments, std::vector<double> feeds, const PathLimits& limits,
-             double sample_time);
+             double sample_time, std::vector<double> dwells = {});
   // Every segment at limits.velocity, no axis limits.
   Trajectory(const std::vector<Segment>& segments, const MotionLimits& limits, double sample_time,
              const std::vector<double>& feeds = {});
 
-  // Cycles from the first sample (k = 0, at rest on the start) to the first at rest on the end.
+  // Cycles from the first sample (k = 0, at rest on the start) to the first at rest on the end
+  // (after the last dwell; a pause of the runner is not counted).
   std::size_t cycles() const { return cycles_; }
-  double duration() const { return starts_.back(); }
+  double duration() const { return duration_; }
   double sampleTime() const { return ts_; }
   Eigen::Vector3d at(std::int64_t k) const;
   const std::vector<Segment>& segments() const { return segments_; }
   const std::vector<SegmentLimits>& limits() const { return limits_; }
+  double dwellBefore(std::size_t segment) const { return dwells_[segment]; }  // [s], n: after
   double length() const;
   // Shortest distance from p to the path.
   double distance(const Eigen::Vector3d& p) const;
@@ -62,7 +68,9 @@ class Trajectory {
   std::vector<Segment> segments_;
   std::vector<SegmentLimits> limits_;
   std::vector<SCurve> moves_;
-  std::vector<double> starts_;  // start time of each move; back() = total duration
+  std::vector<double> starts_;  // start time of each move
+  std::vector<double> dwells_;  // one per segment and one after the last
+  double duration_ = 0.0;
   double ts_;
   std::size_t cycles_ = 0;
 };
@@ -81,8 +89,14 @@ class TrajectoryRunner {
   double feedOverride() const { return override_; }
   // The sample of the next cycle (k = 0, 1, ...).
   Eigen::Vector3d next() noexcept;
-  // The last sample returned was at rest on the end point.
-  bool done() const { return segment_ >= trajectory_.segments().size(); }
+  // Holds at rest before `segment` (after its dwell) until resume(). Before the first sample.
+  void pauseBefore(std::size_t segment);
+  bool paused() const { return paused_; }
+  void resume() { paused_ = false; }
+  // The segment in execution (segments().size() once every segment has run).
+  std::size_t segment() const { return segment_; }
+  // The last sample returned was at rest on the end point, after the last dwell.
+  bool done() const { return segment_ >= trajectory_.segments().size() && end_reached_; }
   std::int64_t cycle() const { return k_; }
   // Arc length from the path's start to the last sample returned [m].
   double pathPosition() const { return path_position_; }
@@ -95,12 +109,19 @@ class TrajectoryRunner {
   double max_override_;
   double override_ = 1.0;
   bool replan_ = false;
+  void enter(double t) noexcept;
+  Eigen::Vector3d heldAtStart(double t) noexcept;
+
   std::size_t segment_ = 0;
+  std::vector<bool> pauses_;  // per segment
+  bool paused_ = false;
+  bool end_reached_ = false;
   SCurve move_;
   double move_start_ = 0.0;   // [s] time of move_'s start
   double move_offset_ = 0.0;  // [m] where on the segment move_ starts
   std::int64_t k_ = 0;
   double done_length_ = 0.0;  // [m] of the segments before segment_
+  double end_time_ = 0.0;     // [s] at rest on the end, after the last dwell
   double path_position_ = 0.0;
 };
 

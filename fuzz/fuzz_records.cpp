@@ -1,38 +1,41 @@
-// libFuzzer target: the G-code parser and the trajectory built from what it accepts. Any input
-// either yields a GcodeError naming a line and column, or moves with finite geometry and feeds from
+// libFuzzer target: the reader of the interpreter helper's records (the boundary between
+// LinuxCNC's interpreter in its own process and the path) and the trajectory built from what it
+// accepts. Any input either yields a ProgramError, or moves with finite geometry and feeds from
 // which a trajectory is built (or refused with a DesignError) whose samples are finite. Anything
 // else (another exception, a crash, a hang, a sanitizer report) is a bug.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "pmfbc_motion/design/design_error.hpp"
-#include "pmfbc_motion/path/gcode.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
+#include "pmfbc_motion/program/part_program.hpp"
 
 using namespace pmfbc_motion;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string program(reinterpret_cast<const char*>(data), size);
-  std::vector<GcodeMove> moves;
+  std::istringstream records(std::string(reinterpret_cast<const char*>(data), size));
+  PartProgram program;
   try {
-    moves = parseGcode(program);
-  } catch (const GcodeError& e) {
-    if (e.line() < 1 || e.column() < 1) std::abort();
+    program = readCanonical(records, ProgramOptions{});
+  } catch (const ProgramError&) {
     return 0;
   }
-  if (moves.empty()) return 0;
   std::vector<Segment> segments;
   std::vector<double> feeds;
-  for (const GcodeMove& m : moves) {
+  for (const ProgramMove& m : program.moves) {
     if (!m.segment.start().allFinite() || !m.segment.end().allFinite() || !(m.feed > 0.0) ||
         !std::isfinite(m.feed))
       std::abort();
     segments.push_back(m.segment);
     feeds.push_back(m.feed);
   }
+  for (const ProgramEvent& e : program.events)
+    if (e.before_move > program.moves.size() || !(e.seconds >= 0.0)) std::abort();
+  if (segments.empty()) return 0;
   try {
     const Trajectory tr(segments, feeds, PathLimits{}, 1e-3);
     const auto n = static_cast<std::int64_t>(tr.cycles());

@@ -1,0 +1,92 @@
+#include "pmfbc_motion/program/part_program.hpp"
+
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "pmfbc_motion/program/child_process.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+// A private directory for the program's text, removed when it goes.
+class ScratchFile {
+ public:
+  explicit ScratchFile(const std::string& text) {
+    char dir[] = "/tmp/pmfbc_program.XXXXXX";
+    if (!mkdtemp(dir)) return;
+    dir_ = dir;
+    path_ = dir_ + "/program.ngc";
+    std::ofstream out(path_);
+    out << text;
+    if (!text.empty() && text.back() != '\n') out << '\n';
+    if (!out) path_.clear();
+  }
+  ~ScratchFile() {
+    if (dir_.empty()) return;
+    std::remove((dir_ + "/program.ngc").c_str());
+    rmdir(dir_.c_str());
+  }
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string dir_;
+  std::string path_;
+};
+
+std::string firstLines(const std::string& text, std::size_t n) {
+  std::istringstream in(text);
+  std::string line, out;
+  for (std::size_t i = 0; i < n && std::getline(in, line); ++i) out += (i ? " | " : "") + line;
+  return out;
+}
+
+}  // namespace
+
+PartProgram interpretProgram(const std::string& program, const ProgramOptions& options,
+                             const InterpreterOptions& interpreter) {
+  const ScratchFile file(program);
+  if (file.path().empty())
+    throw ProgramError(options.label, 0, "cannot write the program to a private file in /tmp");
+  std::vector<std::string> argv = {interpreter.interpreter};
+  if (!interpreter.tool_table.empty())
+    argv.insert(argv.end(), {"--tool-table", interpreter.tool_table});
+  if (!interpreter.parameters.empty())
+    argv.insert(argv.end(), {"--parameters", interpreter.parameters});
+  char start[3][32];
+  for (int i = 0; i < 3; ++i) std::snprintf(start[i], sizeof start[i], "%.17g", options.start[i]);
+  argv.insert(argv.end(), {"--start", start[0], start[1], start[2], file.path()});
+
+  const ChildResult r =
+      runChild(argv, interpreter.directory, interpreter.timeout, interpreter.max_output);
+  if (!r.failure.empty())
+    throw ProgramError(
+        options.label, 0,
+        "the interpreter (" + interpreter.interpreter + ") did not run: " + r.failure);
+  if (r.timed_out)
+    throw ProgramError(options.label, 0,
+                       "the interpreter ran longer than " + std::to_string(interpreter.timeout) +
+                           " s (a loop that does not end?)");
+  if (r.output_limited)
+    throw ProgramError(options.label, 0,
+                       "the program makes more than " +
+                           std::to_string(interpreter.max_output >> 20) + " MiB of moves");
+  if (r.signal != 0)
+    throw ProgramError(options.label, 0,
+                       "the interpreter stopped on signal " + std::to_string(r.signal) + ": " +
+                           firstLines(r.err, 3));
+  std::istringstream records(r.out);
+  PartProgram p = readCanonical(records, options);  // an error record throws here
+  if (r.exit_status != 0)
+    throw ProgramError(options.label, 0,
+                       "the interpreter failed (exit " + std::to_string(r.exit_status) +
+                           "): " + firstLines(r.err, 3));
+  return p;
+}
+
+}  // namespace pmfbc_motion

@@ -1,0 +1,323 @@
+// Part programs through LinuxCNC's interpreter (the pmfbc_rs274 helper): moves, modal state and
+// units; the language LinuxCNC users write (parameters, o-word subroutines and loops, canned
+// cycles, work offsets, cutter compensation and tool length offsets from a tool table, inverse-time
+// feed); the events between moves; CAM arcs rounded to four decimals; the cell's axes; and the
+// errors, each with its line and the interpreter's own text.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "pmfbc_motion/path/trajectory.hpp"
+#include "pmfbc_motion/program/part_program.hpp"
+#include "trajectory_check.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+InterpreterOptions helper() {
+  InterpreterOptions o;
+  o.interpreter = PMFBC_RS274;
+  o.timeout = 20.0;
+  return o;
+}
+
+PartProgram run(const std::string& program, ProgramOptions options = {},
+                InterpreterOptions interpreter = helper()) {
+  return interpretProgram(program, options, interpreter);
+}
+
+// The error's text, or a test failure when the program was accepted.
+std::string refusal(const std::string& program, ProgramOptions options = {},
+                    InterpreterOptions interpreter = helper(), int* line = nullptr) {
+  try {
+    run(program, options, interpreter);
+  } catch (const ProgramError& e) {
+    if (line) *line = e.line();
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted: " << program;
+  return "";
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(PartProgram, LinesArcsPlanesUnitsAndModes) {
+  const std::string program =
+      "N10 G21 G90 G17 (mm, absolute, XY)\n"
+      "G0 X30 Y0\n"
+      "G3 X30 Y0 I-30 J0 F5000 ; full circle, counter-clockwise\n"
+      "G1 X40 F600\n"
+      "G2 X50 Y-10 R10        ; quarter circle, clockwise, radius form\n"
+      "G91 G1 Y-5\n"
+      "G90 G18 G3 Z10 X40 R10 ; ZX plane\n"
+      "G20 G1 X2              ; inch\n"
+      "M2\n";
+  const PartProgram p = run(program);
+  const std::vector<ProgramMove>& m = p.moves;
+  ASSERT_EQ(m.size(), 7u);
+  EXPECT_TRUE(m[0].rapid);
+  EXPECT_LT((m[0].segment.end() - Eigen::Vector3d(0.03, 0, 0)).norm(), 1e-15);
+  EXPECT_TRUE(m[1].segment.isArc());
+  EXPECT_NEAR(m[1].segment.length(), 2.0 * M_PI * 0.03, 1e-12) << "end == start: a full circle";
+  EXPECT_NEAR(m[1].feed, 5.0 / 60.0, 1e-15);
+  EXPECT_NEAR(m[1].segment.point(m[1].segment.length() / 4.0).y(), 0.03, 1e-12)
+      << "G3 is counter-clockwise";
+  EXPECT_EQ(m[1].line, 3);
+  EXPECT_NEAR(m[2].feed, 0.6 / 60.0, 1e-15);
+  EXPECT_NEAR(m[3].segment.length(), M_PI / 2.0 * 0.01, 1e-12);
+  EXPECT_LT((m[3].segment.center() - Eigen::Vector3d(0.04, -0.01, 0)).norm(), 1e-12)
+      << "R > 0: the short arc";
+  EXPECT_LT((m[4].segment.end() - Eigen::Vector3d(0.05, -0.015, 0)).norm(), 1e-15)
+      << "G91 incremental";
+  EXPECT_EQ(m[4].line, 6);
+  EXPECT_EQ(m[5].segment.plane(), Plane::kZX);
+  EXPECT_LT((m[5].segment.end() - Eigen::Vector3d(0.04, -0.015, 0.01)).norm(), 1e-12);
+  EXPECT_LT((m[6].segment.end() - Eigen::Vector3d(2 * 0.0254, -0.015, 0.01)).norm(), 1e-15)
+      << "G20 inch";
+  EXPECT_NEAR(m[6].feed, 600 * 0.0254 / 60.0, 1e-15)
+      << "LinuxCNC reads F in the units in force: 600 inch/min after G20";
+  ASSERT_EQ(p.events.size(), 2u);  // M2 stops the spindle, then ends
+  EXPECT_EQ(p.events.back().kind, ProgramEvent::kEnd);
+  EXPECT_EQ(p.events.back().line, 9);
+  EXPECT_EQ(p.events.back().before_move, 7u);
+}
+
+// What LinuxCNC users write: every line here was refused by a home-made parser.
+TEST(PartProgram, TheLanguageLinuxcncUsersWrite) {
+  const std::string program =
+      "%\n"
+      "G21 G17 G90 G64 P0.01 Q0.005\n"
+      "#<depth> = -1.5\n"
+      "o100 sub\n"
+      "  G1 X[#1] Y0\n"
+      "  G2 X0 Y[-#1] I[-#1] J0\n"
+      "o100 endsub\n"
+      "G0 X0 Y0 Z5\n"
+      "F1000\n"
+      "G1 Z#<depth>\n"
+      "o100 call [10]\n"  // line 11
+      "#2 = 0\n"
+      "o200 while [#2 LT 3]\n"
+      "  G1 X[#2 * 2 + 2] F[500 + #2 * 100]\n"
+      "  #2 = [#2 + 1]\n"
+      "o200 endwhile\n"
+      "G10 L2 P1 X100 Y50\n"  // line 17: G54 moves to (100, 50)
+      "G0 X0 Y0\n"
+      "G81 X5 Y5 Z-2 R1 F200\n"  // line 19: a drilling cycle
+      "G80\n"
+      "%\n";
+  const PartProgram p = run(program);
+  const std::vector<ProgramMove>& m = p.moves;
+  ASSERT_GE(m.size(), 10u);
+  // The subroutine's line and arc, with #1 = 10.
+  EXPECT_EQ(m[2].line, 5);
+  EXPECT_LT((m[2].segment.end() - Eigen::Vector3d(0.01, 0.0, -0.0015)).norm(), 1e-15);
+  EXPECT_TRUE(m[3].segment.isArc());
+  EXPECT_LT((m[3].segment.end() - Eigen::Vector3d(0.0, -0.01, -0.0015)).norm(), 1e-15);
+  EXPECT_FALSE(m[3].segment.ccw());
+  EXPECT_EQ(m[3].mode, PathMode::kContinuous);
+  EXPECT_NEAR(m[3].tolerance, 1e-5, 1e-18);
+  EXPECT_NEAR(m[3].naivecam_tolerance, 5e-6, 1e-18);
+  // The loop: three lines, the feed changing with #2.
+  for (int i = 0; i < 3; ++i) {
+    const ProgramMove& l = m[4 + static_cast<std::size_t>(i)];
+    EXPECT_EQ(l.line, 14);
+    EXPECT_NEAR(l.segment.end().x(), 0.002 * i + 0.002, 1e-15);
+    EXPECT_NEAR(l.feed, (0.5 + 0.1 * i) / 60.0, 1e-15);
+  }
+  // G54 at (100, 50) mm: G0 X0 Y0 goes there in machine coordinates.
+  EXPECT_EQ(m[7].line, 18);
+  EXPECT_LT((m[7].segment.end() - Eigen::Vector3d(0.1, 0.05, -0.0015)).norm(), 1e-15);
+  // G81: rapid over the hole, down to R, feed to Z-2, rapid back (G98: to the start height).
+  std::vector<const ProgramMove*> drill;
+  for (const ProgramMove& d : m)
+    if (d.line == 19) drill.push_back(&d);
+  ASSERT_GE(drill.size(), 3u);
+  bool fed_to_bottom = false;
+  for (const ProgramMove* d : drill)
+    fed_to_bottom = fed_to_bottom || (!d->rapid && std::abs(d->segment.end().z() + 0.002) < 1e-15 &&
+                                      std::abs(d->segment.end().x() - 0.105) < 1e-15);
+  EXPECT_TRUE(fed_to_bottom) << "G81 feeds to Z-2 at X5 of G54";
+  EXPECT_NEAR(drill.back()->segment.end().z(), 0.001, 1e-15)
+      << "and returns to R (started below it)";
+}
+
+std::string toolTable() {
+  const std::string path = ::testing::TempDir() + "pmfbc_tools.tbl";
+  std::ofstream(path) << "T1 P1 D6.0 Z25.0 ; 6 mm end mill\nT2 P2 D3.0 Z-10.0\n";
+  return path;
+}
+
+TEST(PartProgram, ToolLengthOffsetsAndCutterCompensationFromATable) {
+  InterpreterOptions interpreter = helper();
+  interpreter.tool_table = toolTable();
+  const PartProgram p =
+      run("G21 G90\nT1 M6\nG43 H1\nG1 X0 Y0 Z0 F100\n"  // line 4: Z0 with 25 mm of tool
+          "G41 D1\nG1 X10 Y0\nG1 X10 Y10\nG40\nG1 X20\nM2\n",
+          {}, interpreter);
+  ASSERT_GE(p.moves.size(), 3u);
+  EXPECT_NEAR(p.moves[0].segment.end().z(), 0.025, 1e-15) << "G43 H1: Z 25 mm";
+  // Cutter compensation left of the path, radius 3 mm: the X10 line runs at Y +3.
+  bool offset_line = false;
+  for (const ProgramMove& m : p.moves)
+    offset_line = offset_line || (m.line == 6 && std::abs(m.segment.end().y() - 0.003) < 1e-12);
+  EXPECT_TRUE(offset_line) << "G41 D1: the X10 line 3 mm to the left";
+  bool tool_event = false;
+  for (const ProgramEvent& e : p.events)
+    tool_event = tool_event || (e.kind == "tool" && e.line == 2);
+  EXPECT_TRUE(tool_event);
+}
+
+TEST(PartProgram, InverseTimeFeedAndTurns) {
+  const PartProgram p = run("G21 G1 X10 F600\nG93 G1 X20 F12\nG94 G3 X10 Y0 I-5 J0 P2 F300\n");
+  ASSERT_EQ(p.moves.size(), 4u);
+  EXPECT_NEAR(p.moves[1].feed, 0.01 * 12 / 60.0, 1e-15) << "G93: 10 mm in 1/12 min";
+  // G3 P2: a full turn, then the half turn to the end.
+  EXPECT_NEAR(p.moves[2].segment.sweep(), 2.0 * M_PI, 1e-12);
+  EXPECT_NEAR(p.moves[3].segment.sweep(), M_PI, 1e-12);
+  EXPECT_EQ(p.moves[3].segment.end(), Eigen::Vector3d(0.01, 0.0, 0.0));
+}
+
+// Arcs from CAM output, their end points rounded to four decimals: the interpreter accepts them;
+// each runs exactly from its start to its programmed end.
+TEST(PartProgram, RoundedCamArcsEndOnTheProgrammedPoint) {
+  std::ostringstream prog;
+  prog.setf(std::ios::fixed);
+  prog.precision(4);
+  prog << "G21 G90 G17 F1000\nG0 X10 Y0\n";
+  double a0 = 0.0;
+  for (int i = 1; i <= 37; ++i) {
+    const double a = i * 2.0 * M_PI / 37.0;
+    const double x = 10.0 * std::cos(a), y = 10.0 * std::sin(a);
+    prog << "G3 X" << x << " Y" << y << " I" << -10.0 * std::cos(a0) << " J" << -10.0 * std::sin(a0)
+         << "\n";
+    a0 = a;
+  }
+  const PartProgram p = run(prog.str());
+  ASSERT_EQ(p.moves.size(), 38u);
+  for (std::size_t i = 1; i + 1 < p.moves.size(); ++i) {
+    EXPECT_LT((p.moves[i].segment.end() - p.moves[i + 1].segment.start()).norm(), 1e-15);
+    EXPECT_NEAR(p.moves[i].segment.radius(), 0.01, 2e-7) << "line " << p.moves[i].line;
+  }
+  EXPECT_LT((p.moves.back().segment.end() - Eigen::Vector3d(0.01, 0.0, 0.0)).norm(), 1e-15);
+}
+
+TEST(PartProgram, EventsBetweenTheMoves) {
+  const PartProgram p =
+      run("G21 F1000\nS12000 M3\nM8\nG1 X1\nG4 P0.5\nM0\nG1 X2\nM1\n(MSG, half way)\nM64 P3\nM5 "
+          "M9\nM30\n");
+  std::vector<std::string> kinds;
+  for (const ProgramEvent& e : p.events) kinds.push_back(e.kind);
+  const auto find = [&](const std::string& k) {
+    for (const ProgramEvent& e : p.events)
+      if (e.kind == k) return e;
+    ADD_FAILURE() << "no " << k << " event";
+    return ProgramEvent{};
+  };
+  EXPECT_EQ(find("spindle").line, 2);
+  EXPECT_EQ(find("spindle").before_move, 0u);
+  EXPECT_TRUE(has(find("spindle").text, "S12000"));
+  EXPECT_EQ(find("coolant").line, 3);
+  const ProgramEvent dwell = find(ProgramEvent::kDwell);
+  EXPECT_EQ(dwell.seconds, 0.5);
+  EXPECT_EQ(dwell.before_move, 1u);
+  EXPECT_EQ(find(ProgramEvent::kPause).line, 6);
+  EXPECT_EQ(find(ProgramEvent::kPause).before_move, 1u);
+  EXPECT_EQ(find(ProgramEvent::kOptionalPause).before_move, 2u);
+  EXPECT_EQ(find("message").text, "half way");
+  EXPECT_EQ(find("output").line, 10);
+  EXPECT_EQ(find(ProgramEvent::kEnd).line, 12);
+}
+
+TEST(PartProgram, TheCellsAxes) {
+  ProgramOptions two;
+  two.axes = 2;
+  int line = 0;
+  std::string why = refusal("G21 F100\nG1 X1\nG0 Z5\nG1 X2\n", two, helper(), &line);
+  EXPECT_EQ(line, 3) << why;
+  EXPECT_TRUE(has(why, "moves Z, which this cell (axes X Y) does not have")) << why;
+  two.ignore_axes = "z";
+  const PartProgram p = run("G21 F100\nG1 X1\nG0 Z5\nG1 X2 Z-1\n", two);
+  ASSERT_EQ(p.moves.size(), 2u) << "the Z move left out";
+  EXPECT_EQ(p.moves[1].segment.end(), Eigen::Vector3d(0.002, 0, 0));
+  why = refusal("G21 F100\nG1 X1 A90\n", {}, helper(), &line);
+  EXPECT_EQ(line, 2);
+  EXPECT_TRUE(has(why, "moves A")) << why;
+  two.ignore_axes = "Q";
+  EXPECT_TRUE(has(refusal("G1 X1 F1\n", two), "ignore_axes: 'Q' is not an axis letter"));
+}
+
+TEST(PartProgram, ErrorsNameTheLineAndSayWhatTheInterpreterSays) {
+  int line = 0;
+  std::string why = refusal("G21 F100\nG1 X10 Y3\nG3 X0 Y0 I-5 J0\n", {}, helper(), &line);
+  EXPECT_EQ(line, 3) << why;
+  EXPECT_TRUE(has(why, "Radius to end of arc differs from radius to start")) << why;
+  EXPECT_TRUE(has(why, "(G3 X0 Y0 I-5 J0)")) << why;
+  why = refusal("G21 F100\nG1 X1\nG1 X2 Q5\n", {}, helper(), &line);
+  EXPECT_EQ(line, 3) << why;
+  why = refusal("G21 F100\nG38.2 Z-5\n", {}, helper(), &line);
+  EXPECT_EQ(line, 2) << why;
+  EXPECT_TRUE(has(why, "probing needs a probe input")) << why;
+  why = refusal("G21 F100\nG1 X1\nG2 X1 Y0 Z-3 I1 J0\n", {}, helper(), &line);
+  EXPECT_EQ(line, 3) << why;
+  EXPECT_TRUE(has(why, "helical arcs")) << why;
+}
+
+TEST(PartProgram, AProgramThatDoesNotEndIsStopped) {
+  InterpreterOptions quick = helper();
+  quick.timeout = 1.0;
+  EXPECT_TRUE(
+      has(refusal("#1=0\no1 while [1]\n#1=[#1+1]\no1 endwhile\n", {}, quick), "ran longer than"));
+  quick.timeout = 20.0;
+  quick.max_output = 1 << 20;
+  EXPECT_TRUE(has(refusal("G21 F100\no1 while [1]\nG1 X1\nG1 X0\no1 endwhile\n", {}, quick),
+                  "more than 1 MiB of moves"));
+  quick.interpreter = "/nonexistent/pmfbc_rs274";
+  EXPECT_TRUE(has(refusal("G1 X1 F1\n", {}, quick), "did not run"));
+}
+
+TEST(PartProgram, RecordsThatDoNotParseAreRefusedWithTheLine) {
+  const auto bad = [](const std::string& records, const std::string& part) {
+    std::istringstream in(records);
+    try {
+      readCanonical(in, {});
+      ADD_FAILURE() << "accepted: " << records;
+    } catch (const ProgramError& e) {
+      EXPECT_TRUE(has(e.what(), part)) << e.what();
+    }
+  };
+  bad("line 4 feed -1 0 0 0 0 0 0 0 0 0\n", "line 4: the feed must be finite and > 0");
+  bad("line 4 feed nan 0 0 0 0 0 0 0 0 0\n", "line 4: a move record without its feed");
+  bad("line 5 feed 1 0.1 0 0\n", "line 5: a move record without its nine coordinates");
+  bad("arc 6 feed 1 XW 1 0 0 0 0 0 0 0 0 0 0 0 0\n", "line 6: an arc in an unknown plane");
+  bad("line 7 feed 1 inf 0 0 0 0 0 0 0 0\n", "line 7: a move record without its nine");
+  bad("bogus 8\n", "line 8: an unknown record 'bogus'");
+  bad("error 9 something the interpreter said\n", "line 9: something the interpreter said");
+}
+
+// A program with lines and arcs, sampled at 1 kHz: limits on every sample, at rest on the
+// programmed points at the end.
+TEST(PartProgram, AProgramRunsWithinTheLimits) {
+  const PartProgram p =
+      run("G21 G1 X10 F3000\nG3 X20 Y10 I0 J10\nG1 Y20\nG2 X10 Y30 R-10\nG1 X0 Y0\n");
+  std::vector<Segment> segs;
+  std::vector<double> feeds;
+  for (const ProgramMove& g : p.moves) {
+    segs.push_back(g.segment);
+    feeds.push_back(g.feed);
+  }
+  const MotionLimits l{0.05, 1.0, 20.0};
+  const Trajectory tr(segs, l, 1e-3, feeds);
+  const test::Samples x = test::sample(tr);
+  test::expectWithinLimits(x, test::Bounds{0.05, 1.0, 20.0, PathLimits{}}, 1e-3);
+  EXPECT_EQ((x.p.back() - Eigen::Vector3d::Zero()).norm(), 0.0);
+  for (const Segment& s : segs) EXPECT_LT(tr.distance(s.end()), 1e-15);
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
