@@ -164,6 +164,8 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_cell_stops.cpp ${catkin_LIBRARIES})
   pmfbc_add_rostest_gtest(test_two_cells test/rostest/two_cells.test
     test/rostest/test_two_cells.cpp ${catkin_LIBRARIES})
+  pmfbc_add_rostest_gtest(test_three_axis test/rostest/three_axis.test
+    test/rostest/test_three_axis.cpp ${catkin_LIBRARIES})
 
   # The ROS layer's threading pieces, on roscpp's callback interfaces, and its message pool.
   foreach(name test_serial_inline_queue test_deferred_wakes test_message_pool

@@ -11,4 +11,5 @@ geometry_msgs/Point center   # [m] arc
 uint8 plane                  # arc
 bool ccw                     # arc: counter-clockwise seen from the plane's positive normal
 float64 sweep                # [rad] arc, > 0 (2 pi = full circle)
+float64 rise                 # [m] arc: along the plane's normal over the sweep (a helix; 0: none)
 float64 feed                 # [m/s] as programmed

@@ -17,7 +17,8 @@ PathIndex indexOf(std::vector<Segment> path) {
 
 ContourMetrics::ContourMetrics(std::vector<Segment> path) : index_(indexOf(std::move(path))) {
   const std::vector<Segment>& p = index_.segments();
-  circle_ = p.size() == 1 && p[0].isArc() && p[0].sweep() >= 2.0 * M_PI - 1e-12;
+  circle_ =
+      p.size() == 1 && p[0].isArc() && p[0].sweep() >= 2.0 * M_PI - 1e-12 && p[0].rise() == 0.0;
   rmin_ = std::numeric_limits<double>::infinity();
   rmax_ = 0.0;
 }

@@ -36,14 +36,14 @@ Segment Segment::line(const Eigen::Vector3d& start, const Eigen::Vector3d& end) 
 }
 
 Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center, double sweep,
-                     bool ccw, Plane plane, const std::optional<Eigen::Vector3d>& end) {
-  if (!start.allFinite() || !center.allFinite() || !std::isfinite(sweep))
-    throw DesignError("arc: non-finite start, center or sweep");
+                     bool ccw, Plane plane, const std::optional<Eigen::Vector3d>& end,
+                     double rise) {
+  if (!start.allFinite() || !center.allFinite() || !std::isfinite(sweep) || !std::isfinite(rise))
+    throw DesignError("arc: non-finite start, center, sweep or rise");
   const Eigen::Vector3d n = normalOf(plane);
   const Eigen::Vector3d r = start - center;
   if (std::abs(r.dot(n)) > 1e-12 * std::max(1.0, r.norm()))
-    throw DesignError(
-        "arc: start and center are not in the arc's plane (helices are not supported)");
+    throw DesignError("arc: start and center are not in the arc's plane");
   const double radius = r.norm();
   if (!(radius > 0.0)) throw DesignError("arc: radius must be > 0");
   if (!(sweep > 0.0) || sweep > 2.0 * M_PI + 1e-12)
@@ -58,11 +58,13 @@ Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center
   s.plane_ = plane;
   s.u_ = r / radius;
   s.v_ = (ccw ? 1.0 : -1.0) * n.cross(s.u_);
-  s.length_ = radius * sweep;
-  s.end_ = center + radius * (std::cos(sweep) * s.u_ + std::sin(sweep) * s.v_);
+  s.n_ = n;
+  s.rise_ = rise;
+  s.length_ = rise == 0.0 ? radius * sweep : std::hypot(radius * sweep, rise);
+  s.end_ = center + radius * (std::cos(sweep) * s.u_ + std::sin(sweep) * s.v_) + rise * n;
   if (!s.end_.allFinite() || !std::isfinite(s.length_))
     throw DesignError("arc: the end point or the length is not finite");
-  if (sweep >= 2.0 * M_PI) s.end_ = start;  // a full circle closes exactly
+  if (sweep >= 2.0 * M_PI) s.end_ = start + rise * n;  // a full turn closes exactly
   if (end) {
     if ((*end - s.end_).norm() > 1e-9)
       throw DesignError("arc: the end point does not lie at the sweep");
@@ -71,12 +73,17 @@ Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center
   return s;
 }
 
+double Segment::angleAt(double s) const {
+  return rise_ == 0.0 ? s / radius_ : s / length_ * sweep_;
+}
+
 Eigen::Vector3d Segment::point(double s) const {
   if (s >= length_) return end_;
   s = std::clamp(s, 0.0, length_);
   if (!arc_) return origin_ + s * u_;
-  const double phi = s / radius_;
-  return center_ + radius_ * (std::cos(phi) * u_ + std::sin(phi) * v_);
+  const double phi = angleAt(s);
+  const Eigen::Vector3d p = center_ + radius_ * (std::cos(phi) * u_ + std::sin(phi) * v_);
+  return rise_ == 0.0 ? p : Eigen::Vector3d(p + (phi / sweep_) * rise_ * n_);
 }
 
 void Segment::bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
@@ -100,8 +107,53 @@ void Segment::bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
 
 Eigen::Vector3d Segment::tangent(double s) const {
   if (!arc_) return u_;
-  const double phi = std::clamp(s, 0.0, length_) / radius_;
-  return -std::sin(phi) * u_ + std::cos(phi) * v_;
+  const double phi = angleAt(std::clamp(s, 0.0, length_));
+  const Eigen::Vector3d t = -std::sin(phi) * u_ + std::cos(phi) * v_;
+  if (rise_ == 0.0) return t;
+  return (radius_ * sweep_ * t + rise_ * n_) / length_;
+}
+
+// On a helix, the squared distance from p at angle phi is
+//   f(phi) = a^2 + b^2 + R^2 - 2 R (a cos phi + b sin phi) + (h - k phi)^2,
+// (a, b, h: p - c along u, v, n; k = rise / sweep): sampled every 1/64 of a turn, every local
+// minimum of the samples (and both ends) refined by golden-section search in its bracket.
+double Segment::nearestAngle(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d q = p - center_;
+  const double a = q.dot(u_), b = q.dot(v_), h = q.dot(n_);
+  const double k = rise_ / sweep_;
+  const auto f = [&](double phi) {
+    const double dh = h - k * phi;
+    return -2.0 * radius_ * (a * std::cos(phi) + b * std::sin(phi)) + dh * dh;
+  };
+  const int n = std::max(8, static_cast<int>(std::ceil(sweep_ / (2.0 * M_PI) * 64.0)));
+  const double step = sweep_ / n;
+  std::vector<double> v(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) v[static_cast<std::size_t>(i)] = f(i * step);
+  double best_phi = 0.0, best = v[0];
+  for (int i = 0; i <= n; ++i) {
+    const double here = v[static_cast<std::size_t>(i)];
+    const bool left = i == 0 || here <= v[static_cast<std::size_t>(i - 1)];
+    const bool right = i == n || here <= v[static_cast<std::size_t>(i + 1)];
+    if (!left || !right) continue;
+    double lo = std::max(0.0, (i - 1) * step), hi = std::min(sweep_, (i + 1) * step);
+    constexpr double kGolden = 0.6180339887498949;
+    double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
+    double f1 = f(x1), f2 = f(x2);
+    for (int it = 0; it < 100 && hi - lo > 1e-15; ++it) {
+      if (f1 <= f2) {
+        hi = x2, x2 = x1, f2 = f1;
+        x1 = hi - kGolden * (hi - lo), f1 = f(x1);
+      } else {
+        lo = x1, x1 = x2, f1 = f2;
+        x2 = lo + kGolden * (hi - lo), f2 = f(x2);
+      }
+    }
+    for (double x : {lo, hi, 0.5 * (lo + hi), i * step}) {
+      const double fx = f(std::clamp(x, 0.0, sweep_));
+      if (fx < best) best = fx, best_phi = std::clamp(x, 0.0, sweep_);
+    }
+  }
+  return best_phi;
 }
 
 double Segment::distance(const Eigen::Vector3d& p) const {
@@ -109,6 +161,7 @@ double Segment::distance(const Eigen::Vector3d& p) const {
     const double t = std::clamp((p - origin_).dot(u_), 0.0, length_);
     return (p - (origin_ + t * u_)).norm();
   }
+  if (rise_ != 0.0) return (p - closest(p)).norm();
   const Eigen::Vector3d q = p - center_;
   const double a = q.dot(u_);
   const double b = q.dot(v_);
@@ -123,6 +176,7 @@ double Segment::distance(const Eigen::Vector3d& p) const {
 
 Eigen::Vector3d Segment::closest(const Eigen::Vector3d& p) const {
   if (!arc_) return origin_ + std::clamp((p - origin_).dot(u_), 0.0, length_) * u_;
+  if (rise_ != 0.0) return point(nearestAngle(p) / sweep_ * length_);
   const Eigen::Vector3d q = p - center_;
   const double a = q.dot(u_);
   const double b = q.dot(v_);

@@ -8,12 +8,17 @@
 namespace pmfbc_motion {
 namespace {
 
-// The machine axes an arc in `plane` moves.
-std::array<int, 2> planeAxes(const Segment& arc) {
-  const Eigen::Vector3d n = (arc.start() - arc.center()).cross(arc.tangent(0.0));
-  if (std::abs(n.x()) > std::abs(n.y()) && std::abs(n.x()) > std::abs(n.z())) return {1, 2};
-  if (std::abs(n.y()) > std::abs(n.z())) return {0, 2};
-  return {0, 1};
+// The machine axes an arc turns in, and the normal one (a helix rises along it).
+std::array<int, 3> planeAxes(const Segment& arc) {
+  switch (arc.plane()) {
+    case Plane::kYZ:
+      return {1, 2, 0};
+    case Plane::kZX:
+      return {0, 2, 1};
+    case Plane::kXY:
+      break;
+  }
+  return {0, 1, 2};
 }
 
 PathLimits fromMotion(const MotionLimits& l) {
@@ -44,7 +49,7 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
       amax = std::min(amax, l.axis_acceleration[i] / t[i]);
     }
   } else {
-    const std::array<int, 2> ax = planeAxes(s);
+    const std::array<int, 3> ax = planeAxes(s);
     const double va = std::min(l.axis_velocity[ax[0]], l.axis_velocity[ax[1]]);
     const double aa = std::min(l.axis_acceleration[ax[0]], l.axis_acceleration[ax[1]]);
     vmax = va;
@@ -52,6 +57,13 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
       vmax = std::min(vmax, std::sqrt(0.5 * aa * s.radius()));
       const double centripetal = vmax * vmax / s.radius();
       amax = std::min(amax, std::sqrt(aa * aa - centripetal * centripetal));
+    }
+    // A helix: the normal axis moves |rise| / length of the path, at a constant share of the
+    // speed (the in-plane share is below 1: the bounds above hold with room).
+    const double t_n = std::abs(s.rise()) / s.length();
+    if (t_n > 1e-12) {
+      vmax = std::min(vmax, l.axis_velocity[ax[2]] / t_n);
+      amax = std::min(amax, l.axis_acceleration[ax[2]] / t_n);
     }
   }
   SegmentLimits out;

@@ -191,18 +191,18 @@ class Reader {
       fail(std::string("an arc in the ") + kLetters[a] + kLetters[b] + " plane moves " +
            (ignored_[a] ? kLetters[a] : kLetters[b]) + ", which is ignored: no path is left");
     const Eigen::Vector3d from = position();
-    Eigen::Vector3d end = target(to);
-    if (std::abs(end[n] - from[n]) > kSame && !ignored_[n])
-      fail("helical arcs (an arc that also moves " + std::string(1, kLetters[n]) +
-           ") are not supported yet");
-    end[n] = from[n];
+    const Eigen::Vector3d end = target(to);
     centre[n] = from[n];
+    // A helix rises uniformly along the normal over every turn and the rest.
+    const double rise = std::abs(end[n] - from[n]) > 1e-12 ? end[n] - from[n] : 0.0;
     here_ = to;
     at_ = end;
     // The centre onto the chord's perpendicular bisector, nearest to where it was programmed.
-    const Eigen::Vector3d chord = end - from;
+    Eigen::Vector3d chord = end - from;
+    chord[n] = 0.0;
     if (chord.norm() > 1e-12) {
-      const Eigen::Vector3d mid = 0.5 * (from + end);
+      Eigen::Vector3d mid = 0.5 * (from + end);
+      mid[n] = from[n];
       const Eigen::Vector3d u = chord / chord.norm();
       centre -= (centre - mid).dot(u) * u;
     }
@@ -215,10 +215,16 @@ class Reader {
     while (sweep <= 0.0) sweep += 2.0 * M_PI;
     while (sweep > 2.0 * M_PI) sweep -= 2.0 * M_PI;
     if (chord.norm() <= 1e-12) sweep = 2.0 * M_PI;
+    const double per_radian = rise / (2.0 * M_PI * full_turns + sweep);
     try {
-      for (int t = 0; t < full_turns; ++t)
-        add(Segment::arc(from, centre, 2.0 * M_PI, ccw, plane), f);
-      add(Segment::arc(from, centre, sweep, ccw, plane, end), f);
+      Eigen::Vector3d at = from;
+      Eigen::Vector3d c = centre;
+      for (int t = 0; t < full_turns; ++t) {
+        add(Segment::arc(at, c, 2.0 * M_PI, ccw, plane, std::nullopt, 2.0 * M_PI * per_radian), f);
+        at = program_.moves.back().segment.end();
+        c[n] = at[n];
+      }
+      add(Segment::arc(at, c, sweep, ccw, plane, end, end[n] - at[n]), f);
     } catch (const DesignError& e) {
       fail(e.what());
     }

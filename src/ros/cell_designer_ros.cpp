@@ -305,8 +305,10 @@ std::string CellDesignerRos::outOfRange(const CellDesignerConfig& c) {
     msg << name << " must be in [" << lo << ", " << hi << "], got " << v;
     return msg.str();
   };
+  // alpha's sign is that of the product of the axes' B^u(1) (the loop gain alpha prod B^u(1) > 0):
+  // negative with a Z axis of config/dyna1007_3axis.yaml. Its size is bounded.
   for (const std::string& why :
-       {range("alpha", c.alpha, 1e-9, 1.0),
+       {range("|alpha|", std::abs(c.alpha), 1e-9, 1.0),
         range("unacceptable_zero_radius", c.unacceptable_zero_radius, 0.01, 1.0),
         range("lpf_order", c.lpf_order, 1, 12), range("lpf_cutoff", c.lpf_cutoff, 1.0, 3000.0),
         range("zpetc_terms", c.zpetc_terms, 0, 10), range("zpetc_band", c.zpetc_band, 1.0, 3000.0)})

@@ -35,6 +35,7 @@ PathSegment toMsg(const Segment& s, double feed) {
                                         : PathSegment::PLANE_YZ;
     m.ccw = s.ccw();
     m.sweep = s.sweep();
+    m.rise = s.rise();
   }
   return m;
 }
@@ -48,7 +49,8 @@ Segment fromMsg(const PathSegment& m) {
   const Plane plane = m.plane == PathSegment::PLANE_XY   ? Plane::kXY
                       : m.plane == PathSegment::PLANE_ZX ? Plane::kZX
                                                          : Plane::kYZ;
-  return Segment::arc(vector(m.start), vector(m.center), m.sweep, m.ccw, plane, vector(m.end));
+  return Segment::arc(vector(m.start), vector(m.center), m.sweep, m.ccw, plane, vector(m.end),
+                      m.rise);
 }
 
 nav_msgs::Path displayPath(const std::vector<Segment>& segments, const std::string& frame_id,

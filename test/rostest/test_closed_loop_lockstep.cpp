@@ -350,7 +350,7 @@ TEST(ClosedLoopLockstep, NodeletsEqualTheCoreSimulationAndSwitchTogether) {
       << "the parameters return to the design in force (case v's alpha)";
   // Out of its range (dynamic_reconfigure would clamp 0 to 1e-9 and design it):
   // refused, and back to the design in force too.
-  for (const double wrong : {0.0, -1.0, 1e-30}) {
+  for (const double wrong : {0.0, -2.0, 1e-30}) {
     rc.request.config.doubles[0].value = wrong;
     ASSERT_TRUE(ros::service::call("/cell/designer/set_parameters", rc));
     for (const auto& d : rc.response.config.doubles)

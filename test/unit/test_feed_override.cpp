@@ -115,6 +115,22 @@ TEST(FeedOverride, PerAxisLimitsHoldOnLinesArcsAndAProgramAtAnyOverride) {
       test::expectWithinLimits(x, test::Bounds{sl.max_velocity, 1.0, 20.0, l}, kTs);
     }
   }
+  // A steep helix (0.2 m up in one turn of 30 mm): its normal axis Z is capped like a line's.
+  PathLimits lz;
+  lz.axis_velocity = Eigen::Vector3d(0.1, 0.1, 0.02);
+  lz.axis_acceleration = Eigen::Vector3d(1.0, 1.0, 0.1);
+  const Segment helix = Segment::arc(Eigen::Vector3d(0.03, 0.0, 0.0), Eigen::Vector3d::Zero(),
+                                     2.0 * M_PI, true, Plane::kXY, std::nullopt, 0.2);
+  const Trajectory th({helix}, {kFeed}, lz, kTs);
+  EXPECT_LT(th.limits().front().motion.velocity, 0.02 / (0.2 / helix.length()) + 1e-15);
+  for (const double scale : {1.0, 1.5}) {
+    const test::Samples x = test::sample(th, [&](TrajectoryRunner& r, std::int64_t k) {
+      if (k == 100) r.setOverride(scale);
+    });
+    test::expectWithinLimits(x, test::Bounds{th.limits().front().max_velocity, 1.0, 20.0, lz},
+                             kTs);
+    EXPECT_LT((x.p.back() - helix.end()).norm(), 1e-15);
+  }
   const Trajectory p = program();
   PathLimits axes;
   axes.axis_velocity = Eigen::Vector3d(0.1, 0.08, 0.1);

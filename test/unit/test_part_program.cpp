@@ -263,9 +263,30 @@ TEST(PartProgram, ErrorsNameTheLineAndSayWhatTheInterpreterSays) {
   why = refusal("G21 F100\nG38.2 Z-5\n", {}, helper(), &line);
   EXPECT_EQ(line, 2) << why;
   EXPECT_TRUE(has(why, "probing needs a probe input")) << why;
-  why = refusal("G21 F100\nG1 X1\nG2 X1 Y0 Z-3 I1 J0\n", {}, helper(), &line);
-  EXPECT_EQ(line, 3) << why;
-  EXPECT_TRUE(has(why, "helical arcs")) << why;
+}
+
+// A helical entry: two turns down 2 mm, each a helix of 1 mm, ending exactly on the program's
+// point.
+TEST(PartProgram, HelicalArcs) {
+  const PartProgram p = run("G21 G90 F600\nG0 X10 Y0 Z0\nG3 X10 Y0 Z-2 I-10 J0 P2\nM2\n");
+  ASSERT_EQ(p.moves.size(), 3u);
+  for (std::size_t i : {1u, 2u}) {
+    const Segment& h = p.moves[i].segment;
+    EXPECT_NEAR(h.rise(), -0.001, 1e-15);
+    EXPECT_NEAR(h.sweep(), 2.0 * M_PI, 1e-12);
+    EXPECT_NEAR(h.length(), std::hypot(2.0 * M_PI * 0.01, 0.001), 1e-15);
+    const Eigen::Vector3d half = h.point(h.length() / 2.0);
+    EXPECT_LT((half - Eigen::Vector3d(-0.01, 0.0, h.start().z() - 0.0005)).norm(), 1e-15);
+  }
+  EXPECT_LT((p.moves[2].segment.start() - p.moves[1].segment.end()).norm(), 1e-15);
+  EXPECT_EQ(p.moves[2].segment.end(), Eigen::Vector3d(0.01, 0.0, -0.002));
+  // On a 2-axis cell with Z left out, the same program is two full circles.
+  ProgramOptions two;
+  two.axes = 2;
+  two.ignore_axes = "Z";
+  const PartProgram flat = run("G21 G90 F600\nG0 X10 Y0 Z0\nG3 X10 Y0 Z-2 I-10 J0 P2\nM2\n", two);
+  ASSERT_EQ(flat.moves.size(), 3u);
+  EXPECT_EQ(flat.moves[2].segment.rise(), 0.0);
 }
 
 TEST(PartProgram, AProgramThatDoesNotEndIsStopped) {

@@ -88,6 +88,61 @@ TEST(Path, SegmentsAndExactDistances) {
       DesignError);
 }
 
+// A helix (an arc rising along its plane's normal): length, points, tangent as the derivative, its
+// box around every point, and the distance against a brute-force search over the angle.
+TEST(Path, HelixPointsTangentBoundsAndDistance) {
+  const Eigen::Vector3d start(0.01, 0.0, 0.0);
+  for (const Plane plane : {Plane::kXY, Plane::kZX, Plane::kYZ}) {
+    SCOPED_TRACE(static_cast<int>(plane));
+    // Start and centre in the plane: centre 10 mm away along an in-plane axis.
+    const Eigen::Vector3d n = plane == Plane::kXY   ? Eigen::Vector3d::UnitZ()
+                              : plane == Plane::kZX ? Eigen::Vector3d::UnitY()
+                                                    : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d in =
+        plane == Plane::kYZ ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d s0 = 0.01 * in, c = Eigen::Vector3d::Zero();
+    const double sweep = 1.5 * M_PI, rise = -0.004;
+    const Segment h = Segment::arc(s0, c, sweep, false, plane, std::nullopt, rise);
+    EXPECT_NEAR(h.length(), std::hypot(0.01 * sweep, rise), 1e-15);
+    EXPECT_NEAR((h.end() - s0).dot(n), rise, 1e-15);
+    Eigen::Vector3d lo, hi;
+    h.bounds(&lo, &hi);
+    const double ds = 1e-7;
+    for (int i = 1; i < 200; ++i) {
+      const double s = h.length() * i / 200.0;
+      const Eigen::Vector3d p = h.point(s);
+      EXPECT_NEAR(((p - c) - (p - c).dot(n) * n).norm(), 0.01, 1e-15) << "on the cylinder";
+      EXPECT_NEAR((p - s0).dot(n), rise * s / h.length(), 1e-15) << "rising uniformly";
+      const Eigen::Vector3d d = (h.point(s + ds) - h.point(s - ds)) / (2.0 * ds);
+      EXPECT_LT((d - h.tangent(s)).norm(), 1e-6);
+      EXPECT_NEAR(h.tangent(s).norm(), 1.0, 1e-15);
+      for (int j = 0; j < 3; ++j) {
+        EXPECT_GE(p[j], lo[j] - 1e-15);
+        EXPECT_LE(p[j], hi[j] + 1e-15);
+      }
+    }
+    // Points around it: the distance against the nearest of a million samples (2.4 nm apart).
+    std::uint64_t state = 12345;
+    const auto uniform = [&] {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return static_cast<double>(state >> 11) / 9007199254740992.0;
+    };
+    for (int t = 0; t < 20; ++t) {
+      const Eigen::Vector3d p(0.03 * (uniform() - 0.5), 0.03 * (uniform() - 0.5),
+                              0.03 * (uniform() - 0.5));
+      double brute = std::numeric_limits<double>::infinity();
+      for (int i = 0; i <= 1000000; ++i)
+        brute = std::min(brute, (p - h.point(h.length() * i / 1e6)).norm());
+      EXPECT_LE(h.distance(p), brute + 1e-15);
+      EXPECT_NEAR(h.distance(p), brute, 1e-12);
+      EXPECT_NEAR((h.closest(p) - p).norm(), h.distance(p), 1e-15);
+    }
+  }
+  EXPECT_THROW(Segment::arc(start, Eigen::Vector3d::Zero(), 1.0, true, Plane::kXY, std::nullopt,
+                            std::nan("")),
+               DesignError);
+}
+
 // An arc's box includes its extremes between the end points; a path leaving the travel is found
 // with its segment, and an axis that starts outside may come back in but not go further out.
 TEST(Path, BoundsAndTheTravel) {

@@ -1,7 +1,8 @@
 // Contour primitives of a part program: a straight line or a circular arc (CW or CCW, up to a full
-// circle) in the XY, ZX or YZ plane (G17, G18, G19), positions in m. A segment is parametrised by
-// its arc length s in [0, length()]; distance() is the exact shortest distance from a point to it
-// (what the contour-error monitor reports).
+// turn) in the XY, ZX or YZ plane (G17, G18, G19), or a helix (such an arc rising uniformly along
+// the plane's normal), positions in m. A segment is parametrised by its arc length s in
+// [0, length()]; distance() is the exact shortest distance from a point to it (what the
+// contour-error monitor reports; on a helix, to the rounding of a bounded 1-D minimisation).
 #pragma once
 
 #include <Eigen/Dense>
@@ -16,13 +17,14 @@ class Segment {
  public:
   // Throws DesignError for a zero-length line or a radius that is not > 0.
   static Segment line(const Eigen::Vector3d& start, const Eigen::Vector3d& end);
-  // From `start` around `center` by `sweep` [rad] (> 0; 2 pi = a full circle), counter-clockwise
-  // seen from the plane's positive normal when `ccw`. A helical offset along the normal is
-  // not supported: start and center must lie in one plane. `end`, when given (a programmed end
-  // point), is where point(length()) lands exactly; it must agree with the sweep to 1e-9 m.
+  // From `start` around `center` by `sweep` [rad] (> 0; 2 pi = a full turn), counter-clockwise
+  // seen from the plane's positive normal when `ccw`, rising by `rise` [m] along that normal over
+  // the sweep (0: a circular arc). Start and center lie in one plane. `end`, when given (a
+  // programmed end point), is where point(length()) lands exactly; it must agree with the sweep
+  // to 1e-9 m.
   static Segment arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center, double sweep,
                      bool ccw, Plane plane,
-                     const std::optional<Eigen::Vector3d>& end = std::nullopt);
+                     const std::optional<Eigen::Vector3d>& end = std::nullopt, double rise = 0.0);
 
   bool isArc() const { return arc_; }
   double length() const { return length_; }
@@ -37,12 +39,16 @@ class Segment {
   Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
   double radius() const { return radius_; }
   double sweep() const { return sweep_; }  // arc [rad]
+  double rise() const { return rise_; }    // arc [m] along the plane's normal (a helix)
   bool ccw() const { return ccw_; }        // arc
   Plane plane() const { return plane_; }   // arc
   const Eigen::Vector3d& center() const { return center_; }
 
  private:
   Segment() = default;
+  double angleAt(double s) const;  // arc: the angle turned at arc length s
+  // Arc: the angle in [0, sweep] of the point nearest to p.
+  double nearestAngle(const Eigen::Vector3d& p) const;
   bool arc_ = false;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // line start, or arc center
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
@@ -51,6 +57,8 @@ class Segment {
       Eigen::Vector3d::UnitY();  // arc: u rotated by +90 deg in the direction of travel
   double radius_ = 0.0;
   double sweep_ = 0.0;
+  double rise_ = 0.0;
+  Eigen::Vector3d n_ = Eigen::Vector3d::UnitZ();  // arc: the plane's normal
   bool ccw_ = true;
   Plane plane_ = Plane::kXY;
   double length_ = 0.0;

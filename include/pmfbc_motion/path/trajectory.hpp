@@ -30,8 +30,9 @@ struct PathLimits {
 // min v_i / |t_i| and the tangential acceleration at min a_i / |t_i|. On an arc, an axis's
 // velocity is at most the path speed and its acceleration at most sqrt(a_t^2 + (v^2/R)^2): the
 // speed is capped so that the centripetal part v^2/R stays within half of the smallest axis
-// acceleration of the plane, and the tangential acceleration at sqrt(a^2 - (v_cap^2/R)^2). The
-// caps hold for any speed up to max_velocity, so a feed override cannot break them.
+// acceleration of the plane, and the tangential acceleration at sqrt(a^2 - (v_cap^2/R)^2); on a
+// helix the normal axis moves |rise| / length of the path and is capped as on a line. The caps
+// hold for any speed up to max_velocity, so a feed override cannot break them.
 struct SegmentLimits {
   MotionLimits motion;  // velocity = min(feed, max_velocity)
   double feed;          // as programmed [m/s]

@@ -9,8 +9,8 @@
 // in `ignore_axes` (its coordinates are then left out of the path). Arcs: the interpreter has
 // checked the start and end radii (within its own tolerance); the centre is moved onto the
 // perpendicular bisector of the chord (by at most half the radius difference), so the arc runs
-// exactly from the start to the programmed end. Arcs of more than a turn (G2 P) become full circles
-// and the rest.
+// exactly from the start to the programmed end. Arcs of more than a turn (G2 P) become full turns
+// and the rest; an arc that also moves the plane's normal axis is a helix, rising uniformly.
 #pragma once
 
 #include <Eigen/Dense>
@@ -84,7 +84,7 @@ struct ProgramOptions {
 //   event <l> <kind> <text>
 //   error <l> <text>
 // Throws ProgramError (the line and why) for an error record, a move of an axis the cell does not
-// have, a record that does not parse, or an arc the path cannot take (helical: not yet).
+// have, a record that does not parse, or an arc the path cannot take.
 PartProgram readCanonical(std::istream& records, const ProgramOptions& options);
 
 struct InterpreterOptions {
