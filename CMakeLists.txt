@@ -38,6 +38,7 @@ add_message_files(FILES
   PartProgramEvent.msg
   PathSegment.msg
   PmfbcState.msg
+  ProgramProgress.msg
   ProgrammedPath.msg
   TrajectoryEvent.msg
   ZpetcState.msg

@@ -63,6 +63,11 @@ target_compile_options(handoff_latency PRIVATE ${PMFBC_WARNINGS})
 add_executable(wake_floor ${PMFBC_ROOT}/benchmark/wake_floor.cpp)
 target_include_directories(wake_floor PRIVATE ${PMFBC_ROOT}/include)
 target_compile_options(wake_floor PRIVATE ${PMFBC_WARNINGS})
+# A part program from the request to a trajectory, by size (scripts/program_timing).
+add_executable(program_timing ${PMFBC_ROOT}/benchmark/program_timing.cpp)
+target_link_libraries(program_timing PRIVATE pmfbc_program)
+target_compile_options(program_timing PRIVATE ${PMFBC_WARNINGS})
+target_compile_definitions(program_timing PRIVATE PMFBC_RS274="$<TARGET_FILE:pmfbc_rs274>")
 # (c) of the pipeline latency: the core called directly in one thread, paced at 1 kHz (not a test).
 add_executable(pipeline_core ${PMFBC_ROOT}/benchmark/pipeline_core.cpp)
 target_link_libraries(pipeline_core PRIVATE pmfbc_config Threads::Threads)

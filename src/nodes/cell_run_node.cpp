@@ -4,6 +4,8 @@
 // waiting for each one's report (names in the node's namespace: the cell's). A line is followed by
 // the same line back (not reported), so a series of runs stays where it began. Exits 0 when every
 // report is complete, 1 otherwise; with required="true" in a launch file it ends the launch.
+// A program's M0/M1 is resumed at once (a headless run has nobody to press the button: the line is
+// printed), and a program running longer than 5 s of wall time prints its progress every 5 s.
 //
 // Parameters: ~cases (list of strings, [vi]); ~contours (list of "circle:<feed mm/min>" or
 // "line:<feed mm/min>", [circle:5000]): the paper's 30 mm circle (counter-clockwise from the 0 deg
@@ -14,9 +16,12 @@
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/ContourReport.h>
+#include <pmfbc_motion/PartProgramEvent.h>
+#include <pmfbc_motion/ProgramProgress.h>
 #include <pmfbc_motion/RunContour.h>
 #include <pmfbc_motion/SelectCase.h>
 #include <ros/ros.h>
+#include <std_srvs/Trigger.h>
 
 #include <cmath>
 #include <cstdio>
@@ -99,6 +104,17 @@ class CellRun {
           designs_[m->design_id] = *m;
           in_force_ = m->design_id;
         }));
+    subs_.push_back(nh_.subscribe<ProgramProgress>(
+        "trajectory/progress", 10, [this](const ProgramProgress::ConstPtr& m) { progress_ = *m; }));
+    subs_.push_back(nh_.subscribe<PartProgramEvent>(
+        "trajectory/program_events", 100, [this](const PartProgramEvent::ConstPtr& m) {
+          if (m->kind != PartProgramEvent::PAUSE) return;
+          std_srvs::Trigger t;
+          const bool ok = ros::service::call("trajectory/resume", t) && t.response.success;
+          std::printf("cell_run: line %u: %s: %s\n", m->line, m->text.c_str(),
+                      ok ? "resumed (a headless run does not wait)" : t.response.message.c_str());
+          std::fflush(stdout);
+        }));
   }
 
   bool run() {
@@ -164,7 +180,19 @@ class CellRun {
       return false;
     }
     const std::uint32_t id = r.response.contour_id;
-    if (!spinUntil([&] { return reports_.count(id) > 0; }, timeout_)) {
+    ros::WallTime shown = ros::WallTime::now();
+    const auto reported = [&] {
+      if (reports_.count(id) > 0) return true;
+      if (ros::WallTime::now() - shown > ros::WallDuration(5.0) && progress_.contour_id == id) {
+        shown = ros::WallTime::now();
+        std::printf("cell_run: %s: line %u, %.1f %% done, %.1f s of machine time left%s\n",
+                    progress_.name.c_str(), progress_.line, 100.0 * progress_.done,
+                    progress_.time_left, progress_.paused ? " (paused)" : "");
+        std::fflush(stdout);
+      }
+      return false;
+    };
+    if (!spinUntil(reported, timeout_)) {
       ROS_ERROR("cell_run: no report for contour %u within %.0f s", id, timeout_);
       return false;
     }
@@ -217,6 +245,7 @@ class CellRun {
   double timeout_ = 600.0;
   std::vector<ros::Subscriber> subs_;
   std::map<std::uint32_t, ContourReport> reports_;
+  ProgramProgress progress_;
   std::map<std::uint32_t, CellDesignCoefficients> designs_;
   std::uint32_t in_force_ = 0;
   std::uint64_t cycle_ = 0;

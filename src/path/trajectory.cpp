@@ -87,7 +87,9 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
     if (!(d >= 0.0) || !std::isfinite(d))
       throw DesignError("trajectory: a dwell must be finite and >= 0 s");
   double t = 0.0;
+  ends_.push_back(0.0);
   for (std::size_t i = 0; i < segments_.size(); ++i) {
+    ends_.push_back(ends_.back() + segments_[i].length());
     limits_.push_back(segmentLimits(segments_[i], feeds[i], limits));
     moves_.emplace_back(segments_[i].length(), limits_.back().motion);
     starts_.push_back(t + dwells_[i]);
@@ -117,10 +119,13 @@ Eigen::Vector3d Trajectory::at(std::int64_t k) const {
   return segments_[i].point(moves_[i].position(t - starts_[i]));
 }
 
-double Trajectory::length() const {
-  double l = 0.0;
-  for (const Segment& s : segments_) l += s.length();
-  return l;
+double Trajectory::plannedTimeAt(double s) const {
+  if (s <= 0.0) return 0.0;
+  if (s >= length()) return duration_;
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(ends_.begin(), ends_.end(), s) - ends_.begin()) - 1;
+  const double fraction = (s - ends_[i]) / segments_[i].length();
+  return starts_[i] + fraction * moves_[i].duration();
 }
 
 double Trajectory::distance(const Eigen::Vector3d& p) const {

@@ -3,6 +3,7 @@
 #include <nav_msgs/Path.h>
 #include <pmfbc_motion/AxisReference.h>
 #include <pmfbc_motion/PartProgramEvent.h>
+#include <pmfbc_motion/ProgramProgress.h>
 #include <pmfbc_motion/ProgrammedPath.h>
 #include <pmfbc_motion/TrajectoryEvent.h>
 
@@ -71,6 +72,7 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
   display_pub_ = nh_.advertise<nav_msgs::Path>("path_display", 1, true);
   event_pub_ = nh_.advertise<TrajectoryEvent>("trajectory/events", 10, true);
   program_event_pub_ = nh_.advertise<PartProgramEvent>("trajectory/program_events", 100);
+  progress_pub_ = nh_.advertise<ProgramProgress>("trajectory/progress", 10);
   pnh_.getParam("program_dirs", program_dirs_);
   typedParam(pnh_, "interpreter", interpreter_.interpreter, PMFBC_RS274);
   if (access(interpreter_.interpreter.c_str(), X_OK) != 0)
@@ -195,6 +197,8 @@ void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
     if (contour_) {
       r = contour_->runner->next();
       programEvents(cycle);
+      if ((cycle - contour_->start_cycle) % 100 == 0 || contour_->runner->done())
+        publishProgress(cycle);
       if (contour_->runner->done()) {
         hold_ = r;
         ++contours_done_;
@@ -395,6 +399,26 @@ void TrajectoryGeneratorRos::publishProgramEvent(const ProgramEvent& e, const st
   program_event_pub_.publish(m);
 }
 
+void TrajectoryGeneratorRos::publishProgress(std::uint64_t cycle) {
+  const Contour& c = *contour_;
+  auto m = boost::make_shared<ProgramProgress>();
+  m->contour_id = c.id;
+  m->name = c.name;
+  const std::size_t segments = c.trajectory->segments().size();
+  m->segment = static_cast<std::uint32_t>(c.runner->segment());
+  m->segments = static_cast<std::uint32_t>(segments);
+  if (!c.lines.empty())
+    m->line = static_cast<std::uint32_t>(
+        std::max(c.lines[std::min(c.runner->segment(), segments - 1)], 0));
+  const double s = c.runner->pathPosition();
+  m->done = c.runner->done() ? 1.0 : std::clamp(s / c.trajectory->length(), 0.0, 1.0);
+  m->elapsed = static_cast<double>(cycle - c.start_cycle) * c.trajectory->sampleTime();
+  m->time_left = c.runner->done() ? 0.0 : c.trajectory->duration() - c.trajectory->plannedTimeAt(s);
+  m->paused = c.runner->paused();
+  m->cycle = cycle;
+  progress_pub_.publish(m);
+}
+
 bool TrajectoryGeneratorRos::onResume(std_srvs::Trigger::Request&,
                                       std_srvs::Trigger::Response& res) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -531,6 +555,8 @@ void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrappe
   if (contour_ && !contour_->lines.empty()) {
     const std::size_t seg = std::min(contour_->runner->segment(), contour_->lines.size() - 1);
     stat.add("program line", contour_->lines[seg]);
+    stat.add("program done [%]",
+             100.0 * contour_->runner->pathPosition() / contour_->trajectory->length());
     stat.add("paused", contour_->runner->paused()
                            ? "yes, at line " + std::to_string(contour_->paused_line)
                            : "no");

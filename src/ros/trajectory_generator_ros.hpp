@@ -14,7 +14,8 @@
 //               latched: the exact geometry), path_display (nav_msgs/Path, latched, for rviz),
 //               trajectory/events (TrajectoryEvent, latched), trajectory/program_events
 //               (PartProgramEvent: a program's spindle, coolant, tool, pause, ... as the reference
-//               reaches them), /diagnostics
+//               reaches them), trajectory/progress (ProgramProgress: line, share done, time left,
+//               every 100 reference cycles), /diagnostics
 //   services    trajectory/run (RunContour): refused, with the reason, while a contour runs, while
 //               the bridge is not running, before feedback has arrived, or for bad arguments; a
 //               contour that is running when the bridge halts or faults is aborted. A program
@@ -91,6 +92,7 @@ class TrajectoryGeneratorRos {
   // Publishes the program events the runner has reached at reference `cycle`; mutex_ held.
   void programEvents(std::uint64_t cycle);
   void publishProgramEvent(const ProgramEvent& e, const std::string& kind, std::uint64_t cycle);
+  void publishProgress(std::uint64_t cycle);  // of contour_; mutex_ held
   void publishReferences(std::uint64_t cycle);
   void publish(std::uint64_t cycle, const Eigen::Vector3d& reference);
   void publishEvent(const std::string& event, std::uint64_t cycle, const std::string& message);
@@ -143,6 +145,7 @@ class TrajectoryGeneratorRos {
   ros::Publisher display_pub_;
   ros::Publisher event_pub_;
   ros::Publisher program_event_pub_;
+  ros::Publisher progress_pub_;
   ros::ServiceServer run_srv_;
   ros::ServiceServer resume_srv_;
   diagnostic_updater::Updater updater_;

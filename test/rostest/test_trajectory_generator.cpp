@@ -10,6 +10,7 @@
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pmfbc_motion/Excite.h>
 #include <pmfbc_motion/PartProgramEvent.h>
+#include <pmfbc_motion/ProgramProgress.h>
 #include <pmfbc_motion/ProgrammedPath.h>
 #include <pmfbc_motion/RunContour.h>
 #include <pmfbc_motion/TrajectoryEvent.h>
@@ -284,10 +285,15 @@ TEST(TrajectoryGenerator, BadRequestsAreRefusedWithTheReasonAndNothingRuns) {
 TEST(TrajectoryGenerator, AProgramsEventsPauseAndResume) {
   Cell& c = *cell;
   std::vector<PartProgramEvent> events;
+  std::vector<ProgramProgress> progress;
   ros::Subscriber sub = c.nh_.subscribe<PartProgramEvent>(
       "/cell/trajectory/program_events", 100,
       [&](const PartProgramEvent::ConstPtr& m) { events.push_back(*m); });
-  ASSERT_TRUE(c.spinUntil([&] { return sub.getNumPublishers() > 0; }, 10.0));
+  ros::Subscriber progress_sub = c.nh_.subscribe<ProgramProgress>(
+      "/cell/trajectory/progress", 10000,
+      [&](const ProgramProgress::ConstPtr& m) { progress.push_back(*m); });
+  ASSERT_TRUE(c.spinUntil(
+      [&] { return sub.getNumPublishers() > 0 && progress_sub.getNumPublishers() > 0; }, 10.0));
   EXPECT_NE(c.trigger("/cell/trajectory/resume").find("no program runs"), std::string::npos);
   const auto find = [&](const std::string& kind) -> const PartProgramEvent* {
     for (const PartProgramEvent& e : events)
@@ -325,6 +331,24 @@ TEST(TrajectoryGenerator, AProgramsEventsPauseAndResume) {
   ASSERT_TRUE(c.spinUntil([&] { return find(PartProgramEvent::END) != nullptr; }, 5.0));
   EXPECT_EQ(find(PartProgramEvent::END)->line, 8u);
   EXPECT_GT(done->cycle, r.response.end_cycle + 2000) << "the pause took its time";
+  // Progress every 100 cycles: the line in execution, the share done rising to 1, the time left
+  // falling to 0, paused while held.
+  ASSERT_TRUE(c.spinUntil([&] { return !progress.empty() && progress.back().done == 1.0; }, 5.0));
+  bool saw_paused = false, saw_line5 = false;
+  for (std::size_t i = 0; i < progress.size(); ++i) {
+    const ProgramProgress& p = progress[i];
+    ASSERT_EQ(p.contour_id, id);
+    saw_paused = saw_paused || (p.paused && p.segment == 1);
+    saw_line5 = saw_line5 || (p.line == 5 && !p.paused);
+    if (i == 0) continue;
+    EXPECT_GE(p.done, progress[i - 1].done) << i;
+    EXPECT_LE(p.time_left, progress[i - 1].time_left + 1e-12) << i;
+    EXPECT_GT(p.elapsed, progress[i - 1].elapsed) << i;
+  }
+  EXPECT_TRUE(saw_paused);
+  EXPECT_TRUE(saw_line5) << "the second move, line 5";
+  EXPECT_EQ(progress.back().time_left, 0.0);
+  EXPECT_EQ(progress.back().segment, progress.back().segments);
 
   // A subroutine in a file of its own, beside the program.
   std::filesystem::create_directories("/tmp/pmfbc_programs_test");

@@ -61,7 +61,10 @@ class Trajectory {
   const std::vector<Segment>& segments() const { return segments_; }
   const std::vector<SegmentLimits>& limits() const { return limits_; }
   double dwellBefore(std::size_t segment) const { return dwells_[segment]; }  // [s], n: after
-  double length() const;
+  double length() const { return ends_.back(); }
+  // The time [s] at 100 % at which the path reaches arc length s (within a segment, in proportion
+  // to its length): what a progress estimate needs, not a sample.
+  double plannedTimeAt(double s) const;
   // Shortest distance from p to the path.
   double distance(const Eigen::Vector3d& p) const;
 
@@ -70,6 +73,7 @@ class Trajectory {
   std::vector<SegmentLimits> limits_;
   std::vector<SCurve> moves_;
   std::vector<double> starts_;  // start time of each move
+  std::vector<double> ends_;    // arc length at the end of each segment (front: 0)
   std::vector<double> dwells_;  // one per segment and one after the last
   double duration_ = 0.0;
   double ts_;
