@@ -202,7 +202,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
 endif()
 
-install(TARGETS cell_designer cell_run drive_bridge pmfbc_design pmfbc_rs274 RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS cell_designer cell_run drive_bridge pmfbc_design pmfbc_gcode pmfbc_rs274 RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS pmfbc_config pmfbc_core pmfbc_hal ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   pmfbc_program
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

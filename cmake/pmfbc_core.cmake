@@ -114,6 +114,13 @@ target_compile_options(pmfbc_rs274 PRIVATE ${PMFBC_WARNINGS} -include linuxcnc.h
 target_link_libraries(pmfbc_rs274 PRIVATE ${PMFBC_RS274_LIB} tooldata pyplugin linuxcncini
   linuxcnchal)
 
+# A part program read as the cell would, without running it.
+add_executable(pmfbc_gcode ${PMFBC_ROOT}/src/tools/pmfbc_gcode.cpp)
+target_link_libraries(pmfbc_gcode PRIVATE pmfbc_config pmfbc_program)
+target_compile_options(pmfbc_gcode PRIVATE ${PMFBC_WARNINGS})
+target_compile_definitions(pmfbc_gcode PRIVATE PMFBC_RS274="$<TARGET_FILE:pmfbc_rs274>")
+add_dependencies(pmfbc_gcode pmfbc_rs274)
+
 add_executable(pmfbc_design ${PMFBC_ROOT}/src/tools/pmfbc_design.cpp)
 target_link_libraries(pmfbc_design PRIVATE pmfbc_config)
 target_compile_options(pmfbc_design PRIVATE ${PMFBC_WARNINGS})

@@ -27,6 +27,7 @@
 
 #include "pmfbc_motion/config/trajectory_config.hpp"
 #include "pmfbc_motion/path/contours.hpp"
+#include "pmfbc_motion/program/part_program.hpp"
 #include "run_contour.hpp"
 #include "spin_until.hpp"
 
@@ -294,6 +295,17 @@ TEST(TrajectoryGenerator, AProgramsEventsPauseAndResume) {
       [&](const ProgramProgress::ConstPtr& m) { progress.push_back(*m); });
   ASSERT_TRUE(c.spinUntil(
       [&] { return sub.getNumPublishers() > 0 && progress_sub.getNumPublishers() > 0; }, 10.0));
+  // The names as clients compare them (a msg string constant takes the rest of its line), and
+  // the core's names the generator publishes.
+  EXPECT_EQ(PartProgramEvent::DWELL, "dwell");
+  EXPECT_EQ(PartProgramEvent::PAUSE, "pause");
+  EXPECT_EQ(PartProgramEvent::OPTIONAL_PAUSE, "optional_pause");
+  EXPECT_EQ(PartProgramEvent::RESUMED, "resumed");
+  EXPECT_EQ(PartProgramEvent::END, "end");
+  EXPECT_EQ(PartProgramEvent::DWELL, ProgramEvent::kDwell);
+  EXPECT_EQ(PartProgramEvent::PAUSE, ProgramEvent::kPause);
+  EXPECT_EQ(PartProgramEvent::OPTIONAL_PAUSE, ProgramEvent::kOptionalPause);
+  EXPECT_EQ(PartProgramEvent::END, ProgramEvent::kEnd);
   EXPECT_NE(c.trigger("/cell/trajectory/resume").find("no program runs"), std::string::npos);
   const auto find = [&](const std::string& kind) -> const PartProgramEvent* {
     for (const PartProgramEvent& e : events)

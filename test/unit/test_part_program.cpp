@@ -340,5 +340,93 @@ TEST(PartProgram, AProgramRunsWithinTheLimits) {
   for (const Segment& s : segs) EXPECT_LT(tr.distance(s.end()), 1e-15);
 }
 
+// Random programs (lines, arcs by I J rounded to four decimals, helices, rapids, G91, inches, feed
+// changes): every sample within the limits, the arc length never backwards, and the path ends at
+// rest exactly where the program's last move ends.
+TEST(PartProgram, RandomProgramsRunWithinTheLimitsToTheirEnd) {
+  std::uint64_t state = 2024;
+  const auto uniform = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  // Every number as written: four decimals.
+  const auto round4 = [](Eigen::Vector3d v) {
+    for (double& c : v) c = std::round(c * 1e4) / 1e4;
+    return v;
+  };
+  PathLimits limits;
+  limits.axis_velocity = Eigen::Vector3d(0.05, 0.04, 0.03);
+  limits.axis_acceleration = Eigen::Vector3d(1.0, 0.8, 0.5);
+  for (int program = 0; program < 12; ++program) {
+    std::ostringstream text;
+    text.setf(std::ios::fixed);
+    text.precision(4);
+    const bool inch = program % 3 == 2;
+    const double unit = inch ? 25.4 : 1.0;  // [mm] per program unit
+    text << (inch ? "G20" : "G21") << " G90 G17 F" << 1000.0 / unit << "\n";
+    Eigen::Vector3d at = Eigen::Vector3d::Zero();  // [program units], absolute
+    for (int move = 0; move < 15; ++move) {
+      const double r = uniform();
+      if (r < 0.15) {
+        text << "F" << (200.0 + 2800.0 * uniform()) / unit << "\n";
+      } else if (r < 0.5) {
+        const Eigen::Vector3d d =
+            round4(Eigen::Vector3d(20.0 * (uniform() - 0.5) / unit, 20.0 * (uniform() - 0.5) / unit,
+                                   r < 0.25 ? 4.0 * (uniform() - 0.5) / unit : 0.0));
+        at += d;
+        if (program % 2 == 1)
+          text << "G91 " << (r < 0.2 ? "G0" : "G1") << " X" << d.x() << " Y" << d.y() << " Z"
+               << d.z() << "\nG90\n";
+        else
+          text << (r < 0.2 ? "G0" : "G1") << " X" << at.x() << " Y" << at.y() << " Z" << at.z()
+               << "\n";
+      } else {
+        // An arc about a centre 2-8 mm away, to an end on its circle (rounded), maybe a helix.
+        const double radius = (2.0 + 6.0 * uniform()) / unit;
+        const double a0 = 2.0 * M_PI * uniform(), a1 = a0 + (uniform() - 0.5) * 3.0 * M_PI;
+        const Eigen::Vector3d offset =
+            round4(-radius * Eigen::Vector3d(std::cos(a0), std::sin(a0), 0));  // I J
+        const Eigen::Vector3d centre = at + offset;
+        const Eigen::Vector3d end =
+            round4(centre + radius * Eigen::Vector3d(std::cos(a1), std::sin(a1), 0) +
+                   Eigen::Vector3d(0, 0, at.z() + (r < 0.7 ? (uniform() - 0.5) / unit : 0.0)));
+        text << (a1 > a0 ? "G3" : "G2") << " X" << end.x() << " Y" << end.y() << " Z" << end.z()
+             << " I" << offset.x() << " J" << offset.y() << "\n";
+        at = end;
+      }
+    }
+    text << "M2\n";
+    SCOPED_TRACE(text.str());
+    PartProgram p;
+    try {
+      p = run(text.str());
+    } catch (const ProgramError& e) {
+      FAIL() << e.what();
+    }
+    ASSERT_FALSE(p.moves.empty());
+    std::vector<Segment> segs;
+    std::vector<double> feeds;
+    for (std::size_t i = 0; i < p.moves.size(); ++i) {
+      segs.push_back(p.moves[i].segment);
+      feeds.push_back(p.moves[i].feed);
+      if (i > 0) {
+        ASSERT_LT((p.moves[i].segment.start() - p.moves[i - 1].segment.end()).norm(), 1e-12)
+            << "a connected path, move " << i;
+      }
+    }
+    // The last move ends where the program's last coordinates (as written) put it.
+    const Eigen::Vector3d last = p.moves.back().segment.end();
+    EXPECT_LT((last - at * unit * 1e-3).norm(), 1e-12);
+    const Trajectory tr(segs, feeds, limits, 1e-3);
+    const test::Samples x = test::sample(tr);
+    double vcap = 0.0;
+    for (const SegmentLimits& l : tr.limits()) vcap = std::max(vcap, l.max_velocity);
+    test::expectWithinLimits(x, test::Bounds{vcap, 1.0, 20.0, limits}, 1e-3);
+    EXPECT_EQ(x.p.back(), last) << "at rest exactly on the end";
+    for (std::size_t k = 1; k < x.s.size(); ++k)
+      ASSERT_GE(x.s[k], x.s[k - 1] - 1e-15) << "never backwards, sample " << k;
+  }
+}
+
 }  // namespace
 }  // namespace pmfbc_motion

@@ -1,0 +1,102 @@
+// pmfbc_gcode: reads a part program through LinuxCNC's interpreter the way the cell's trajectory
+// generator does, without running it, and prints what the cell would do: its segments, path
+// length, the time at the programmed feeds with no stop at all, the time planned under the
+// config's limits (every segment ends at rest: G64 blending is not planned yet), and its events
+// with their lines; or the interpreter's error with its line. No ROS master needed.
+//
+//   pmfbc_gcode --config FILE [--ignore-axes LETTERS] [--tool-table FILE] [--brief] PROGRAM
+//
+// --brief prints one line for scripts: segments, length [mm], the times without a stop and planned
+// [s].
+//
+// Exit status 0: the program would run; 1: it is refused (the reason on stderr); 2: bad arguments.
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pmfbc_motion/config/trajectory_config.hpp"
+#include "pmfbc_motion/path/travel.hpp"
+#include "pmfbc_motion/program/part_program.hpp"
+
+using namespace pmfbc_motion;
+
+int main(int argc, char** argv) {
+  std::string config, ignore, tools, file;
+  bool brief = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config" && i + 1 < argc)
+      config = argv[++i];
+    else if (a == "--ignore-axes" && i + 1 < argc)
+      ignore = argv[++i];
+    else if (a == "--tool-table" && i + 1 < argc)
+      tools = argv[++i];
+    else if (a == "--brief")
+      brief = true;
+    else if (file.empty() && !a.empty() && a[0] != '-')
+      file = a;
+    else
+      file.clear(), config.clear(), i = argc;
+  }
+  if (config.empty() || file.empty()) {
+    std::fprintf(stderr,
+                 "usage: pmfbc_gcode --config FILE [--ignore-axes LETTERS] [--tool-table FILE] "
+                 "[--brief] PROGRAM\n");
+    return 2;
+  }
+  try {
+    const TrajectoryConfig cfg = loadTrajectoryConfig(config);
+    std::ifstream in(file);
+    if (!in) throw ProgramError(file, 0, "cannot be read");
+    std::stringstream text;
+    text << in.rdbuf();
+    ProgramOptions options;
+    options.axes = cfg.axis_names.size();
+    options.ignore_axes = ignore;
+    options.rapid_feed = cfg.rapid_feed;
+    options.label = file;
+    InterpreterOptions interpreter;
+    interpreter.interpreter = PMFBC_RS274;
+    interpreter.tool_table = tools;
+    const std::size_t slash = file.find_last_of('/');
+    interpreter.directory = slash == std::string::npos ? "." : file.substr(0, slash);
+    const PartProgram p = interpretProgram(text.str(), options, interpreter);
+    if (p.moves.empty()) throw ProgramError(file, 0, "the program has no moves");
+    std::vector<Segment> segments;
+    std::vector<double> feeds, dwells(p.moves.size() + 1, 0.0);
+    double length = 0.0, ideal = 0.0;
+    for (const ProgramMove& m : p.moves) {
+      segments.push_back(m.segment);
+      feeds.push_back(m.feed);
+      length += m.segment.length();
+      ideal += m.segment.length() / m.feed;
+    }
+    for (const ProgramEvent& e : p.events)
+      if (e.kind == ProgramEvent::kDwell) dwells[e.before_move] += e.seconds;
+    for (double d : dwells) ideal += d;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(-1e300), hi = -lo;
+    for (std::size_t i = 0; i < cfg.axis_names.size(); ++i) {
+      lo[static_cast<Eigen::Index>(i)] = cfg.min_position[i];
+      hi[static_cast<Eigen::Index>(i)] = cfg.max_position[i];
+    }
+    if (const auto out = leavesTravel(segments, Eigen::Vector3d::Zero(), lo, hi))
+      throw ProgramError(file, p.moves[out->segment].line, "the path " + out->why);
+    const Trajectory tr(segments, feeds, cfg.limits, cfg.sample_time, dwells);
+    if (brief) {
+      std::printf("%zu %.3f %.2f %.2f\n", segments.size(), length * 1e3, ideal, tr.duration());
+      return 0;
+    }
+    std::printf(
+        "%s: %zu segments, %.3f mm, %.2f s at the programmed feeds without a stop, "
+        "%.2f s planned (%.1f times: every segment ends at rest)\n",
+        file.c_str(), segments.size(), length * 1e3, ideal, tr.duration(), tr.duration() / ideal);
+    for (const ProgramEvent& e : p.events)
+      std::printf("  line %d: %s %s\n", e.line, e.kind.c_str(), e.text.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+}
