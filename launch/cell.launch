@@ -40,6 +40,7 @@
   <arg name="record_dir" default=""/>           <!-- the monitor writes a CSV per contour here -->
   <arg name="data_dir" default="$(env HOME)/.ros/pmfbc_motion"/>  <!-- identified plants files -->
   <arg name="program_dirs" default="[$(find pmfbc_motion)/programs]"/>  <!-- G-code files run from -->
+  <arg name="tool_table" default="$(find pmfbc_motion)/config/tools.tbl"/>  <!-- M6, G43, G41 -->
   <arg name="record" default=""/>               <!-- the bridge writes the feedback stream here -->
   <arg name="magnification" default="100"/>     <!-- of the error in rviz -->
   <arg name="max_preview" default="8"/>
@@ -97,6 +98,7 @@
     <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="program_dirs" value="$(arg program_dirs)"/>
+    <arg name="tool_table" value="$(arg tool_table)"/>
     <arg name="max_preview" value="$(arg max_preview)"/>
     <arg name="lead" value="$(arg lead)"/>
   </include>

@@ -8,6 +8,7 @@
   <arg name="max_preview" default="8"/>  <!-- [samples] as the designer's -->
   <arg name="lead" default="1"/>         <!-- [cycles] references sent ahead of max_preview -->
   <arg name="program_dirs" default="[$(find pmfbc_motion)/programs]"/>  <!-- G-code files run from -->
+  <arg name="tool_table" default="$(find pmfbc_motion)/config/tools.tbl"/>  <!-- LinuxCNC format -->
 
   <group ns="/$(arg cell)">
     <node pkg="nodelet" type="nodelet" name="trajectory_generator" args="load pmfbc_motion/TrajectoryGeneratorNodelet $(arg manager) --no-bond" output="screen" required="true">
@@ -16,6 +17,7 @@
       <param name="lead" value="$(arg lead)"/>
       <param name="frame_id" value="$(arg frame_prefix)machine"/>
       <rosparam param="program_dirs" subst_value="true">$(arg program_dirs)</rosparam>
+      <param name="tool_table" value="$(arg tool_table)"/>
     </node>
   </group>
 </launch>

@@ -6,6 +6,8 @@
 //
 //   pmfbc_gcode --config FILE [--ignore-axes LETTERS] [--tool-table FILE] [--brief] PROGRAM
 //
+// The tool table is LinuxCNC's format (the cell's: config/tools.tbl).
+//
 // --brief prints one line for scripts: segments, length [mm], the times without a stop and planned
 // [s].
 //
