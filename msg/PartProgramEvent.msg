@@ -15,6 +15,7 @@ string RESUMED = resumed
 string END = end
 uint32 contour_id
 uint32 line                 # of the program
+string file                 # ... of this file: "" the program's, or a subroutine's (o<name> call)
 string kind
 string text
 float64 seconds             # dwell

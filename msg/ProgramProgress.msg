@@ -3,6 +3,7 @@
 uint32 contour_id
 string name
 uint32 line              # a program's line in execution (0: not a program)
+string file              # ... of this file: "" the program's, or a subroutine's (o<name> call)
 uint32 segment           # the segment in execution, from 0 (segments: all done)
 uint32 segments
 float64 done             # [0, 1] of the path's length

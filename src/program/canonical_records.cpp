@@ -16,8 +16,9 @@ namespace {
 
 constexpr const char* kLetters = "XYZABCUVW";
 constexpr double kSame = 1e-9;
-constexpr int kMaxTurns = 1000;  // G2/G3 P: more turns than any part needs  // [m, deg] an axis
-                                 // this close to where it was has not moved
+constexpr int kMaxTurns = 1000;
+constexpr std::size_t kMaxFiles = 10000;  // G2/G3 P: more turns than any part needs  // [m, deg] an
+                                          // axis this close to where it was has not moved
 
 struct Pose9 {
   double v[9] = {};
@@ -48,7 +49,16 @@ class Reader {
     in >> kind >> line_;
     if (!in) fail("a record that does not parse: '" + text.substr(0, 80) + "'");
     if (kind == "error") {
-      throw ProgramError(options_.label, line_, rest(in));
+      throw ProgramError(options_.label, line_, rest(in));  // its text names a subroutine's file
+    } else if (kind == "file") {
+      const std::string name = rest(in);
+      std::size_t i = 0;
+      while (i < program_.files.size() && program_.files[i] != name) ++i;
+      if (i == program_.files.size()) {
+        if (i >= kMaxFiles) fail("more than " + std::to_string(kMaxFiles) + " subroutine files");
+        program_.files.push_back(name);
+      }
+      file_ = static_cast<std::uint32_t>(i);
     } else if (kind == "line") {
       const Feed f = feed(in);
       const Pose9 to = pose(in);
@@ -78,11 +88,11 @@ class Reader {
       in >> s;
       if (!in || !(s >= 0.0) || !std::isfinite(s)) fail("G4: the dwell must be finite and >= 0 s");
       program_.events.push_back(
-          {program_.moves.size(), line_, ProgramEvent::kDwell, "G4 P" + number(s), s});
+          {program_.moves.size(), line_, ProgramEvent::kDwell, "G4 P" + number(s), s, file_});
     } else if (kind == "event") {
       std::string k;
       in >> k;
-      program_.events.push_back({program_.moves.size(), line_, k, rest(in), 0.0});
+      program_.events.push_back({program_.moves.size(), line_, k, rest(in), 0.0, file_});
     } else {
       fail("an unknown record '" + kind + "'");
     }
@@ -97,8 +107,10 @@ class Reader {
     double value = 0.0;
   };
 
+  // The program's label, with a subroutine's file when the line is one of its.
   [[noreturn]] void fail(const std::string& why) const {
-    throw ProgramError(options_.label, line_, why);
+    const std::string& f = program_.files[file_];
+    throw ProgramError(f.empty() ? options_.label : options_.label + " (" + f + ")", line_, why);
   }
 
   static std::string rest(std::istream& in) {
@@ -163,8 +175,9 @@ class Reader {
   void add(Segment s, const Feed& f) {
     const double v = speed(f, s.length());
     if (!(v > 0.0) || !std::isfinite(v)) fail("the feed must be finite and > 0");
-    program_.moves.push_back(
-        ProgramMove{std::move(s), v, f.rapid, line_, mode_, tolerance_, naivecam_});
+    program_.moves.push_back(ProgramMove{std::move(s), v, f.rapid, line_,
+                                         static_cast<std::uint32_t>(file_), mode_, tolerance_,
+                                         naivecam_});
   }
 
   void straight(const Feed& f, const Pose9& to) {
@@ -237,6 +250,7 @@ class Reader {
   Pose9 here_;          // the last position the program commanded (every axis)
   Eigen::Vector3d at_;  // where the path is: here_ on the cell's axes
   int line_ = 0;
+  std::uint32_t file_ = 0;  // of program_.files
   PathMode mode_ = PathMode::kExactStop;
   double tolerance_ = 0.0;
   double naivecam_ = 0.0;

@@ -319,16 +319,18 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
       segments.push_back(m.segment);
       feeds.push_back(m.feed);
       c.lines.push_back(m.line);
+      c.files.push_back(m.file);
     }
     for (const ProgramEvent& e : p.events)
       if (e.kind == ProgramEvent::kDwell) dwells[e.before_move] += e.seconds;
     c.events = p.events;
+    c.file_names = p.files;
     for (const ProgramMove& m : p.moves)
       if (m.mode == PathMode::kContinuous) {
         ROS_WARN(
-            "trajectory generator: %s line %d: G64 asks for blending, which is not planned yet: "
+            "trajectory generator: %s %s: G64 asks for blending, which is not planned yet: "
             "every move ends at rest (as G61.1)",
-            c.name.c_str(), m.line);
+            c.name.c_str(), c.where(m.line, m.file).c_str());
         break;
       }
   } else {
@@ -355,7 +357,8 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
   }
   if (const auto out = leavesTravel(segments, here, lo, hi)) {
     if (!c.lines.empty())
-      throw std::runtime_error(c.name + " line " + std::to_string(c.lines[out->segment]) +
+      throw std::runtime_error(c.name + " " +
+                               c.where(c.lines[out->segment], c.files[out->segment]) +
                                ": the path " + out->why);
     throw std::runtime_error("the " + req.contour + " " + out->why);
   }
@@ -374,11 +377,11 @@ void TrajectoryGeneratorRos::programEvents(std::uint64_t cycle) {
     publishProgramEvent(e, kind, cycle);
     if (kind == ProgramEvent::kPause && c.runner->paused()) {
       c.paused_line = e.line;
-      ROS_WARN("trajectory generator: %s line %d: %s: paused, call trajectory/resume to go on",
-               c.name.c_str(), e.line, e.text.c_str());
+      ROS_WARN("trajectory generator: %s %s: %s: paused, call trajectory/resume to go on",
+               c.name.c_str(), c.where(e.line, e.file).c_str(), e.text.c_str());
     } else if (kind != ProgramEvent::kDwell) {
-      ROS_INFO("trajectory generator: %s line %d: %s %s%s", c.name.c_str(), e.line, kind.c_str(),
-               e.text.c_str(),
+      ROS_INFO("trajectory generator: %s %s: %s %s%s", c.name.c_str(),
+               c.where(e.line, e.file).c_str(), kind.c_str(), e.text.c_str(),
                kind == "spindle" || kind == "coolant" || kind == "tool" || kind == "output" ||
                        kind == "input" || kind == "other"
                    ? " (no machine for it here)"
@@ -392,6 +395,7 @@ void TrajectoryGeneratorRos::publishProgramEvent(const ProgramEvent& e, const st
   auto m = boost::make_shared<PartProgramEvent>();
   m->contour_id = contour_ ? contour_->id : 0;
   m->line = static_cast<std::uint32_t>(std::max(e.line, 0));
+  if (contour_ && e.file < contour_->file_names.size()) m->file = contour_->file_names[e.file];
   m->kind = kind;
   m->text = e.text;
   m->seconds = e.seconds;
@@ -407,9 +411,11 @@ void TrajectoryGeneratorRos::publishProgress(std::uint64_t cycle) {
   const std::size_t segments = c.trajectory->segments().size();
   m->segment = static_cast<std::uint32_t>(c.runner->segment());
   m->segments = static_cast<std::uint32_t>(segments);
-  if (!c.lines.empty())
-    m->line = static_cast<std::uint32_t>(
-        std::max(c.lines[std::min(c.runner->segment(), segments - 1)], 0));
+  if (!c.lines.empty()) {
+    const std::size_t seg = std::min(c.runner->segment(), segments - 1);
+    m->line = static_cast<std::uint32_t>(std::max(c.lines[seg], 0));
+    m->file = c.file_names.at(c.files[seg]);
+  }
   const double s = c.runner->pathPosition();
   m->done = c.runner->done() ? 1.0 : std::clamp(s / c.trajectory->length(), 0.0, 1.0);
   m->elapsed = static_cast<double>(cycle - c.start_cycle) * c.trajectory->sampleTime();
@@ -554,7 +560,7 @@ void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrappe
   stat.add("last event", last_event_);
   if (contour_ && !contour_->lines.empty()) {
     const std::size_t seg = std::min(contour_->runner->segment(), contour_->lines.size() - 1);
-    stat.add("program line", contour_->lines[seg]);
+    stat.add("program line", contour_->where(contour_->lines[seg], contour_->files[seg]));
     stat.add("program done [%]",
              100.0 * contour_->runner->pathPosition() / contour_->trajectory->length());
     stat.add("paused", contour_->runner->paused()

@@ -70,7 +70,14 @@ class TrajectoryGeneratorRos {
     std::unique_ptr<TrajectoryRunner> runner;
     std::uint32_t id = 0;
     std::uint64_t start_cycle = 0;
-    std::vector<int> lines;            // a program's: the line of each segment
+    std::vector<int> lines;                      // a program's: the line of each segment
+    std::vector<std::uint32_t> files;            // ... in which of file_names
+    std::vector<std::string> file_names = {""};  // "": the program's; a subroutine's
+    // "line 3", or "line 3 of square.ngc" for a subroutine's file.
+    std::string where(int line, std::uint32_t file) const {
+      const std::string& f = file < file_names.size() ? file_names[file] : file_names.at(0);
+      return "line " + std::to_string(line) + (f.empty() ? "" : " of " + f);
+    }
     std::vector<ProgramEvent> events;  // a program's, in order
     std::size_t next_event = 0;        // the first not yet published
     int paused_line = 0;               // the line of the pause the runner holds at (0: none)

@@ -375,6 +375,14 @@ TEST(TrajectoryGenerator, AProgramsEventsPauseAndResume) {
   ASSERT_TRUE(f.response.success) << f.response.message;
   EXPECT_NE(f.response.message.find("8 segments, 28 mm"), std::string::npos) << f.response.message;
   ASSERT_NE(c.waitFor(TrajectoryEvent::DONE, f.response.contour_id), nullptr);
+  ASSERT_TRUE(c.spinUntil(
+      [&] { return !progress.empty() && progress.back().contour_id == f.response.contour_id; },
+      5.0));
+  bool in_square = false;
+  for (const ProgramProgress& p : progress)
+    in_square = in_square || (p.contour_id == f.response.contour_id && p.file == "square.ngc" &&
+                              p.line >= 2 && p.line <= 5);
+  EXPECT_TRUE(in_square) << "progress names the subroutine's file and its lines";
 }
 
 // The bridge's excitation (open loop, for identification) is refused while a contour runs (it had

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -263,6 +264,33 @@ TEST(PartProgram, ErrorsNameTheLineAndSayWhatTheInterpreterSays) {
   why = refusal("G21 F100\nG38.2 Z-5\n", {}, helper(), &line);
   EXPECT_EQ(line, 2) << why;
   EXPECT_TRUE(has(why, "probing needs a probe input")) << why;
+}
+
+// A subroutine in a file of its own (o<name> call, found in the program's directory): its moves'
+// lines are its file's, and say so.
+TEST(PartProgram, SubroutineFilesAndTheirLines) {
+  const std::string dir = ::testing::TempDir() + "pmfbc_subroutines";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/square.ngc") << "o<square> sub\nG91 G1 X#1 F3000\nG1 Y#1\nG1 X-#1\n"
+                                        "G1 Y-#1\nG90\no<square> endsub\nM2\n";
+  std::ofstream(dir + "/deep.ngc") << "o<deep> sub\nG1 Z-1 F100\no<deep> endsub\nM2\n";
+  InterpreterOptions interpreter = helper();
+  interpreter.directory = dir;
+  const PartProgram p = run("G21\no<square> call [5]\nG1 X1 F100\nM2\n", {}, interpreter);
+  ASSERT_EQ(p.moves.size(), 5u);
+  ASSERT_EQ(p.files.size(), 2u);
+  EXPECT_EQ(p.files[0], "");
+  EXPECT_EQ(p.files[1], "square.ngc");
+  EXPECT_EQ(p.moves[0].line, 2);
+  EXPECT_EQ(p.moves[0].file, 1u);
+  EXPECT_EQ(p.moves[4].line, 3);
+  EXPECT_EQ(p.moves[4].file, 0u) << "back in the program";
+  ProgramOptions two;
+  two.axes = 2;
+  int line = 0;
+  const std::string why = refusal("G21\no<deep> call\nM2\n", two, interpreter, &line);
+  EXPECT_EQ(line, 2);
+  EXPECT_TRUE(has(why, "program (deep.ngc) line 2: the program moves Z")) << why;
 }
 
 // A helical entry: two turns down 2 mm, each a helix of 1 mm, ending exactly on the program's

@@ -15,6 +15,7 @@
 
 #include <Eigen/Dense>
 #include <cstddef>
+#include <cstdint>
 #include <istream>
 #include <stdexcept>
 #include <string>
@@ -40,7 +41,8 @@ struct ProgramMove {
   Segment segment;
   double feed;  // [m/s]
   bool rapid;   // G0: at the rapid feed
-  int line;     // of the program (of the file the interpreter was in)
+  int line;     // of the file the interpreter was in: the program, or files[file] (a subroutine's)
+  std::uint32_t file = 0;  // PartProgram::files
   PathMode mode = PathMode::kExactStop;
   double tolerance = 0.0;           // [m] G64 P (0 = none given)
   double naivecam_tolerance = 0.0;  // [m] G64 Q
@@ -59,11 +61,13 @@ struct ProgramEvent {
   std::string kind;
   std::string text;
   double seconds = 0.0;
+  std::uint32_t file = 0;  // PartProgram::files
 };
 
 struct PartProgram {
   std::vector<ProgramMove> moves;
   std::vector<ProgramEvent> events;
+  std::vector<std::string> files = {""};  // where lines are: "" the program, or a subroutine's
 };
 
 struct ProgramOptions {
@@ -83,6 +87,8 @@ struct ProgramOptions {
 //   dwell <l> <s>
 //   event <l> <kind> <text>
 //   error <l> <text>
+//   file 0 <name>                                 the records after are from this file ("": the
+//                                                 program's; a subroutine's, o<name> call)
 // Throws ProgramError (the line and why) for an error record, a move of an axis the cell does not
 // have, a record that does not parse, or an arc the path cannot take.
 PartProgram readCanonical(std::istream& records, const ProgramOptions& options);

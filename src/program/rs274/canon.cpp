@@ -91,9 +91,22 @@ Pose toProgram(const Pose& m) {
   return p;
 }
 
+// The file the interpreter reads from, as a record before the first record from it: a
+// subroutine's file (o<name> call), or "" for the program itself.
+void printFile() {
+  if (!pinterp) return;
+  char buf[LINELEN] = {};
+  pinterp->file_name(buf, sizeof buf);
+  const std::string name = world().program == buf ? "" : buf;
+  if (name == world().file) return;
+  world().file = name;
+  std::fprintf(world().out, "file 0 %s\n", name.c_str());
+}
+
 // The path mode in force, before the first move it applies to (the interpreter sets the mode
 // and the naive-CAM tolerance of G64 P Q in two calls).
 void printMode() {
+  printFile();
   if (!world().mode_changed) return;
   world().mode_changed = false;
   const CANON_MOTION_MODE m = world().motion_mode;
@@ -121,6 +134,7 @@ void event(const char* kind, const std::string& text) {
   std::string t = text;
   for (char& ch : t)
     if (ch == '\n' || ch == '\r') ch = ' ';
+  printFile();
   std::fprintf(world().out, "event %d %s %s\n", lineNow(), kind, t.c_str());
 }
 
@@ -302,6 +316,7 @@ void STRAIGHT_PROBE(int, double, double, double, double, double, double, double,
 }
 
 void DWELL(double seconds) {
+  rs::printFile();
   std::fprintf(world().out, "dwell %d %.17g\n", rs::lineNow(), seconds);
 }
 

@@ -41,6 +41,8 @@ struct CanonWorld {
   bool block_delete = false;
   std::FILE* out = stdout;
   std::string parameter_file;  // the interpreter's parameter (var) file: a private copy
+  std::string program;         // the program's file, as given
+  std::string file;            // the file of the last record ("": the program's)
   std::string error;  // a canonical command the cell cannot do: the first one, with its line
   int line = 0;       // the source line of the block in execution (the interpreter's)
 };

@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
     fail(0, "--parameters " + parameters + ": cannot be read");
   if (parameters.empty()) std::ofstream(w.parameter_file).flush();
   w.position = start;
+  w.program = program;
 
   pinterp = makeInterp();
   if (!pinterp) fail(0, "LinuxCNC's interpreter could not be made");
