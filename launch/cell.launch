@@ -37,6 +37,7 @@
   <arg name="gcode" default=""/>
   <arg name="contours" default="$(eval '[gcode:' + str(gcode) + ']' if str(gcode) != '' else '[' + str(contour) + ':' + str(feed) + ']')"/>  <!-- ... on every contour -->
   <arg name="csv" default=""/>                  <!-- cell_run appends a row per report here -->
+  <arg name="ignore_axes" default=""/>          <!-- cell_run: a program's axes to leave out (Z) -->
   <arg name="record_dir" default=""/>           <!-- the monitor writes a CSV per contour here -->
   <arg name="data_dir" default="$(env HOME)/.ros/pmfbc_motion"/>  <!-- identified plants files -->
   <arg name="program_dirs" default="[$(find pmfbc_motion)/programs]"/>  <!-- G-code files run from -->
@@ -119,6 +120,7 @@
       <rosparam param="cases" subst_value="true">$(arg cases)</rosparam>
       <rosparam param="contours" subst_value="true">$(arg contours)</rosparam>
       <param name="csv" value="$(arg csv)"/>
+      <param name="ignore_axes" value="$(arg ignore_axes)"/>
     </node>
     <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pmfbc_motion)/rviz/cell.rviz"/>
   </group>

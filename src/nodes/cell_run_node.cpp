@@ -12,7 +12,8 @@
 // point) and 100 mm line at 45 deg; ~csv (string, "": append one row per report: case, contour,
 // feed_mm_min, contour_rms_mm, contour_max_mm, tracking_rms_mm, roundness_mm,
 // circular_deviation_mm, tracking_max_mm, samples, contour_id; a header first when the file is
-// new); ~timeout (double, 600 s wall per contour).
+// new); ~timeout (double, 600 s wall per contour); ~ignore_axes (string, "": a program's axis
+// letters to leave out of its path, e.g. Z on the two-axis cell).
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/ContourReport.h>
@@ -90,6 +91,7 @@ class CellRun {
       contours_.push_back(parseContour(c));
     typedParam(pnh_, "csv", csv_, "");
     typedParam(pnh_, "timeout", timeout_, 600.0);
+    typedParam(pnh_, "ignore_axes", ignore_axes_, "");
     subs_.push_back(nh_.subscribe<ContourReport>(
         "report", 10, [this](const ContourReport::ConstPtr& m) { reports_[m->contour_id] = *m; }));
     // The cycle from the bridge's status (every 100 cycles, ~status_rate): a per-cycle topic would
@@ -171,6 +173,7 @@ class CellRun {
     RunContour r;
     r.request.contour = c.name == "circle" ? "circle" : c.name == "gcode" ? "gcode" : "line";
     r.request.file = c.file;
+    r.request.ignore_axes = ignore_axes_;
     r.request.feed = c.feed;
     r.request.radius = 0.03;
     r.request.length = 0.1;
@@ -246,6 +249,7 @@ class CellRun {
   std::vector<ros::Subscriber> subs_;
   std::map<std::uint32_t, ContourReport> reports_;
   ProgramProgress progress_;
+  std::string ignore_axes_;
   std::map<std::uint32_t, CellDesignCoefficients> designs_;
   std::uint32_t in_force_ = 0;
   std::uint64_t cycle_ = 0;
