@@ -88,7 +88,7 @@ TEST(PartProgram, LinesArcsPlanesUnitsAndModes) {
   EXPECT_EQ(p.events.back().before_move, 7u);
 }
 
-// What LinuxCNC users write: every line here was refused by a home-made parser.
+// What LinuxCNC users write: parameters, subroutines, loops, work offsets, canned cycles.
 TEST(PartProgram, TheLanguageLinuxcncUsersWrite) {
   const std::string program =
       "%\n"
