@@ -174,6 +174,16 @@ TEST(PartProgram, ToolLengthOffsetsAndCutterCompensationFromATable) {
   EXPECT_TRUE(tool_event);
 }
 
+TEST(PartProgram, G92OffsetsAndG28Home) {
+  const PartProgram p = run("G21 G90 F600\nG1 X1\nG92 X0 Y0\nG1 X1\nG92.1\nG28\nM2\n");
+  ASSERT_GE(p.moves.size(), 3u);
+  EXPECT_EQ(p.moves[1].line, 4);
+  EXPECT_NEAR(p.moves[1].segment.end().x(), 0.002, 1e-15) << "X1 of the G92 frame set at X1";
+  EXPECT_TRUE(p.moves.back().rapid);
+  EXPECT_EQ(p.moves.back().line, 6);
+  EXPECT_LT(p.moves.back().segment.end().norm(), 1e-15) << "G28: home (parameters 5161-: 0)";
+}
+
 TEST(PartProgram, InverseTimeFeedAndTurns) {
   const PartProgram p = run("G21 G1 X10 F600\nG93 G1 X20 F12\nG94 G3 X10 Y0 I-5 J0 P2 F300\n");
   ASSERT_EQ(p.moves.size(), 4u);
@@ -261,6 +271,9 @@ TEST(PartProgram, ErrorsNameTheLineAndSayWhatTheInterpreterSays) {
   EXPECT_TRUE(has(why, "(G3 X0 Y0 I-5 J0)")) << why;
   why = refusal("G21 F100\nG1 X1\nG1 X2 Q5\n", {}, helper(), &line);
   EXPECT_EQ(line, 3) << why;
+  why = refusal("G21 F100\nG1 X1 Y1\nG5.1 X3 Y2 I1 J1\n", {}, helper(), &line);
+  EXPECT_EQ(line, 3) << why;
+  EXPECT_TRUE(has(why, "splines (G5, G5.1, G5.2: NURBS) are not supported yet")) << why;
   why = refusal("G21 F100\nG38.2 Z-5\n", {}, helper(), &line);
   EXPECT_EQ(line, 2) << why;
   EXPECT_TRUE(has(why, "probing needs a probe input")) << why;

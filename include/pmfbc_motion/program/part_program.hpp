@@ -1,8 +1,8 @@
 // A part program in RS274NGC, as LinuxCNC runs it: interpreted by LinuxCNC's own interpreter
 // (librs274, in the helper process pmfbc_rs274: parameters, expressions, o-word subroutines and
 // loops, canned cycles, cutter compensation, work offsets, tool length offsets from a tool table,
-// units, G5/G5.1 splines as arcs), its canonical moves turned into path segments in machine
-// coordinates [m] and its other commands into events placed between the moves.
+// units), its canonical moves turned into path segments in machine coordinates [m] and its other
+// commands into events placed between the moves.
 //
 // The cell's axes are X, Y, Z in that order, as many as the machine has; a program that moves an
 // axis the cell does not have (also A, B, C, U, V, W) is refused with the line, unless that axis is

@@ -305,7 +305,7 @@ void ARC_FEED(int lineno, double first_end, double second_end, double first_axis
 }
 
 void NURBS_FEED(int, std::vector<CONTROL_POINT>, unsigned int) {
-  rs::refuse("G5.2 NURBS is not supported (G5 and G5.1 splines are: the interpreter makes arcs)");
+  rs::refuse("splines (G5, G5.1, G5.2: NURBS) are not supported yet");
 }
 void RIGID_TAP(int, double, double, double, double) {
   rs::refuse("G33.1 rigid tapping needs a spindle encoder; this cell has none");
