@@ -75,14 +75,9 @@ int main(int argc, char** argv) {
     auto t0 = std::chrono::steady_clock::now();
     const PartProgram p = interpretProgram(text, ProgramOptions{}, interpreter);
     const double interpreted = seconds(t0);
-    std::vector<Segment> segments;
-    std::vector<double> feeds;
-    for (const ProgramMove& m : p.moves) {
-      segments.push_back(m.segment);
-      feeds.push_back(m.feed);
-    }
+    const ProgramPath path = programPath(p);
     t0 = std::chrono::steady_clock::now();
-    const Trajectory tr(segments, feeds, PathLimits{}, 1e-3);
+    const Trajectory tr(path.segments, path.feeds, PathLimits{}, 1e-3, path.dwells);
     const double planned = seconds(t0);
     std::printf("| %zu | %.1f | %.3f | %.2f | %.3f | %.0f | %.0f | %.0f |\n", p.moves.size(),
                 static_cast<double>(text.size()) / 1e6, interpreted,

@@ -1,5 +1,7 @@
 #include "pmfbc_motion/config/trajectory_config.hpp"
 
+#include <limits>
+
 #include "pmfbc_motion/config/machine_config.hpp"
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "yaml_field.hpp"
@@ -14,6 +16,15 @@ void readAxis(const Field& f, PathLimits& l, int i) {
 }
 
 }  // namespace
+
+void travelBox(const TrajectoryConfig& config, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+  *lo = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  *hi = -*lo;
+  for (std::size_t i = 0; i < config.min_position.size() && i < 3; ++i) {
+    (*lo)[static_cast<Eigen::Index>(i)] = config.min_position[i];
+    (*hi)[static_cast<Eigen::Index>(i)] = config.max_position[i];
+  }
+}
 
 TrajectoryConfig parseTrajectoryConfig(const std::string& yaml_text, const std::string& source) {
   const MachineConfig machine = parseMachineConfig(yaml_text, source);

@@ -15,10 +15,9 @@ ProgramError::ProgramError(const std::string& file, int line, const std::string&
 namespace {
 
 constexpr const char* kLetters = "XYZABCUVW";
-constexpr double kSame = 1e-9;
-constexpr int kMaxTurns = 1000;
-constexpr std::size_t kMaxFiles = 10000;  // G2/G3 P: more turns than any part needs  // [m, deg] an
-                                          // axis this close to where it was has not moved
+constexpr double kSame = 1e-9;   // [m, deg] an axis this close to where it was has not moved
+constexpr int kMaxTurns = 1000;  // G2/G3 P: more turns than any part needs
+constexpr std::size_t kMaxFiles = 10000;  // subroutine files of one program
 
 struct Pose9 {
   double v[9] = {};
@@ -175,13 +174,12 @@ class Reader {
   void add(Segment s, const Feed& f) {
     const double v = speed(f, s.length());
     if (!(v > 0.0) || !std::isfinite(v)) fail("the feed must be finite and > 0");
-    program_.moves.push_back(ProgramMove{std::move(s), v, f.rapid, line_,
-                                         static_cast<std::uint32_t>(file_), mode_, tolerance_,
-                                         naivecam_});
+    program_.moves.push_back(
+        ProgramMove{std::move(s), v, f.rapid, line_, file_, mode_, tolerance_, naivecam_});
   }
 
   void straight(const Feed& f, const Pose9& to) {
-    const Eigen::Vector3d from = position();
+    const Eigen::Vector3d from = at_;
     const Eigen::Vector3d p = target(to);
     here_ = to;
     at_ = p;
@@ -203,7 +201,7 @@ class Reader {
     if (ignored_[a] || ignored_[b])
       fail(std::string("an arc in the ") + kLetters[a] + kLetters[b] + " plane moves " +
            (ignored_[a] ? kLetters[a] : kLetters[b]) + ", which is ignored: no path is left");
-    const Eigen::Vector3d from = position();
+    const Eigen::Vector3d from = at_;
     const Eigen::Vector3d end = target(to);
     centre[n] = from[n];
     // A helix rises uniformly along the normal over every turn and the rest.
@@ -243,8 +241,6 @@ class Reader {
     }
   }
 
-  Eigen::Vector3d position() const { return at_; }
-
   const ProgramOptions& options_;
   bool ignored_[9] = {};
   Pose9 here_;          // the last position the program commanded (every axis)
@@ -258,6 +254,18 @@ class Reader {
 };
 
 }  // namespace
+
+ProgramPath programPath(const PartProgram& program) {
+  ProgramPath p;
+  p.dwells.assign(program.moves.size() + 1, 0.0);
+  for (const ProgramMove& m : program.moves) {
+    p.segments.push_back(m.segment);
+    p.feeds.push_back(m.feed);
+  }
+  for (const ProgramEvent& e : program.events)
+    if (e.kind == ProgramEvent::kDwell) p.dwells[e.before_move] += e.seconds;
+  return p;
+}
 
 PartProgram readCanonical(std::istream& records, const ProgramOptions& options) {
   Reader reader(options);

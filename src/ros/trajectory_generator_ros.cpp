@@ -314,15 +314,14 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
     feeds.push_back(req.feed);
   } else if (req.contour == "gcode") {
     const PartProgram p = interpret(req, here, c.name);
-    dwells.assign(p.moves.size() + 1, 0.0);
+    ProgramPath path = programPath(p);
+    segments = std::move(path.segments);
+    feeds = std::move(path.feeds);
+    dwells = std::move(path.dwells);
     for (const ProgramMove& m : p.moves) {
-      segments.push_back(m.segment);
-      feeds.push_back(m.feed);
       c.lines.push_back(m.line);
       c.files.push_back(m.file);
     }
-    for (const ProgramEvent& e : p.events)
-      if (e.kind == ProgramEvent::kDwell) dwells[e.before_move] += e.seconds;
     c.events = p.events;
     c.file_names = p.files;
     for (const ProgramMove& m : p.moves)
@@ -349,12 +348,8 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
     }
   }
   // The soft travel limits: no point of the path beyond them (an axis outside may come back in).
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    lo[static_cast<Eigen::Index>(i)] = config_.min_position[i];
-    hi[static_cast<Eigen::Index>(i)] = config_.max_position[i];
-  }
+  Eigen::Vector3d lo, hi;
+  travelBox(config_, &lo, &hi);
   if (const auto out = leavesTravel(segments, here, lo, hi)) {
     if (!c.lines.empty())
       throw std::runtime_error(c.name + " " +
@@ -372,8 +367,7 @@ void TrajectoryGeneratorRos::programEvents(std::uint64_t cycle) {
   for (; c.next_event < c.events.size() && c.events[c.next_event].before_move <= at;
        ++c.next_event) {
     const ProgramEvent& e = c.events[c.next_event];
-    std::string kind = e.kind;
-    if (kind == ProgramEvent::kOptionalPause && optional_stop_) kind = ProgramEvent::kPause;
+    const std::string kind = pauses(e) ? ProgramEvent::kPause : e.kind;
     publishProgramEvent(e, kind, cycle);
     if (kind == ProgramEvent::kPause && c.runner->paused()) {
       c.paused_line = e.line;
@@ -388,6 +382,11 @@ void TrajectoryGeneratorRos::programEvents(std::uint64_t cycle) {
                    : "");
     }
   }
+}
+
+bool TrajectoryGeneratorRos::pauses(const ProgramEvent& e) const {
+  return e.kind == ProgramEvent::kPause ||
+         (e.kind == ProgramEvent::kOptionalPause && optional_stop_);
 }
 
 void TrajectoryGeneratorRos::publishProgramEvent(const ProgramEvent& e, const std::string& kind,
@@ -412,7 +411,7 @@ void TrajectoryGeneratorRos::publishProgress(std::uint64_t cycle) {
   m->segment = static_cast<std::uint32_t>(c.runner->segment());
   m->segments = static_cast<std::uint32_t>(segments);
   if (!c.lines.empty()) {
-    const std::size_t seg = std::min(c.runner->segment(), segments - 1);
+    const std::size_t seg = c.programSegment();
     m->line = static_cast<std::uint32_t>(std::max(c.lines[seg], 0));
     m->file = c.file_names.at(c.files[seg]);
   }
@@ -482,9 +481,7 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   c.runner = std::make_unique<TrajectoryRunner>(*c.trajectory, config_.max_override);
   c.runner->setOverride(override_);
   for (const ProgramEvent& e : c.events)
-    if (e.before_move < c.trajectory->segments().size() &&
-        (e.kind == ProgramEvent::kPause ||
-         (e.kind == ProgramEvent::kOptionalPause && optional_stop_)))
+    if (e.before_move < c.trajectory->segments().size() && pauses(e))
       c.runner->pauseBefore(e.before_move);
   c.id = next_id_++;
   pnh_.setParam("last_contour_id", static_cast<int>(c.id));
@@ -559,7 +556,7 @@ void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrappe
   stat.add("feedback refused (cycle far off)", feedback_refused_);
   stat.add("last event", last_event_);
   if (contour_ && !contour_->lines.empty()) {
-    const std::size_t seg = std::min(contour_->runner->segment(), contour_->lines.size() - 1);
+    const std::size_t seg = contour_->programSegment();
     stat.add("program line", contour_->where(contour_->lines[seg], contour_->files[seg]));
     stat.add("program done [%]",
              100.0 * contour_->runner->pathPosition() / contour_->trajectory->length());

@@ -41,6 +41,7 @@
 #include <std_msgs/Float64.h>
 #include <std_srvs/Trigger.h>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <mutex>
@@ -73,6 +74,8 @@ class TrajectoryGeneratorRos {
     std::vector<int> lines;                      // a program's: the line of each segment
     std::vector<std::uint32_t> files;            // ... in which of file_names
     std::vector<std::string> file_names = {""};  // "": the program's; a subroutine's
+    // A program's segment in execution (the last once all have run), for its line and file.
+    std::size_t programSegment() const { return std::min(runner->segment(), lines.size() - 1); }
     // "line 3", or "line 3 of square.ngc" for a subroutine's file.
     std::string where(int line, std::uint32_t file) const {
       const std::string& f = file < file_names.size() ? file_names[file] : file_names.at(0);
@@ -98,6 +101,8 @@ class TrajectoryGeneratorRos {
                         std::string& name) const;
   // Publishes the program events the runner has reached at reference `cycle`; mutex_ held.
   void programEvents(std::uint64_t cycle);
+  // M0, and M1 while ~optional_stop: the runner holds before the event's segment.
+  bool pauses(const ProgramEvent& e) const;
   void publishProgramEvent(const ProgramEvent& e, const std::string& kind, std::uint64_t cycle);
   void publishProgress(std::uint64_t cycle);  // of contour_; mutex_ held
   void publishReferences(std::uint64_t cycle);

@@ -66,34 +66,27 @@ int main(int argc, char** argv) {
     interpreter.directory = slash == std::string::npos ? "." : file.substr(0, slash);
     const PartProgram p = interpretProgram(text.str(), options, interpreter);
     if (p.moves.empty()) throw ProgramError(file, 0, "the program has no moves");
-    std::vector<Segment> segments;
-    std::vector<double> feeds, dwells(p.moves.size() + 1, 0.0);
+    const ProgramPath path = programPath(p);
     double length = 0.0, ideal = 0.0;
-    for (const ProgramMove& m : p.moves) {
-      segments.push_back(m.segment);
-      feeds.push_back(m.feed);
-      length += m.segment.length();
-      ideal += m.segment.length() / m.feed;
+    for (std::size_t i = 0; i < path.segments.size(); ++i) {
+      length += path.segments[i].length();
+      ideal += path.segments[i].length() / path.feeds[i];
     }
-    for (const ProgramEvent& e : p.events)
-      if (e.kind == ProgramEvent::kDwell) dwells[e.before_move] += e.seconds;
-    for (double d : dwells) ideal += d;
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(-1e300), hi = -lo;
-    for (std::size_t i = 0; i < cfg.axis_names.size(); ++i) {
-      lo[static_cast<Eigen::Index>(i)] = cfg.min_position[i];
-      hi[static_cast<Eigen::Index>(i)] = cfg.max_position[i];
-    }
-    if (const auto out = leavesTravel(segments, Eigen::Vector3d::Zero(), lo, hi))
+    for (double d : path.dwells) ideal += d;
+    Eigen::Vector3d lo, hi;
+    travelBox(cfg, &lo, &hi);
+    if (const auto out = leavesTravel(path.segments, Eigen::Vector3d::Zero(), lo, hi))
       throw ProgramError(file, p.moves[out->segment].line, "the path " + out->why);
-    const Trajectory tr(segments, feeds, cfg.limits, cfg.sample_time, dwells);
+    const Trajectory tr(path.segments, path.feeds, cfg.limits, cfg.sample_time, path.dwells);
     if (brief) {
-      std::printf("%zu %.3f %.2f %.2f\n", segments.size(), length * 1e3, ideal, tr.duration());
+      std::printf("%zu %.3f %.2f %.2f\n", path.segments.size(), length * 1e3, ideal, tr.duration());
       return 0;
     }
     std::printf(
         "%s: %zu segments, %.3f mm, %.2f s at the programmed feeds without a stop, "
         "%.2f s planned (%.1f times: every segment ends at rest)\n",
-        file.c_str(), segments.size(), length * 1e3, ideal, tr.duration(), tr.duration() / ideal);
+        file.c_str(), path.segments.size(), length * 1e3, ideal, tr.duration(),
+        tr.duration() / ideal);
     for (const ProgramEvent& e : p.events)
       std::printf("  line %d: %s %s\n", e.line, e.kind.c_str(), e.text.c_str());
     return 0;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -230,6 +232,12 @@ TEST(MachineConfig, ReadsTheDesignLimitsAndTheTravel) {
   const TrajectoryConfig t = loadTrajectoryConfig(test::sourcePath("config/dyna1007.yaml"));
   EXPECT_EQ(t.min_position, (std::vector<double>{-0.5, -0.5}));
   EXPECT_EQ(t.max_position, (std::vector<double>{0.5, 0.5}));
+  Eigen::Vector3d lo, hi;
+  travelBox(t, &lo, &hi);
+  EXPECT_EQ(lo.head<2>(), Eigen::Vector2d(-0.5, -0.5));
+  EXPECT_EQ(hi.head<2>(), Eigen::Vector2d(0.5, 0.5));
+  EXPECT_EQ(lo.z(), -std::numeric_limits<double>::infinity()) << "no Z axis: unbounded";
+  EXPECT_EQ(hi.z(), std::numeric_limits<double>::infinity());
 }
 
 TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {

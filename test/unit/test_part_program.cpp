@@ -243,6 +243,11 @@ TEST(PartProgram, EventsBetweenTheMoves) {
   EXPECT_EQ(find("message").text, "half way");
   EXPECT_EQ(find("output").line, 10);
   EXPECT_EQ(find(ProgramEvent::kEnd).line, 12);
+  // As a Trajectory takes it: the dwell before the second move.
+  const ProgramPath path = programPath(p);
+  ASSERT_EQ(path.segments.size(), 2u);
+  EXPECT_EQ(path.feeds, (std::vector<double>{1.0 / 60.0, 1.0 / 60.0}));
+  EXPECT_EQ(path.dwells, (std::vector<double>{0.0, 0.5, 0.0}));
 }
 
 TEST(PartProgram, TheCellsAxes) {

@@ -23,6 +23,10 @@ struct TrajectoryConfig {
 };
 
 // Throws ConfigError.
+// The soft travel limits as a box for leavesTravel (path/travel.hpp): the machine's axes bounded,
+// the others unbounded.
+void travelBox(const TrajectoryConfig& config, Eigen::Vector3d* lo, Eigen::Vector3d* hi);
+
 TrajectoryConfig loadTrajectoryConfig(const std::string& path);
 TrajectoryConfig parseTrajectoryConfig(const std::string& yaml_text, const std::string& source);
 

@@ -70,6 +70,15 @@ struct PartProgram {
   std::vector<std::string> files = {""};  // where lines are: "" the program, or a subroutine's
 };
 
+// A program's path as a Trajectory takes it: the segments, their feeds, and the dwells [s] before
+// each segment and after the last (G4, summed).
+struct ProgramPath {
+  std::vector<Segment> segments;
+  std::vector<double> feeds;
+  std::vector<double> dwells;
+};
+ProgramPath programPath(const PartProgram& program);
+
 struct ProgramOptions {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();  // [m] machine coordinates of the axes
   std::size_t axes = 3;                             // the cell's: X, Y, Z in that order
