@@ -286,7 +286,7 @@ TEST(IdentifyCell, TheCellDesignedFromTheIdentifiedModelsWithinThirtyPercentOfTh
   const ContourReport from_found = circles("identified models");
   // Means of three circles; one circle's RMS varies by about 10 % from the next on the same design
   // (1.1 to 1.4 um: each starts from where the last left the axes), and the identification from run
-  // to run (above): 21 % between the two designs was seen once.
+  // to run (above): the two designs' means differ by up to about a fifth.
   EXPECT_NEAR(from_found.contour_rms, from_true.contour_rms, 0.3 * from_true.contour_rms);
   EXPECT_NEAR(from_found.tracking_rms, from_true.tracking_rms, 0.3 * from_true.tracking_rms);
   EXPECT_LT(from_found.contour_rms, 2.0 * shipped.contour_rms);
