@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     const double interpreted = seconds(t0);
     const ProgramPath path = programPath(p);
     t0 = std::chrono::steady_clock::now();
-    const Trajectory tr(path.segments, path.feeds, PathLimits{}, 1e-3, path.dwells);
+    const Trajectory tr(path.segments, path.feeds, PathLimits{}, 1e-3, path.dwells, path.modes);
     const double planned = seconds(t0);
     std::printf("| %zu | %.1f | %.3f | %.2f | %.3f | %.0f | %.0f | %.0f |\n", p.moves.size(),
                 static_cast<double>(text.size()) / 1e6, interpreted,

@@ -64,6 +64,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/metrics/contour_metrics.cpp
   ${PMFBC_ROOT}/src/path/contours.cpp
   ${PMFBC_ROOT}/src/path/path_index.cpp
+  ${PMFBC_ROOT}/src/path/naive_cam.cpp
   ${PMFBC_ROOT}/src/path/s_curve.cpp
   ${PMFBC_ROOT}/src/path/segment.cpp
   ${PMFBC_ROOT}/src/path/trajectory.cpp
@@ -134,6 +135,7 @@ set(PMFBC_UNIT_TESTS
   test_contour_metrics
   test_core_cell
   test_feed_override
+  test_look_ahead
   test_cycle_join
   test_cycle_statistics
   test_runtime_blocks

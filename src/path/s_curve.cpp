@@ -44,10 +44,6 @@ void SCurve::addSpeedChange(double v0, double a0, double v1, double a_max) {
   add(peak / j_, -sigma * j_);
 }
 
-void SCurve::addStop(double v, double a_max) {
-  addSpeedChange(v, 0.0, 0.0, a_max);
-}
-
 SCurve::State SCurve::integrate(double t) const {
   t = std::clamp(t, 0.0, duration_);
   State x{0.0, v0_, a0_};
@@ -82,47 +78,62 @@ void SCurve::finish(double distance) {
 }
 
 std::optional<SCurve> SCurve::fromState(double distance, double v0, double a0,
-                                        const MotionLimits& l) {
+                                        const MotionLimits& l, double end_speed) {
   checkLimits(l);
   if (!(distance >= 0.0) || !std::isfinite(distance))
     throw DesignError("S-curve: distance must be finite and >= 0");
   if (!std::isfinite(v0) || !std::isfinite(a0) || v0 < -1e-12 ||
       std::abs(a0) > l.acceleration * (1.0 + 1e-9))
     throw DesignError("S-curve: the initial speed must be >= 0 and |a0| <= a_max");
+  if (!(end_speed >= 0.0) || !std::isfinite(end_speed))
+    throw DesignError("S-curve: the end speed must be finite and >= 0");
   v0 = std::max(0.0, v0);  // rounding at the end of a stop
   a0 = std::clamp(a0, -l.acceleration, l.acceleration);
-  const auto plan = [&](double cruise_speed, bool stop) {
+  // Through `cruise_speed` to `v_end` (without `stop`: only the change to cruise_speed).
+  const auto plan = [&](double cruise_speed, double v_end, bool stop) {
     SCurve c;
     c.v0_ = v0;
     c.a0_ = a0;
     c.j_ = l.jerk;
     c.addSpeedChange(v0, a0, cruise_speed, l.acceleration);
     const int change_phases = c.n_;
-    if (stop) c.addStop(cruise_speed, l.acceleration);
+    if (stop) c.addSpeedChange(cruise_speed, 0.0, v_end, l.acceleration);
     c.finish(distance);
+    c.end_v_ = stop ? v_end : cruise_speed;
     return std::make_pair(c, change_phases);
   };
+  const auto fits = [&](double cruise, double v_end) {
+    return plan(cruise, v_end, true).first.end_s_ <= distance;
+  };
+  // Bisection for the largest value in [lo, hi] that still fits (the distance grows with it).
+  const auto largest = [](double lo, double hi, const auto& fits_at) {
+    for (int i = 0; i < 200 && hi - lo > 0.0; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (mid <= lo || mid >= hi) break;
+      (fits_at(mid) ? lo : hi) = mid;
+    }
+    return lo;
+  };
   if (l.velocity == 0.0) {  // feed hold
-    SCurve hold = plan(0.0, false).first;
+    SCurve hold = plan(0.0, 0.0, false).first;
     if (hold.end_s_ > distance) return std::nullopt;
     hold.reaches_end_ = false;
     return hold;
   }
-  double speed = l.velocity;
-  if (plan(speed, true).first.end_s_ > distance) {
-    if (plan(0.0, true).first.end_s_ > distance) return std::nullopt;  // already stopping
-    // Too short for the target: the largest cruise speed whose change and stop fit (the distance
-    // grows with it: bisection).
-    double lo = 0.0;
-    double hi = speed;
-    for (int i = 0; i < 200 && hi - lo > 0.0; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      if (mid <= lo || mid >= hi) break;
-      (plan(mid, true).first.end_s_ > distance ? hi : lo) = mid;
-    }
-    speed = lo;
+  double v_end = std::min(end_speed, l.velocity);
+  // Speeding up to the end speed: as far as the distance allows (a lower end speed is always safe
+  // for what follows).
+  if (v_end > v0 && !fits(v_end, v_end)) {
+    if (!fits(v0, v0)) return std::nullopt;
+    v_end = largest(v0, v_end, [&](double v) { return fits(v, v); });
   }
-  auto [c, change_phases] = plan(speed, true);
+  double speed = l.velocity;
+  if (!fits(speed, v_end)) {
+    if (!fits(v_end, v_end)) return std::nullopt;  // already in the final change: keep that one
+    // Too short for the target: the largest cruise speed whose changes fit.
+    speed = largest(v_end, speed, [&](double v) { return fits(v, v_end); });
+  }
+  auto [c, change_phases] = plan(speed, v_end, true);
   // Cruise over what is left, so that the phases end on the distance itself. A cruise speed that
   // is nearly zero leaves only rounding to cover: the end snap takes it.
   if (speed > 1e-9 * std::max(l.velocity, v0)) {
@@ -136,6 +147,7 @@ std::optional<SCurve> SCurve::fromState(double distance, double v0, double a0,
   }
   c.finish(distance);
   c.end_s_ = distance;
+  c.end_v_ = v_end;
   return c;
 }
 
@@ -146,7 +158,7 @@ SCurve::SCurve(double distance, const MotionLimits& limits) {
 }
 
 SCurve::State SCurve::at(double t) const {
-  if (t >= duration_) return {end_s_, 0.0, 0.0};
+  if (t >= duration_) return {end_s_, end_v_, 0.0};
   State x = integrate(t);
   x.s = std::min(x.s, end_s_);
   return x;

@@ -113,6 +113,13 @@ Eigen::Vector3d Segment::tangent(double s) const {
   return (radius_ * sweep_ * t + rise_ * n_) / length_;
 }
 
+Eigen::Vector3d Segment::curvature(double s) const {
+  if (!arc_) return Eigen::Vector3d::Zero();
+  const double phi = angleAt(std::clamp(s, 0.0, length_));
+  const double h = rise_ / sweep_;
+  return -(std::cos(phi) * u_ + std::sin(phi) * v_) * (radius_ / (radius_ * radius_ + h * h));
+}
+
 // On a helix, the squared distance from p at angle phi is
 //   f(phi) = a^2 + b^2 + R^2 - 2 R (a cos phi + b sin phi) + (h - k phi)^2,
 // (a, b, h: p - c along u, v, n; k = rise / sweep): sampled every 1/64 of a turn, every local

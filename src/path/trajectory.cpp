@@ -74,26 +74,49 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
 }
 
 Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
-                       const PathLimits& limits, double sample_time, std::vector<double> dwells)
+                       const PathLimits& limits, double sample_time, std::vector<double> dwells,
+                       std::vector<SegmentMode> modes)
     : segments_(std::move(segments)), dwells_(std::move(dwells)), ts_(sample_time) {
   if (segments_.empty()) throw DesignError("trajectory: no segments");
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw DesignError("trajectory: sample_time must be > 0");
-  if (feeds.size() != segments_.size()) throw DesignError("trajectory: one feed per segment");
-  if (dwells_.empty()) dwells_.assign(segments_.size() + 1, 0.0);
-  if (dwells_.size() != segments_.size() + 1)
+  const std::size_t n = segments_.size();
+  if (feeds.size() != n) throw DesignError("trajectory: one feed per segment");
+  if (dwells_.empty()) dwells_.assign(n + 1, 0.0);
+  if (dwells_.size() != n + 1)
     throw DesignError("trajectory: one dwell per segment and one after the last");
   for (double d : dwells_)
     if (!(d >= 0.0) || !std::isfinite(d))
       throw DesignError("trajectory: a dwell must be finite and >= 0 s");
-  double t = 0.0;
+  if (modes.empty()) modes.assign(n, SegmentMode{});
+  if (modes.size() != n) throw DesignError("trajectory: one path mode per segment");
+  for (const SegmentMode& m : modes)
+    if (!(m.tolerance >= 0.0) || !std::isfinite(m.tolerance) || !(m.naivecam_tolerance >= 0.0) ||
+        !std::isfinite(m.naivecam_tolerance))
+      throw DesignError("trajectory: a path tolerance (G64 P, Q) must be finite and >= 0 m");
   ends_.push_back(0.0);
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     ends_.push_back(ends_.back() + segments_[i].length());
     limits_.push_back(segmentLimits(segments_[i], feeds[i], limits));
-    moves_.emplace_back(segments_[i].length(), limits_.back().motion);
-    starts_.push_back(t + dwells_[i]);
-    t = starts_.back() + moves_.back().duration();
+  }
+  // Naive CAM: lines at one feed in G64 Q, nothing between them.
+  std::vector<double> merge(n, 0.0);
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    if (modes[i].path == PathMode::kContinuous && feeds[i] == feeds[i + 1] && dwells_[i + 1] == 0.0)
+      merge[i] = modes[i].naivecam_tolerance;
+  pieces_ = mergeNaiveCam(segments_, merge);
+  piece_ends_.push_back(0.0);
+  for (const PathPiece& p : pieces_) piece_ends_.push_back(piece_ends_.back() + p.segment.length());
+  planMoves(limits, modes, feeds);
+
+  double t = 0.0;
+  double v = 0.0;
+  for (std::size_t m = 0; m < moves_.size(); ++m) {
+    t += moves_[m].dwell;
+    starts_.push_back(t);
+    curves_.push_back(plan(m, v, 1.0));
+    t += curves_.back().duration();
+    v = curves_.back().endSpeed();
   }
   duration_ = t + dwells_.back();
   // A bound before the conversion to a count: 1e10 cycles are 116 days at 1 kHz.
@@ -103,29 +126,210 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
   cycles_ = static_cast<std::size_t>(std::ceil(duration() / ts_ - 1e-9)) + 1;
 }
 
+namespace {
+
+// The distance of a jerk-limited speed change between v0 and v1 at zero acceleration at both
+// ends (the profile is symmetric: the mean speed is the mean of the two).
+double changeDistance(double v0, double v1, const MotionLimits& l) {
+  const double dv = std::abs(v1 - v0);
+  const double a = l.acceleration;
+  const double time = dv >= a * a / l.jerk ? dv / a + a / l.jerk : 2.0 * std::sqrt(dv / l.jerk);
+  return 0.5 * (v0 + v1) * time;
+}
+
+// The largest speed (at most l.velocity) reachable from w within `distance` (or back down to w).
+double reachable(double w, double distance, const MotionLimits& l) {
+  if (w >= l.velocity || changeDistance(w, l.velocity, l) <= distance) return l.velocity;
+  double lo = w;
+  double hi = l.velocity;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (changeDistance(w, mid, l) <= distance ? lo : hi) = mid;
+  }
+  return lo * (1.0 - 1e-9);  // a margin for the S-curve's own rounding
+}
+
+bool same(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)) || a == b;
+}
+
+}  // namespace
+
+void Trajectory::planMoves(const PathLimits& limits, const std::vector<SegmentMode>& modes,
+                           const std::vector<double>& feeds) {
+  const std::size_t pieces = pieces_.size();
+  std::vector<SegmentLimits> lim;
+  for (const PathPiece& p : pieces_)
+    lim.push_back(segmentLimits(p.segment, feeds[p.first], limits));
+  // The speed each joint allows: a turn by theta changes the velocity by v theta, a change of the
+  // curvature vector by dk the acceleration by v^2 dk, at once; within a cycle the jerk changes
+  // them by jerk Ts^2 and jerk Ts.
+  const double jerk = limits.jerk;
+  std::vector<double> joint(pieces > 0 ? pieces - 1 : 0, 0.0);
+  for (std::size_t p = 0; p + 1 < pieces; ++p) {
+    const Segment& a = pieces_[p].segment;
+    const Segment& b = pieces_[p + 1].segment;
+    if (modes[pieces_[p].last].path == PathMode::kExactStop || dwells_[pieces_[p + 1].first] > 0.0)
+      continue;
+    const Eigen::Vector3d ta = a.tangent(a.length());
+    const Eigen::Vector3d tb = b.tangent(0.0);
+    const double theta = std::atan2(ta.cross(tb).norm(), ta.dot(tb));
+    const double dk = (a.curvature(a.length()) - b.curvature(0.0)).norm();
+    double v = std::numeric_limits<double>::infinity();
+    if (theta > 0.0) v = std::min(v, jerk * ts_ * ts_ / theta);
+    if (dk > 0.0) v = std::min(v, std::sqrt(jerk * ts_ / dk));
+    // Below what one cycle of jerk reaches from rest, a joint is a stop.
+    joint[p] = v < jerk * ts_ * ts_ ? 0.0 : v;
+  }
+  // Pieces under the same limits, joined where the joint does not slow them, are one move.
+  const auto startMove = [&](std::size_t p) {
+    Move m;
+    m.first_piece = m.last_piece = p;
+    m.length = pieces_[p].segment.length();
+    m.start = piece_ends_[p];
+    m.motion = lim[p].motion;
+    m.feed = lim[p].feed;
+    m.max_velocity = lim[p].max_velocity;
+    m.exit_speed = 0.0;
+    m.dwell = dwells_[pieces_[p].first];
+    moves_.push_back(m);
+  };
+  startMove(0);
+  for (std::size_t p = 0; p + 1 < pieces; ++p) {
+    Move& m = moves_.back();
+    const SegmentLimits& next = lim[p + 1];
+    if (joint[p] >= std::max(m.motion.velocity, next.motion.velocity) && m.feed == next.feed &&
+        same(m.motion.velocity, next.motion.velocity) &&
+        same(m.motion.acceleration, next.motion.acceleration)) {
+      m.last_piece = p + 1;
+      m.length += pieces_[p + 1].segment.length();
+      m.motion.velocity = std::min(m.motion.velocity, next.motion.velocity);
+      m.motion.acceleration = std::min(m.motion.acceleration, next.motion.acceleration);
+      m.max_velocity = std::min({m.max_velocity, next.max_velocity, joint[p]});
+      continue;
+    }
+    m.exit_speed = std::min({joint[p], m.motion.velocity, next.motion.velocity});
+    startMove(p + 1);
+  }
+  // Look-ahead: every move can slow to its exit speed (backward), and reach it (forward).
+  for (std::size_t m = moves_.size() - 1; m-- > 0;) {
+    MotionLimits l = moves_[m + 1].motion;
+    moves_[m].exit_speed = std::min(moves_[m].exit_speed,
+                                    reachable(moves_[m + 1].exit_speed, moves_[m + 1].length, l));
+  }
+  double entry = 0.0;
+  for (Move& m : moves_) {
+    m.exit_speed = std::min(m.exit_speed, reachable(entry, m.length, m.motion));
+    entry = m.exit_speed;
+  }
+  moves_.back().exit_speed = 0.0;
+}
+
 Trajectory::Trajectory(const std::vector<Segment>& segments, const MotionLimits& limits,
                        double sample_time, const std::vector<double>& feeds)
     : Trajectory(segments,
                  feeds.empty() ? std::vector<double>(segments.size(), limits.velocity) : feeds,
                  fromMotion(limits), sample_time) {}
 
+MotionLimits Trajectory::target(std::size_t m, double feed_override) const {
+  MotionLimits l = moves_[m].motion;
+  l.velocity = std::min(feed_override * moves_[m].feed, moves_[m].max_velocity);
+  return l;
+}
+
+double Trajectory::exitSpeed(std::size_t m, double feed_override) const {
+  if (m + 1 >= moves_.size()) return 0.0;
+  return std::min({moves_[m].exit_speed, target(m, feed_override).velocity,
+                   target(m + 1, feed_override).velocity});
+}
+
+SCurve Trajectory::plan(std::size_t m, double v_in, double feed_override) const {
+  const MotionLimits l = target(m, feed_override);
+  const double length = moves_[m].length;
+  if (auto c = SCurve::fromState(length, v_in, 0.0, l, exitSpeed(m, feed_override))) return *c;
+  // The look-ahead leaves every exit speed reachable at 100 %; under an override that is not
+  // always so: stop as soon as the limits allow (the runner goes on from rest), or else keep the
+  // entry speed over the move.
+  MotionLimits hold = l;
+  hold.velocity = 0.0;
+  if (auto c = SCurve::fromState(length, v_in, 0.0, hold)) return *c;
+  hold.velocity = v_in;
+  return *SCurve::fromState(length, v_in, 0.0, hold, v_in);
+}
+
+double Trajectory::programmed(double run_s) const {
+  if (run_s <= 0.0) return 0.0;
+  if (run_s >= piece_ends_.back()) return length();
+  const std::size_t p =
+      static_cast<std::size_t>(std::upper_bound(piece_ends_.begin(), piece_ends_.end(), run_s) -
+                               piece_ends_.begin()) -
+      1;
+  const PathPiece& piece = pieces_[p];
+  const double f = (run_s - piece_ends_[p]) / piece.segment.length();
+  return ends_[piece.first] + f * (ends_[piece.last + 1] - ends_[piece.first]);
+}
+
+std::size_t Trajectory::segmentAt(double run_s) const {
+  const double s = programmed(run_s);
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(ends_.begin(), ends_.end(), s) - ends_.begin());
+  return std::min(i, segments_.size()) - 1;
+}
+
+std::size_t Trajectory::stops() const {
+  std::size_t n = 1;
+  for (std::size_t m = 0; m + 1 < moves_.size(); ++m) n += moves_[m].exit_speed == 0.0 ? 1 : 0;
+  return n;
+}
+
+bool Trajectory::startsAtRest(std::size_t segment) const {
+  for (std::size_t m = 0; m < moves_.size(); ++m) {
+    const std::size_t first = pieces_[moves_[m].first_piece].first;
+    if (first == segment) return m == 0 || moves_[m - 1].exit_speed == 0.0;
+    if (first > segment) break;
+  }
+  return false;
+}
+
 Eigen::Vector3d Trajectory::at(std::int64_t k) const {
   const double t = static_cast<double>(k) * ts_;
   if (t <= starts_.front()) return segments_.front().start();
   if (t >= duration()) return segments_.back().end();
-  const std::size_t i = static_cast<std::size_t>(
+  const std::size_t m = static_cast<std::size_t>(
                             std::upper_bound(starts_.begin(), starts_.end(), t) - starts_.begin()) -
                         1;
-  return segments_[i].point(moves_[i].position(t - starts_[i]));
+  const double run_s = moves_[m].start + curves_[m].position(t - starts_[m]);
+  std::size_t p =
+      static_cast<std::size_t>(std::upper_bound(piece_ends_.begin(), piece_ends_.end(), run_s) -
+                               piece_ends_.begin()) -
+      1;
+  p = std::clamp(p, moves_[m].first_piece, moves_[m].last_piece);
+  return pieces_[p].segment.point(run_s - piece_ends_[p]);
 }
 
 double Trajectory::plannedTimeAt(double s) const {
   if (s <= 0.0) return 0.0;
   if (s >= length()) return duration_;
+  // Programmed arc length to the arc length as it runs (in proportion within a piece).
   const std::size_t i =
       static_cast<std::size_t>(std::upper_bound(ends_.begin(), ends_.end(), s) - ends_.begin()) - 1;
-  const double fraction = (s - ends_[i]) / segments_[i].length();
-  return starts_[i] + fraction * moves_[i].duration();
+  std::size_t p = 0;
+  while (p + 1 < pieces_.size() && pieces_[p + 1].first <= i) ++p;
+  const PathPiece& piece = pieces_[p];
+  const double run_s = piece_ends_[p] + (s - ends_[piece.first]) /
+                                            (ends_[piece.last + 1] - ends_[piece.first]) *
+                                            piece.segment.length();
+  std::size_t m = 0;
+  while (m + 1 < moves_.size() && moves_[m + 1].first_piece <= p) ++m;
+  // The time on the move's S-curve at which it gets there (its position does not decrease).
+  const double target = run_s - moves_[m].start;
+  double lo = 0.0;
+  double hi = curves_[m].duration();
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (curves_[m].position(mid) < target ? lo : hi) = mid;
+  }
+  return starts_[m] + hi;
 }
 
 double Trajectory::distance(const Eigen::Vector3d& p) const {
@@ -135,28 +339,32 @@ double Trajectory::distance(const Eigen::Vector3d& p) const {
 TrajectoryRunner::TrajectoryRunner(const Trajectory& trajectory, double max_override)
     : trajectory_(trajectory),
       max_override_(max_override),
-      pauses_(trajectory.segments().size(), false),
-      move_(trajectory.segments().front().length(), trajectory.limits().front().motion),
-      move_start_(trajectory.dwellBefore(0)) {
+      pauses_(trajectory.moves_.size(), false),
+      curve_(trajectory.curves_.front()),
+      move_start_(trajectory.starts_.front()) {
   if (!(max_override >= 1.0) || !std::isfinite(max_override))
     throw DesignError("trajectory runner: max_override must be finite and >= 1");
 }
 
 void TrajectoryRunner::pauseBefore(std::size_t segment) {
-  if (segment >= pauses_.size())
-    throw DesignError("trajectory runner: no segment " + std::to_string(segment) +
-                      " to pause before");
-  pauses_[segment] = true;
-  if (segment == 0 && k_ == 0) paused_ = true;
+  const auto& moves = trajectory_.moves_;
+  for (std::size_t m = 0; m < moves.size(); ++m) {
+    if (trajectory_.pieces_[moves[m].first_piece].first != segment) continue;
+    if (!trajectory_.startsAtRest(segment)) break;
+    pauses_[m] = true;
+    if (m == 0 && k_ == 0) paused_ = true;
+    return;
+  }
+  throw DesignError("trajectory runner: no stop before segment " + std::to_string(segment) +
+                    " to pause at");
 }
 
-// At rest at the start of segment_, at time t: its dwell, then its pause.
-void TrajectoryRunner::enter(double t) noexcept {
-  move_start_ = t + trajectory_.dwellBefore(segment_);
+// At the start of move_ at time t with speed v_in: its dwell, then its pause.
+void TrajectoryRunner::enter(double t, double v_in) noexcept {
+  move_start_ = t + trajectory_.moves_[move_].dwell;
   move_offset_ = 0.0;
-  // From rest: a plan always exists.
-  move_ = *SCurve::fromState(trajectory_.segments()[segment_].length(), 0.0, 0.0, target(segment_));
-  if (pauses_[segment_]) paused_ = true;
+  curve_ = trajectory_.plan(move_, v_in, override_);
+  if (pauses_[move_]) paused_ = true;
 }
 
 void TrajectoryRunner::setOverride(double scale) {
@@ -168,67 +376,81 @@ void TrajectoryRunner::setOverride(double scale) {
   replan_ = true;
 }
 
-MotionLimits TrajectoryRunner::target(std::size_t i) const {
-  const SegmentLimits& l = trajectory_.limits()[i];
-  MotionLimits m = l.motion;
-  m.velocity = std::min(override_ * l.feed, l.max_velocity);
-  return m;
-}
-
 void TrajectoryRunner::replan(double t) noexcept {
-  const Segment& seg = trajectory_.segments()[segment_];
+  const Trajectory::Move& move = trajectory_.moves_[move_];
   if (t < move_start_) {  // in a dwell, at rest: the move from rest at the new feed, on time
-    move_ = *SCurve::fromState(seg.length() - move_offset_, 0.0, 0.0, target(segment_));
+    curve_ = trajectory_.plan(move_, 0.0, override_);
     return;
   }
-  const SCurve::State x = move_.at(t - move_start_);
+  const SCurve::State x = curve_.at(t - move_start_);
   try {
-    std::optional<SCurve> next =
-        SCurve::fromState(seg.length() - move_offset_ - x.s, x.v, x.a, target(segment_));
-    if (!next) return;  // already in the final stop: it ends where it must
+    std::optional<SCurve> next = SCurve::fromState(move.length - move_offset_ - x.s, x.v, x.a,
+                                                   trajectory_.target(move_, override_),
+                                                   trajectory_.exitSpeed(move_, override_));
+    if (!next) return;  // already in the final change: it ends where it must
     move_offset_ += x.s;
     move_start_ = t;
-    move_ = *next;
+    curve_ = *next;
   } catch (const DesignError&) {
-    // Unreachable with validated limits; the move in force stays.
+    // Unreachable with validated limits; the curve in force stays.
   }
 }
 
 Eigen::Vector3d TrajectoryRunner::next() noexcept {
-  const std::vector<Segment>& segs = trajectory_.segments();
+  const auto& moves = trajectory_.moves_;
   const double t = static_cast<double>(k_++) * trajectory_.sampleTime();
-  if (paused_ && segment_ < segs.size()) return heldAtStart(t);
-  while (segment_ < segs.size() && move_.reachesEnd() && t >= move_start_ + move_.duration()) {
-    const double end = move_start_ + move_.duration();
-    done_length_ += segs[segment_].length();
-    if (++segment_ < segs.size()) {
-      enter(end);
+  if (paused_ && move_ < moves.size()) return heldAtStart(t);
+  while (move_ < moves.size() && curve_.reachesEnd() && t >= move_start_ + curve_.duration()) {
+    const double end = move_start_ + curve_.duration();
+    const double v = curve_.endSpeed();
+    if (++move_ < moves.size()) {
+      enter(end, v);
       if (paused_) return heldAtStart(t);
     } else {
-      end_time_ = end + trajectory_.dwellBefore(segs.size());
+      end_time_ = end + trajectory_.dwellBefore(trajectory_.segments().size());
     }
   }
-  if (segment_ >= segs.size()) {
-    path_position_ = done_length_;
+  if (move_ >= moves.size()) {
+    segment_ = trajectory_.segments().size();
+    path_position_ = trajectory_.length();
     end_reached_ = t >= end_time_;
-    return segs.back().end();
+    return trajectory_.segments().back().end();
   }
+  // At rest short of the end (a feed hold) with a feed again: on from rest.
+  if (!curve_.reachesEnd() && override_ > 0.0 && t >= move_start_ + curve_.duration())
+    replan_ = true;
   if (replan_) {
     replan_ = false;
     replan(t);
   }
-  const double s = move_offset_ + move_.position(std::max(0.0, t - move_start_));  // 0 in a dwell
-  path_position_ = done_length_ + s;
-  if (t <= 0.0) return segs.front().start();
-  return segs[segment_].point(s);
+  if (t <= 0.0) {
+    path_position_ = 0.0;
+    return trajectory_.segments().front().start();
+  }
+  return pointAt(moves[move_].start + move_offset_ +
+                 curve_.position(std::max(0.0, t - move_start_)));  // 0 in a dwell
 }
 
-// Paused at rest on the segment's start: its move (after what is left of its dwell) begins with
-// the first sample after resume().
+Eigen::Vector3d TrajectoryRunner::pointAt(double run_s) noexcept {
+  const auto& pieces = trajectory_.pieces_;
+  const auto& ends = trajectory_.piece_ends_;
+  const Trajectory::Move& move = trajectory_.moves_[move_];
+  piece_ = std::clamp(piece_, move.first_piece, move.last_piece);
+  while (piece_ < move.last_piece && ends[piece_ + 1] <= run_s) ++piece_;
+  segment_ = trajectory_.segmentAt(run_s);
+  path_position_ = trajectory_.programmed(run_s);
+  return pieces[piece_].segment.point(run_s - ends[piece_]);
+}
+
+// Paused at rest on the move's start: its curve (after what is left of its dwell) begins with the
+// first sample after resume().
 Eigen::Vector3d TrajectoryRunner::heldAtStart(double t) noexcept {
   move_start_ = std::max(move_start_, t + trajectory_.sampleTime());
-  path_position_ = done_length_;
-  return trajectory_.segments()[segment_].start();
+  const Trajectory::Move& move = trajectory_.moves_[move_];
+  piece_ = move.first_piece;
+  segment_ = trajectory_.pieces_[piece_].first;
+  path_position_ = trajectory_.programmed(move.start);
+  return trajectory_.pieces_[piece_].segment.start();
 }
 
 }  // namespace pmfbc_motion

@@ -261,9 +261,13 @@ ProgramPath programPath(const PartProgram& program) {
   for (const ProgramMove& m : program.moves) {
     p.segments.push_back(m.segment);
     p.feeds.push_back(m.feed);
+    p.modes.push_back(SegmentMode{m.mode, m.tolerance, m.naivecam_tolerance});
   }
-  for (const ProgramEvent& e : program.events)
+  for (const ProgramEvent& e : program.events) {
     if (e.kind == ProgramEvent::kDwell) p.dwells[e.before_move] += e.seconds;
+    if (e.before_move > 0 && e.before_move <= p.modes.size())
+      p.modes[e.before_move - 1].path = PathMode::kExactStop;
+  }
   return p;
 }
 

@@ -288,6 +288,7 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
   std::vector<Segment> segments;
   std::vector<double> feeds;
   std::vector<double> dwells;
+  std::vector<SegmentMode> modes;
   c.name = req.contour;
   if (req.contour == "circle" || req.contour == "line") {
     if (!(req.feed > 0.0) || !std::isfinite(req.feed))
@@ -322,16 +323,9 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
       c.lines.push_back(m.line);
       c.files.push_back(m.file);
     }
+    modes = std::move(path.modes);
     c.events = p.events;
     c.file_names = p.files;
-    for (const ProgramMove& m : p.moves)
-      if (m.mode == PathMode::kContinuous) {
-        ROS_WARN(
-            "trajectory generator: %s %s: G64 asks for blending, which is not planned yet: "
-            "every move ends at rest (as G61.1)",
-            c.name.c_str(), c.where(m.line, m.file).c_str());
-        break;
-      }
   } else {
     throw std::runtime_error("contour: unknown '" + req.contour +
                              "' (expected circle, line or gcode)");
@@ -357,8 +351,8 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
                                ": the path " + out->why);
     throw std::runtime_error("the " + req.contour + " " + out->why);
   }
-  c.trajectory =
-      std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time, dwells);
+  c.trajectory = std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time,
+                                              dwells, modes);
 }
 
 void TrajectoryGeneratorRos::programEvents(std::uint64_t cycle) {
@@ -512,7 +506,10 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   res.duration = c.trajectory->duration();
   std::ostringstream msg;
   msg << c.name << ": " << c.trajectory->segments().size() << " segments, "
-      << c.trajectory->length() * 1e3 << " mm, " << c.trajectory->duration() << " s at 100 %";
+      << c.trajectory->length() * 1e3 << " mm, " << c.trajectory->duration() << " s at 100 %, "
+      << c.trajectory->stops() << " moves from rest";
+  if (c.trajectory->pieces().size() != c.trajectory->segments().size())
+    msg << ", run as " << c.trajectory->pieces().size() << " segments (G64 Q)";
   res.message = msg.str();
   contour_ = std::move(c);
   publishEvent(TrajectoryEvent::STARTED, contour_->start_cycle, res.message);

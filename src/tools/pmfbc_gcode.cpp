@@ -1,7 +1,7 @@
 // pmfbc_gcode: reads a part program through LinuxCNC's interpreter the way the cell's trajectory
 // generator does, without running it, and prints what the cell would do: its segments, path
 // length, the time at the programmed feeds with no stop at all, the time planned under the
-// config's limits (every segment ends at rest: G64 blending is not planned yet), and its events
+// config's limits and path modes (G64 runs through the joints that allow it), and its events
 // with their lines; or the interpreter's error with its line. No ROS master needed.
 //
 //   pmfbc_gcode --config FILE [--ignore-axes LETTERS] [--tool-table FILE] [--brief] PROGRAM
@@ -77,16 +77,21 @@ int main(int argc, char** argv) {
     travelBox(cfg, &lo, &hi);
     if (const auto out = leavesTravel(path.segments, Eigen::Vector3d::Zero(), lo, hi))
       throw ProgramError(file, p.moves[out->segment].line, "the path " + out->why);
-    const Trajectory tr(path.segments, path.feeds, cfg.limits, cfg.sample_time, path.dwells);
+    const Trajectory tr(path.segments, path.feeds, cfg.limits, cfg.sample_time, path.dwells,
+                        path.modes);
     if (brief) {
       std::printf("%zu %.3f %.2f %.2f\n", path.segments.size(), length * 1e3, ideal, tr.duration());
       return 0;
     }
+    const std::string merged =
+        tr.pieces().size() == path.segments.size()
+            ? ""
+            : " (run as " + std::to_string(tr.pieces().size()) + ": G64 Q)";
     std::printf(
-        "%s: %zu segments, %.3f mm, %.2f s at the programmed feeds without a stop, "
-        "%.2f s planned (%.1f times: every segment ends at rest)\n",
-        file.c_str(), path.segments.size(), length * 1e3, ideal, tr.duration(),
-        tr.duration() / ideal);
+        "%s: %zu segments%s, %.3f mm, %.2f s at the programmed feeds without a stop, %.2f s "
+        "planned (%.2f times; %zu moves from rest)\n",
+        file.c_str(), path.segments.size(), merged.c_str(), length * 1e3, ideal, tr.duration(),
+        tr.duration() / ideal, tr.stops());
     for (const ProgramEvent& e : p.events)
       std::printf("  line %d: %s %s\n", e.line, e.kind.c_str(), e.text.c_str());
     return 0;

@@ -1,7 +1,8 @@
 // Jerk-limited (S-curve) motion along a path of a given distance: piecewise-constant jerk
 // (+-j_max), acceleration within +-a_max, speed up to a target (the feed). From rest it is the
 // classic seven phases, rest to rest; from a moving state (v0, a0) it first changes the speed to
-// the target (the feed override does this), cruises, and stops exactly at the end. When the
+// the target (the feed override does this), cruises, and stops exactly at the end, or reaches a
+// given end speed there (a joint the look-ahead runs through). When the
 // distance is too short for the target (or for a_max), the cruise speed (and the peak acceleration)
 // is lowered so that every limit still holds. A target of 0 is a feed hold: the motion stops as
 // soon as the limits allow, before the end. Units are SI (m, m/s, m/s^2, m/s^3) along the path.
@@ -24,14 +25,16 @@ class SCurve {
   SCurve(double distance, const MotionLimits& limits);
 
   // From speed v0 >= 0 and acceleration a0 (|a0| <= limits.acceleration) with `distance` to go, at
-  // the target speed limits.velocity (>= 0; 0 = feed hold). Empty when stopping within `distance`
-  // is no longer possible (the motion is already in its final ramp: keep that one). Throws
-  // DesignError for invalid arguments.
+  // the target speed limits.velocity (>= 0; 0 = feed hold), ending at `end_speed` (at most the
+  // target; lowered to what the distance allows when it is a speed-up). Empty when slowing to the
+  // end speed within `distance` is no longer possible (the motion is already in its final ramp:
+  // keep that one). A feed hold ignores the end speed. Throws DesignError for invalid arguments.
   static std::optional<SCurve> fromState(double distance, double v0, double a0,
-                                         const MotionLimits& limits);
+                                         const MotionLimits& limits, double end_speed = 0.0);
 
   double duration() const { return duration_; }
   double distance() const { return distance_; }
+  double endSpeed() const { return end_v_; }  // at duration(), with zero acceleration
   // False for a feed hold that stops before the end.
   bool reachesEnd() const { return reaches_end_; }
   double peakVelocity() const { return peak_v_; }
@@ -55,7 +58,6 @@ class SCurve {
   SCurve() = default;
   void add(double duration, double jerk);
   void addSpeedChange(double v0, double a0, double v1, double a_max);
-  void addStop(double v, double a_max);
   State integrate(double t) const;  // without the end snap
   void finish(double distance);
 
@@ -67,6 +69,7 @@ class SCurve {
   double duration_ = 0.0;
   double distance_ = 0.0;
   double end_s_ = 0.0;  // where the phases end: distance_ or, for a feed hold, before it
+  double end_v_ = 0.0;
   bool reaches_end_ = true;
   double peak_v_ = 0.0;
   double peak_a_ = 0.0;

@@ -30,6 +30,9 @@ class Segment {
   double length() const { return length_; }
   Eigen::Vector3d point(double s) const;    // s clamped to [0, length()]
   Eigen::Vector3d tangent(double s) const;  // unit
+  // The curvature vector at s [1/m]: towards the arc's axis (a helix: R / (R^2 + h^2), h the rise
+  // per radian), zero on a line.
+  Eigen::Vector3d curvature(double s) const;
   Eigen::Vector3d start() const { return point(0.0); }
   Eigen::Vector3d end() const { return end_; }
   double distance(const Eigen::Vector3d& p) const;

@@ -1,16 +1,28 @@
-// A path of segments run as jerk-limited moves, rest to rest (exact stop at every segment end, as
-// G61.1), sampled at the cycle time: the reference r(k) of every cycle. Before the start it is the
-// start point, after the end the end point, so a trajectory can be sampled ahead by the ZPETC
-// preview. A dwell (G4) holds at rest before a segment or after the last. TrajectoryRunner samples
-// the same moves cycle by cycle under a feed override, and holds before a segment until resumed
-// (M0, M1).
+// A path of segments run as jerk-limited moves, sampled at the cycle time: the reference r(k) of
+// every cycle. Before the start it is the start point, after the end the end point, so a
+// trajectory can be sampled ahead by the ZPETC preview. A dwell (G4) holds at rest before a
+// segment or after the last. TrajectoryRunner samples the same moves cycle by cycle under a feed
+// override, and holds before a segment until resumed (M0, M1).
 //
-// Not here: blending through tangent-continuous joints (every segment ends at rest).
+// Each segment's end is run under its path mode (path_mode.hpp): exact stop ends at rest; exact
+// path and continuous go on through a joint at the speed the joint allows, and continuous first
+// merges runs of short lines within Q (naive_cam.hpp). A joint where the path turns by an angle
+// theta, or its curvature changes by dk, allows at most the speed that changes the velocity by
+// jerk * Ts^2 and the acceleration by jerk * Ts within a cycle (the tangential jerk): the speed
+// v <= jerk Ts^2 / theta and v^2 <= jerk Ts / dk; below jerk Ts^2 (a turn of more than a radian)
+// the joint is a stop. The look-ahead plans
+// every joint's speed over the whole path (a backward and a forward pass) so that each move between
+// stops can slow to the next joint's speed within its length; every move is an S-curve from its
+// entry speed to its exit speed at zero acceleration.
+//
+// Not here: blends within G64 P at corners (a corner is a stop), jerk limits of each axis.
 #pragma once
 
 #include <limits>
 #include <vector>
 
+#include "pmfbc_motion/path/naive_cam.hpp"
+#include "pmfbc_motion/path/path_mode.hpp"
 #include "pmfbc_motion/path/s_curve.hpp"
 #include "pmfbc_motion/path/segment.hpp"
 
@@ -43,11 +55,13 @@ SegmentLimits segmentLimits(const Segment& segment, double feed, const PathLimit
 class Trajectory {
  public:
   // One feed per segment; `dwells` empty or one per segment and one more: [s] at rest before
-  // segment i (dwells[n]: after the last). Throws DesignError for no segments, a feed that is not
-  // finite and > 0, a dwell that is not finite and >= 0, invalid limits, or a sample time that is
-  // not > 0.
+  // segment i (dwells[n]: after the last); `modes` empty (every segment an exact stop) or one per
+  // segment: how its end joins the next (the last always ends at rest). Throws DesignError for no
+  // segments, a feed that is not finite and > 0, a dwell that is not finite and >= 0, a tolerance
+  // that is not finite and >= 0, invalid limits, or a sample time that is not > 0.
   Trajectory(std::vector<Segment> segments, std::vector<double> feeds, const PathLimits& limits,
-             double sample_time, std::vector<double> dwells = {});
+             double sample_time, std::vector<double> dwells = {},
+             std::vector<SegmentMode> modes = {});
   // Every segment at limits.velocity, no axis limits.
   Trajectory(const std::vector<Segment>& segments, const MotionLimits& limits, double sample_time,
              const std::vector<double>& feeds = {});
@@ -58,23 +72,56 @@ class Trajectory {
   double duration() const { return duration_; }
   double sampleTime() const { return ts_; }
   Eigen::Vector3d at(std::int64_t k) const;
+  // The programmed segments, and what each one runs under.
   const std::vector<Segment>& segments() const { return segments_; }
   const std::vector<SegmentLimits>& limits() const { return limits_; }
   double dwellBefore(std::size_t segment) const { return dwells_[segment]; }  // [s], n: after
-  double length() const { return ends_.back(); }
-  // The time [s] at 100 % at which the path reaches arc length s (within a segment, in proportion
-  // to its length): what a progress estimate needs, not a sample.
+  double length() const { return ends_.back(); }  // of the programmed segments
+  // The path as it runs: the programmed segments, runs of them merged (naive CAM).
+  const std::vector<PathPiece>& pieces() const { return pieces_; }
+  // S-curves, each from its entry speed to its exit speed (0 at a stop); how many of them start at
+  // rest; whether the path is at rest before a segment (where a pause may hold it).
+  std::size_t moves() const { return moves_.size(); }
+  std::size_t stops() const;
+  bool startsAtRest(std::size_t segment) const;
+  // The time [s] at 100 % at which the path reaches programmed arc length s: what a progress
+  // estimate needs, not a sample.
   double plannedTimeAt(double s) const;
-  // Shortest distance from p to the path.
+  // Shortest distance from p to the programmed path.
   double distance(const Eigen::Vector3d& p) const;
 
  private:
+  friend class TrajectoryRunner;
+  // Pieces [first, last] run as one S-curve over their summed length.
+  struct Move {
+    std::size_t first_piece, last_piece;
+    double length;        // [m] as it runs
+    double start;         // [m] as it runs, from the path's start
+    MotionLimits motion;  // velocity: at 100 %
+    double feed;          // [m/s] as programmed
+    double max_velocity;  // [m/s] the most any override may ask for
+    double exit_speed;    // [m/s] at the joint after it (0: a stop)
+    double dwell;         // [s] at rest before it
+  };
+  // Move m's target under a feed override, and the S-curve from entry speed v_in.
+  MotionLimits target(std::size_t m, double feed_override) const;
+  double exitSpeed(std::size_t m, double feed_override) const;
+  SCurve plan(std::size_t m, double v_in, double feed_override) const;
+  // Planned arc length (as it runs) to programmed arc length, and the segment there.
+  double programmed(double run_s) const;
+  std::size_t segmentAt(double run_s) const;
+  void planMoves(const PathLimits& limits, const std::vector<SegmentMode>& modes,
+                 const std::vector<double>& feeds);
+
   std::vector<Segment> segments_;
   std::vector<SegmentLimits> limits_;
-  std::vector<SCurve> moves_;
-  std::vector<double> starts_;  // start time of each move
-  std::vector<double> ends_;    // arc length at the end of each segment (front: 0)
+  std::vector<double> ends_;    // programmed arc length at the end of each segment (front: 0)
   std::vector<double> dwells_;  // one per segment and one after the last
+  std::vector<PathPiece> pieces_;
+  std::vector<double> piece_ends_;  // arc length as it runs at each piece's end (front: 0)
+  std::vector<Move> moves_;
+  std::vector<SCurve> curves_;  // one per move, at 100 %
+  std::vector<double> starts_;  // start time of each curve
   double duration_ = 0.0;
   double ts_;
   std::size_t cycles_ = 0;
@@ -83,8 +130,8 @@ class Trajectory {
 // Samples a trajectory one cycle after the other under a feed override (a scale of every
 // segment's feed, 0 = feed hold, up to max_override): a change re-plans the move from its current
 // speed and acceleration, so the feed changes smoothly and no limit of the trajectory is broken
-// (the override never raises a segment above its max_velocity). With the override at 1 it gives
-// exactly Trajectory::at(k). Not realtime-safe only in its constructor.
+// (the override never raises a segment above its max_velocity, nor a joint above its speed). With
+// the override at 1 it gives exactly Trajectory::at(k). Not realtime-safe only in its constructor.
 class TrajectoryRunner {
  public:
   explicit TrajectoryRunner(const Trajectory& trajectory, double max_override = 1.5);
@@ -95,38 +142,40 @@ class TrajectoryRunner {
   // The sample of the next cycle (k = 0, 1, ...).
   Eigen::Vector3d next() noexcept;
   // Holds at rest before `segment` (after its dwell) until resume(). Before the first sample.
+  // Throws DesignError for a segment the path does not stop before (Trajectory::startsAtRest).
   void pauseBefore(std::size_t segment);
   bool paused() const { return paused_; }
   void resume() { paused_ = false; }
-  // The segment in execution (segments().size() once every segment has run).
+  // The programmed segment in execution (segments().size() once every segment has run).
   std::size_t segment() const { return segment_; }
   // The last sample returned was at rest on the end point, after the last dwell.
-  bool done() const { return segment_ >= trajectory_.segments().size() && end_reached_; }
+  bool done() const { return move_ >= trajectory_.moves_.size() && end_reached_; }
   std::int64_t cycle() const { return k_; }
-  // Arc length from the path's start to the last sample returned [m].
+  // Programmed arc length from the path's start to the last sample returned [m].
   double pathPosition() const { return path_position_; }
 
  private:
-  MotionLimits target(std::size_t segment) const;
   void replan(double t) noexcept;
+  void enter(double t, double v_in) noexcept;
+  Eigen::Vector3d heldAtStart(double t) noexcept;
+  Eigen::Vector3d pointAt(double run_s) noexcept;
 
   const Trajectory& trajectory_;
   double max_override_;
   double override_ = 1.0;
   bool replan_ = false;
-  void enter(double t) noexcept;
-  Eigen::Vector3d heldAtStart(double t) noexcept;
 
+  std::size_t move_ = 0;
   std::size_t segment_ = 0;
-  std::vector<bool> pauses_;  // per segment
+  std::size_t piece_ = 0;     // the piece the last sample was on
+  std::vector<bool> pauses_;  // per move
   bool paused_ = false;
   bool end_reached_ = false;
-  SCurve move_;
-  double move_start_ = 0.0;   // [s] time of move_'s start
-  double move_offset_ = 0.0;  // [m] where on the segment move_ starts
+  SCurve curve_;
+  double move_start_ = 0.0;   // [s] time of curve_'s start
+  double move_offset_ = 0.0;  // [m] where in the move curve_ starts
   std::int64_t k_ = 0;
-  double done_length_ = 0.0;  // [m] of the segments before segment_
-  double end_time_ = 0.0;     // [s] at rest on the end, after the last dwell
+  double end_time_ = 0.0;  // [s] at rest on the end, after the last dwell
   double path_position_ = 0.0;
 };
 

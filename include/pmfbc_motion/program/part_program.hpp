@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "pmfbc_motion/path/path_mode.hpp"
 #include "pmfbc_motion/path/segment.hpp"
 
 namespace pmfbc_motion {
@@ -34,8 +35,6 @@ class ProgramError : public std::runtime_error {
  private:
   int line_;
 };
-
-enum class PathMode { kExactStop, kExactPath, kContinuous };  // G61.1, G61, G64
 
 struct ProgramMove {
   Segment segment;
@@ -70,12 +69,14 @@ struct PartProgram {
   std::vector<std::string> files = {""};  // where lines are: "" the program, or a subroutine's
 };
 
-// A program's path as a Trajectory takes it: the segments, their feeds, and the dwells [s] before
-// each segment and after the last (G4, summed).
+// A program's path as a Trajectory takes it: the segments, their feeds, the dwells [s] before
+// each segment and after the last (G4, summed), and each segment's path mode (G61.1, G61, G64 P Q;
+// an exact stop before every event, so a spindle, coolant or tool word and a pause act at rest).
 struct ProgramPath {
   std::vector<Segment> segments;
   std::vector<double> feeds;
   std::vector<double> dwells;
+  std::vector<SegmentMode> modes;
 };
 ProgramPath programPath(const PartProgram& program);
 

@@ -1,0 +1,402 @@
+// The look-ahead through joints (G61, G64) and the naive-CAM merge (G64 Q): a circle posted as
+// 1,885 chords runs as fast as the arc and as smoothly; tangent joints are run through at the
+// speed their curvature change allows, corners stop; the feed override, a feed hold and pauses
+// still hold every limit and end exactly on the end point; random paths keep the axis limits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/path/naive_cam.hpp"
+#include "pmfbc_motion/path/trajectory.hpp"
+#include "pmfbc_motion/program/part_program.hpp"
+
+namespace pmfbc_motion {
+namespace {
+
+constexpr double kTs = 1e-3;
+constexpr double kFeed = 5.0 / 60.0;
+constexpr double kRadius = 0.03;
+constexpr int kChords = 1885;  // of 0.1 mm
+
+// A CAM post's coordinates: 4 decimals in mm.
+Eigen::Vector3d posted(double x, double y, double z = 0.0) {
+  const auto r = [](double v) { return std::round(v * 1e7) / 1e7; };
+  return Eigen::Vector3d(r(x), r(y), r(z));
+}
+
+std::vector<Segment> chordedCircle() {
+  std::vector<Segment> out;
+  const auto at = [](int i) {
+    const double a = 2.0 * M_PI * (i % kChords) / kChords;
+    return posted(kRadius * std::cos(a), kRadius * std::sin(a));
+  };
+  for (int i = 0; i < kChords; ++i) out.push_back(Segment::line(at(i), at(i + 1)));
+  return out;
+}
+
+PathLimits machine() {
+  PathLimits l;  // config/dyna1007.yaml's
+  l.axis_velocity = Eigen::Vector3d::Constant(0.12);
+  l.axis_acceleration = Eigen::Vector3d::Constant(2.0);
+  return l;
+}
+
+std::vector<SegmentMode> modes(std::size_t n, PathMode mode, double q = 0.0) {
+  return std::vector<SegmentMode>(n, SegmentMode{mode, q, q});
+}
+
+// Every sample through the runner (checked against Trajectory::at at 100 %), with three at rest
+// before and after.
+struct Samples {
+  std::vector<Eigen::Vector3d> p;
+  std::vector<double> s;
+  std::vector<std::size_t> segment;
+};
+Samples run(const Trajectory& tr,
+            const std::function<void(TrajectoryRunner&, std::int64_t)>& before = {},
+            bool check_at = false) {
+  TrajectoryRunner r(tr);
+  Samples out;
+  for (int i = 0; i < 3; ++i) out.p.push_back(tr.segments().front().start());
+  for (std::int64_t k = 0; k < 10'000'000 && !r.done(); ++k) {
+    if (before) before(r, k);
+    out.p.push_back(r.next());
+    out.s.push_back(r.pathPosition());
+    out.segment.push_back(r.segment());
+    if (check_at) {
+      EXPECT_EQ(out.p.back(), tr.at(k)) << "cycle " << k;
+    }
+  }
+  for (int i = 0; i < 3; ++i) out.p.push_back(out.p.back());
+  return out;
+}
+
+struct Peaks {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // per axis
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // per axis
+  double jerk = 0.0;                                       // of the position vector
+};
+Peaks peaks(const std::vector<Eigen::Vector3d>& p) {
+  Peaks out;
+  for (std::size_t k = 3; k < p.size(); ++k) {
+    out.velocity = out.velocity.cwiseMax((p[k] - p[k - 1]).cwiseAbs() / kTs);
+    out.acceleration =
+        out.acceleration.cwiseMax((p[k] - 2.0 * p[k - 1] + p[k - 2]).cwiseAbs() / (kTs * kTs));
+    out.jerk = std::max(
+        out.jerk, (p[k] - 3.0 * p[k - 1] + 3.0 * p[k - 2] - p[k - 3]).norm() / (kTs * kTs * kTs));
+  }
+  return out;
+}
+
+// Sampled rounding of 1e-15 m over Ts^2 is 1e-9 m/s^2: far below the margins below.
+void expectAxisLimits(const Peaks& x, const PathLimits& l) {
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LE(x.velocity[i], l.axis_velocity[i] * (1.0 + 1e-9)) << "axis " << i;
+    EXPECT_LE(x.acceleration[i], l.axis_acceleration[i] * (1.0 + 1e-6)) << "axis " << i;
+  }
+}
+
+TEST(LookAhead, AnSCurveEndsAtAGivenSpeedWithinItsLimits) {
+  const MotionLimits l{0.08, 1.0, 20.0};
+  const auto c = SCurve::fromState(0.05, 0.02, 0.0, l, 0.04);
+  ASSERT_TRUE(c);
+  EXPECT_DOUBLE_EQ(c->endSpeed(), 0.04);
+  EXPECT_EQ(c->position(c->duration()), 0.05);
+  EXPECT_NEAR(c->velocity(c->duration() - 1e-9), 0.04, 1e-9);
+  EXPECT_NEAR(c->peakVelocity(), 0.08, 1e-12) << "cruises at the target";
+  EXPECT_LE(c->peakAcceleration(), 1.0 + 1e-12);
+  // A speed-up too short for its end speed reaches what the distance allows.
+  const auto short_up = SCurve::fromState(1e-4, 0.0, 0.0, l, 0.08);
+  ASSERT_TRUE(short_up);
+  EXPECT_GT(short_up->endSpeed(), 0.0);
+  EXPECT_LT(short_up->endSpeed(), 0.08);
+  EXPECT_EQ(short_up->position(short_up->duration()), 1e-4);
+  // Slowing from 0.08 to 0 needs more than 0.1 mm: no plan, the caller keeps its own.
+  EXPECT_FALSE(SCurve::fromState(1e-4, 0.08, 0.0, l, 0.0));
+  EXPECT_THROW(SCurve::fromState(0.05, 0.0, 0.0, l, -1.0), DesignError);
+  EXPECT_THROW(SCurve::fromState(0.05, 0.0, 0.0, l, std::nan("")), DesignError);
+}
+
+TEST(LookAhead, NaiveCamTakesChordsAsTheirArcAndCollinearLinesAsOne) {
+  const std::vector<Segment> circle = chordedCircle();
+  const std::vector<PathPiece> pieces =
+      mergeNaiveCam(circle, std::vector<double>(circle.size(), 1e-6));
+  ASSERT_LE(pieces.size(), 3u);
+  std::size_t next = 0;
+  for (const PathPiece& p : pieces) {
+    EXPECT_EQ(p.first, next);
+    next = p.last + 1;
+    EXPECT_EQ(p.segment.start(), circle[p.first].start()) << "through the programmed points";
+    EXPECT_EQ(p.segment.end(), circle[p.last].end());
+    if (p.last - p.first > 10) {
+      ASSERT_TRUE(p.segment.isArc());
+      EXPECT_NEAR(p.segment.radius(), kRadius, 1e-7);
+      EXPECT_TRUE(p.segment.ccw());
+    }
+  }
+  EXPECT_EQ(next, circle.size());
+  std::vector<Segment> run;
+  for (const PathPiece& p : pieces) run.push_back(p.segment);
+  for (const Segment& s : circle) EXPECT_LE(distanceToPath(run, s.end()), 1e-6);
+  // Q = 0: nothing merges; below the posted rounding (5e-8 m) the chords stay chords.
+  EXPECT_EQ(mergeNaiveCam(circle, std::vector<double>(circle.size(), 0.0)).size(), circle.size());
+  EXPECT_GT(mergeNaiveCam(circle, std::vector<double>(circle.size(), 1e-8)).size(), 100u);
+
+  // 1,000 lines of 0.025 mm along one 3-D direction, posted: one line.
+  std::vector<Segment> straight;
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.6, 0.7, 0.3).normalized();
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d a = 2.5e-5 * i * dir;
+    const Eigen::Vector3d b = 2.5e-5 * (i + 1) * dir;
+    straight.push_back(Segment::line(posted(a.x(), a.y(), a.z()), posted(b.x(), b.y(), b.z())));
+  }
+  const auto one = mergeNaiveCam(straight, std::vector<double>(1000, 1e-6));
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_FALSE(one.front().segment.isArc());
+  EXPECT_EQ(one.front().segment.end(), straight.back().end());
+  // A zig-zag of 0.01 mm: not within 1 um of a line or an arc.
+  std::vector<Segment> zigzag;
+  for (int i = 0; i < 100; ++i)
+    zigzag.push_back(Segment::line(Eigen::Vector3d(1e-4 * i, (i % 2) * 1e-5, 0.0),
+                                   Eigen::Vector3d(1e-4 * (i + 1), ((i + 1) % 2) * 1e-5, 0.0)));
+  EXPECT_EQ(mergeNaiveCam(zigzag, std::vector<double>(100, 1e-6)).size(), 100u);
+  // Back along the same line: not one line.
+  const std::vector<Segment> back{
+      Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(1e-3, 0, 0)),
+      Segment::line(Eigen::Vector3d(1e-3, 0, 0), Eigen::Vector3d(5e-4, 0, 0))};
+  EXPECT_EQ(mergeNaiveCam(back, {1e-6, 1e-6}).size(), 2u);
+  EXPECT_THROW(mergeNaiveCam(back, {1e-6}), DesignError);
+}
+
+TEST(LookAhead, AChordedCircleUnderG64RunsAsFastAndAsSmoothAsTheArc) {
+  const std::vector<Segment> chords = chordedCircle();
+  const std::vector<double> feeds(chords.size(), kFeed);
+  const Trajectory g64(chords, feeds, machine(), kTs, {},
+                       modes(chords.size(), PathMode::kContinuous, 1e-6));
+  const Trajectory exact(chords, feeds, machine(), kTs);
+  const Trajectory g3(
+      {Segment::arc(chords.front().start(), Eigen::Vector3d::Zero(), 2.0 * M_PI, true, Plane::kXY)},
+      {kFeed}, machine(), kTs);
+  EXPECT_LE(g64.duration(), 1.05 * g3.duration());
+  EXPECT_GT(exact.duration(), 40.0 * g3.duration()) << "stop and go, as G61.1";
+  const Samples x = run(g64, {}, true);
+  // Within Q of the chords' vertices, and the chords within their sagitta of the circle.
+  const double sagitta = 1e-4 * 1e-4 / (8.0 * kRadius);
+  double deviation = 0.0;
+  for (const Eigen::Vector3d& p : x.p)
+    deviation = std::max(deviation, std::abs(p.norm() - kRadius));
+  EXPECT_LE(deviation, 1e-6 + sagitta + 5e-8);
+  EXPECT_EQ(x.p.back(), chords.back().end());
+  const Peaks smooth = peaks(x.p);
+  std::vector<Eigen::Vector3d> arc;
+  for (std::int64_t k = -3; k < static_cast<std::int64_t>(g3.cycles()) + 3; ++k)
+    arc.push_back(g3.at(k));
+  EXPECT_LE(smooth.jerk, peaks(arc).jerk * 1.01) << "no jerkier than the arc";
+  expectAxisLimits(smooth, machine());
+  for (std::size_t k = 1; k < x.s.size(); ++k) {
+    ASSERT_GE(x.s[k], x.s[k - 1]) << "progress never goes back, cycle " << k;
+    ASSERT_GE(x.segment[k], x.segment[k - 1]) << "cycle " << k;
+  }
+  EXPECT_EQ(x.segment.back(), chords.size());
+  for (double s = 0.0; s < g64.length(); s += g64.length() / 97.0)
+    EXPECT_LE(g64.plannedTimeAt(s), g64.plannedTimeAt(s + g64.length() / 97.0));
+  EXPECT_DOUBLE_EQ(g64.plannedTimeAt(g64.length()), g64.duration());
+}
+
+// A slot: line, half circle, line, half circle, each joined tangentially.
+std::vector<Segment> slot() {
+  const double r = 0.01;
+  const Eigen::Vector3d a(0.0, 0.0, 0.0), b(0.04, 0.0, 0.0);
+  const Segment l1 = Segment::line(a, b);
+  const Segment c1 = Segment::arc(b, b + Eigen::Vector3d(0, r, 0), M_PI, true, Plane::kXY);
+  const Segment l2 = Segment::line(c1.end(), Eigen::Vector3d(0.0, 2.0 * r, 0.0));
+  const Segment c2 = Segment::arc(l2.end(), Eigen::Vector3d(0, r, 0), M_PI, true, Plane::kXY, a);
+  return {l1, c1, l2, c2};
+}
+
+TEST(LookAhead, TangentJointsRunThroughAtTheirSpeedAndCornersStop) {
+  const std::vector<Segment> s = slot();
+  const std::vector<double> feeds(s.size(), kFeed);
+  const Trajectory exact(s, feeds, machine(), kTs);
+  const Trajectory path(s, feeds, machine(), kTs, {}, modes(s.size(), PathMode::kExactPath));
+  EXPECT_EQ(exact.moves(), 4u);
+  EXPECT_LT(path.duration(), exact.duration());
+  for (std::size_t i = 1; i < s.size(); ++i) EXPECT_FALSE(path.startsAtRest(i)) << "segment " << i;
+  const Samples x = run(path, {}, true);
+  // Line to arc: the acceleration steps by v^2 / R <= jerk Ts at the joint, so the position's
+  // jerk stays within the tangential jerk and the centripetal change of the S-curve on the arc.
+  const Peaks p = peaks(x.p);
+  EXPECT_LE(p.jerk, 2.0 * 20.0);
+  expectAxisLimits(p, machine());
+  // The speed through the line-to-arc joint is sqrt(jerk Ts R), not rest.
+  double slowest = 1.0;
+  for (std::size_t k = 4; k < x.p.size() - 4; ++k)
+    if (x.segment[k - 3] == 1 && x.segment[k - 4] == 0)
+      slowest = std::min(slowest, (x.p[k] - x.p[k - 1]).norm() / kTs);
+  EXPECT_NEAR(slowest, std::sqrt(20.0 * kTs * 0.01), 2e-3);
+
+  // A square: a turn by more than a radian is a stop, under G64 as under G61.1.
+  const Eigen::Vector3d c[] = {{0, 0, 0}, {0.01, 0, 0}, {0.01, 0.01, 0}, {0, 0.01, 0}};
+  std::vector<Segment> square;
+  for (int i = 0; i < 4; ++i) square.push_back(Segment::line(c[i], c[(i + 1) % 4]));
+  const Trajectory sq(square, std::vector<double>(4, kFeed), machine(), kTs, {},
+                      modes(4, PathMode::kContinuous, 1e-5));
+  EXPECT_EQ(sq.stops(), 4u);
+  EXPECT_DOUBLE_EQ(sq.duration(),
+                   Trajectory(square, std::vector<double>(4, kFeed), machine(), kTs).duration());
+  // A turn of 45 degrees slows to jerk Ts^2 / (pi / 4) = 25 um/s (between samples: within 10 %).
+  const std::vector<Segment> bent{
+      Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.01, 0, 0)),
+      Segment::line(Eigen::Vector3d(0.01, 0, 0), Eigen::Vector3d(0.02, 0.01, 0))};
+  const Samples corner = run(
+      Trajectory(bent, {kFeed, kFeed}, machine(), kTs, {}, modes(2, PathMode::kContinuous, 1e-5)));
+  double at_corner = 1.0;
+  for (std::size_t k = 1; k < corner.p.size(); ++k)
+    if ((corner.p[k] - bent[1].start()).norm() < 1e-4)
+      at_corner = std::min(at_corner, (corner.p[k] - corner.p[k - 1]).norm() / kTs);
+  EXPECT_GT(at_corner, 0.0);
+  EXPECT_LE(at_corner, 1.1 * 20.0 * kTs * kTs / (M_PI / 4.0));
+  // A turn of 0.01 deg changes the velocity by less than jerk Ts^2 at the feed: run through.
+  const Eigen::Vector3d bend(0.02 * std::cos(1.745e-4), 0.02 * std::sin(1.745e-4), 0.0);
+  const std::vector<Segment> kink{
+      Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.02, 0, 0)),
+      Segment::line(Eigen::Vector3d(0.02, 0, 0), Eigen::Vector3d(0.02, 0, 0) + bend)};
+  const Trajectory through(kink, {kFeed, kFeed}, machine(), kTs, {},
+                           modes(2, PathMode::kExactPath));
+  EXPECT_EQ(through.moves(), 1u);
+  EXPECT_THROW(
+      Trajectory(kink, {kFeed, kFeed}, machine(), kTs, {}, modes(2, PathMode::kContinuous, -1.0)),
+      DesignError);
+  EXPECT_THROW(
+      Trajectory(kink, {kFeed, kFeed}, machine(), kTs, {}, modes(1, PathMode::kContinuous)),
+      DesignError);
+}
+
+TEST(LookAhead, OverridesAndAFeedHoldOnAContinuousPathKeepTheLimitsAndEndOnTheEnd) {
+  const std::vector<Segment> chords = chordedCircle();
+  for (const Trajectory& tr :
+       {Trajectory(chords, std::vector<double>(chords.size(), kFeed), machine(), kTs, {},
+                   modes(chords.size(), PathMode::kContinuous, 1e-6)),
+        Trajectory(slot(), std::vector<double>(4, kFeed), machine(), kTs, {},
+                   modes(4, PathMode::kExactPath))}) {
+    const std::int64_t n = static_cast<std::int64_t>(tr.cycles());
+    std::int64_t held_from = -1;
+    const Samples x = run(tr, [&](TrajectoryRunner& r, std::int64_t k) {
+      if (k == n / 8) r.setOverride(1.5);
+      if (k == n / 4) r.setOverride(0.3);
+      if (k == n / 3) r.setOverride(0.0);
+      if (k == n / 3 + 900) r.setOverride(1.2);
+      if (k == n / 3 + 1000) r.setOverride(1.0);
+      if (k == n / 3 + 899) held_from = k;
+    });
+    ASSERT_GT(held_from, 0);
+    EXPECT_EQ(x.p[static_cast<std::size_t>(held_from + 3)],
+              x.p[static_cast<std::size_t>(held_from + 3 - 400)])
+        << "at rest in the hold";
+    EXPECT_EQ(x.p.back(), tr.segments().back().end());
+    expectAxisLimits(peaks(x.p), machine());
+    for (std::size_t k = 1; k < x.s.size(); ++k) ASSERT_GE(x.s[k], x.s[k - 1]) << "cycle " << k;
+  }
+}
+
+TEST(LookAhead, PausesOnlyWhereThePathStops) {
+  const std::vector<Segment> chords = chordedCircle();
+  const Trajectory tr(chords, std::vector<double>(chords.size(), kFeed), machine(), kTs, {},
+                      modes(chords.size(), PathMode::kContinuous, 1e-6));
+  TrajectoryRunner r(tr);
+  EXPECT_TRUE(tr.startsAtRest(0));
+  EXPECT_FALSE(tr.startsAtRest(500)) << "inside a merged arc";
+  EXPECT_THROW(r.pauseBefore(500), DesignError);
+  r.pauseBefore(0);
+  EXPECT_TRUE(r.paused());
+}
+
+// Random chains of lines and arcs, tangent or turning by up to 3 degrees, under random modes and
+// overrides: every sample within the axis limits, progress monotone, exactly on the end.
+TEST(LookAhead, RandomPathsKeepTheAxisLimitsAndEndOnTheEnd) {
+  std::mt19937 rng(26);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 12; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    std::vector<Segment> segs;
+    std::vector<SegmentMode> m;
+    Eigen::Vector3d at = Eigen::Vector3d::Zero();
+    double heading = 0.0;
+    for (int i = 0; i < 40; ++i) {
+      if (u(rng) < 0.3) heading += (u(rng) - 0.5) * 0.1;  // a small corner
+      const Eigen::Vector3d t(std::cos(heading), std::sin(heading), 0.0);
+      if (u(rng) < 0.5) {
+        const double len = 1e-4 + 3e-3 * u(rng) * u(rng);
+        segs.push_back(Segment::line(at, at + len * t));
+      } else {
+        const bool ccw = u(rng) < 0.5;
+        const double r = 2e-3 + 0.02 * u(rng);
+        const Eigen::Vector3d n(-t.y(), t.x(), 0.0);
+        const double sweep = 0.1 + 2.0 * u(rng);
+        segs.push_back(Segment::arc(at, at + (ccw ? r : -r) * n, sweep, ccw, Plane::kXY));
+        heading += ccw ? sweep : -sweep;
+      }
+      at = segs.back().end();
+      heading = std::atan2(segs.back().tangent(segs.back().length()).y(),
+                           segs.back().tangent(segs.back().length()).x());
+      const double pick = u(rng);
+      m.push_back(SegmentMode{pick < 0.2   ? PathMode::kExactStop
+                              : pick < 0.5 ? PathMode::kExactPath
+                                           : PathMode::kContinuous,
+                              1e-5, u(rng) < 0.5 ? 1e-6 : 0.0});
+    }
+    std::vector<double> feeds;
+    for (std::size_t i = 0; i < segs.size(); ++i)
+      feeds.push_back(u(rng) < 0.8 ? kFeed : 0.5 * kFeed);
+    const Trajectory tr(segs, feeds, machine(), kTs, {}, m);
+    const std::int64_t n = static_cast<std::int64_t>(tr.cycles());
+    std::vector<std::pair<std::int64_t, double>> changes;
+    for (int c = 0; c < 4; ++c)
+      changes.emplace_back(static_cast<std::int64_t>(u(rng) * n), 1.5 * u(rng));
+    changes.emplace_back(n, 1.0);
+    const Samples x = run(tr, [&](TrajectoryRunner& r, std::int64_t k) {
+      for (const auto& [when, scale] : changes)
+        if (k == when) r.setOverride(scale);
+    });
+    EXPECT_EQ(x.p.back(), segs.back().end());
+    expectAxisLimits(peaks(x.p), machine());
+    for (std::size_t k = 1; k < x.s.size(); ++k) {
+      ASSERT_GE(x.s[k], x.s[k - 1]) << "cycle " << k;
+      ASSERT_GE(x.segment[k], x.segment[k - 1]) << "cycle " << k;
+    }
+  }
+}
+
+// Through the interpreter: G64 P blends the chords, and a spindle word between moves stops there.
+TEST(LookAhead, AProgramsPathModesAndEventsReachThePlanner) {
+  std::string text = "G21 G17 G64 P0.001\nG1 X30 Y0 F5000\n";
+  for (int i = 1; i <= kChords; ++i) {
+    char line[96];
+    const double a = 2.0 * M_PI * i / kChords;
+    std::snprintf(line, sizeof line, "X%.4f Y%.4f\n", 30.0 * std::cos(a), 30.0 * std::sin(a));
+    text += line;
+    if (i == 1000) text += "M3 S1000\n";
+  }
+  text += "M2\n";
+  InterpreterOptions interpreter;
+  interpreter.interpreter = PMFBC_RS274;
+  ProgramOptions options;
+  options.start = Eigen::Vector3d(kRadius, 0.0, 0.0);
+  const ProgramPath path = programPath(interpretProgram(text, options, interpreter));
+  ASSERT_EQ(path.segments.size(), static_cast<std::size_t>(kChords));
+  EXPECT_EQ(path.modes.front().path, PathMode::kContinuous);
+  EXPECT_NEAR(path.modes.front().naivecam_tolerance, 1e-6, 1e-18) << "Q is P when not given";
+  const Trajectory tr(path.segments, path.feeds, machine(), kTs, path.dwells, path.modes);
+  EXPECT_TRUE(tr.startsAtRest(1000)) << "the spindle word acts at rest";
+  EXPECT_FALSE(tr.startsAtRest(999));
+  const Trajectory g3({Segment::arc(path.segments.front().start(), Eigen::Vector3d::Zero(),
+                                    2.0 * M_PI, true, Plane::kXY)},
+                      {kFeed}, machine(), kTs);
+  EXPECT_LE(tr.duration(), 1.1 * g3.duration());
+}
+
+}  // namespace
+}  // namespace pmfbc_motion
