@@ -63,8 +63,9 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/identify/fit.cpp
   ${PMFBC_ROOT}/src/metrics/contour_metrics.cpp
   ${PMFBC_ROOT}/src/path/contours.cpp
-  ${PMFBC_ROOT}/src/path/path_index.cpp
+  ${PMFBC_ROOT}/src/path/corner_blend.cpp
   ${PMFBC_ROOT}/src/path/naive_cam.cpp
+  ${PMFBC_ROOT}/src/path/path_index.cpp
   ${PMFBC_ROOT}/src/path/s_curve.cpp
   ${PMFBC_ROOT}/src/path/segment.cpp
   ${PMFBC_ROOT}/src/path/trajectory.cpp

@@ -63,6 +63,11 @@ target_compile_options(handoff_latency PRIVATE ${PMFBC_WARNINGS})
 add_executable(wake_floor ${PMFBC_ROOT}/benchmark/wake_floor.cpp)
 target_include_directories(wake_floor PRIVATE ${PMFBC_ROOT}/include)
 target_compile_options(wake_floor PRIVATE ${PMFBC_WARNINGS})
+# The planner's figures: look-ahead, naive CAM, corner blends (scripts/trajectory_bench).
+add_executable(trajectory_bench ${PMFBC_ROOT}/benchmark/trajectory_bench.cpp)
+target_link_libraries(trajectory_bench PRIVATE pmfbc_config)
+target_compile_options(trajectory_bench PRIVATE ${PMFBC_WARNINGS})
+
 # A part program from the request to a trajectory, by size (scripts/program_timing).
 add_executable(program_timing ${PMFBC_ROOT}/benchmark/program_timing.cpp)
 target_link_libraries(program_timing PRIVATE pmfbc_program)

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/path/corner_blend.hpp"
+#include "pmfbc_motion/path/golden_section.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -73,12 +75,22 @@ Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center
   return s;
 }
 
+Segment Segment::blend(const CornerBlend& blend) {
+  Segment s;
+  s.blend_ = std::make_shared<const CornerBlend>(blend);
+  s.origin_ = blend.start();
+  s.length_ = blend.length();
+  s.end_ = blend.end();
+  return s;
+}
+
 double Segment::angleAt(double s) const {
   return rise_ == 0.0 ? s / radius_ : s / length_ * sweep_;
 }
 
 Eigen::Vector3d Segment::point(double s) const {
   if (s >= length_) return end_;
+  if (blend_) return blend_->point(s);
   s = std::clamp(s, 0.0, length_);
   if (!arc_) return origin_ + s * u_;
   const double phi = angleAt(s);
@@ -87,6 +99,7 @@ Eigen::Vector3d Segment::point(double s) const {
 }
 
 void Segment::bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
+  if (blend_) return blend_->bounds(lo, hi);
   *lo = start().cwiseMin(end_);
   *hi = start().cwiseMax(end_);
   if (!arc_) return;
@@ -106,6 +119,7 @@ void Segment::bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
 }
 
 Eigen::Vector3d Segment::tangent(double s) const {
+  if (blend_) return blend_->tangent(s);
   if (!arc_) return u_;
   const double phi = angleAt(std::clamp(s, 0.0, length_));
   const Eigen::Vector3d t = -std::sin(phi) * u_ + std::cos(phi) * v_;
@@ -114,6 +128,7 @@ Eigen::Vector3d Segment::tangent(double s) const {
 }
 
 Eigen::Vector3d Segment::curvature(double s) const {
+  if (blend_) return blend_->curvature(s);
   if (!arc_) return Eigen::Vector3d::Zero();
   const double phi = angleAt(std::clamp(s, 0.0, length_));
   const double h = rise_ / sweep_;
@@ -142,19 +157,8 @@ double Segment::nearestAngle(const Eigen::Vector3d& p) const {
     const bool left = i == 0 || here <= v[static_cast<std::size_t>(i - 1)];
     const bool right = i == n || here <= v[static_cast<std::size_t>(i + 1)];
     if (!left || !right) continue;
-    double lo = std::max(0.0, (i - 1) * step), hi = std::min(sweep_, (i + 1) * step);
-    constexpr double kGolden = 0.6180339887498949;
-    double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
-    double f1 = f(x1), f2 = f(x2);
-    for (int it = 0; it < 100 && hi - lo > 1e-15; ++it) {
-      if (f1 <= f2) {
-        hi = x2, x2 = x1, f2 = f1;
-        x1 = hi - kGolden * (hi - lo), f1 = f(x1);
-      } else {
-        lo = x1, x1 = x2, f1 = f2;
-        x2 = lo + kGolden * (hi - lo), f2 = f(x2);
-      }
-    }
+    const auto [lo, hi] =
+        goldenSection(f, std::max(0.0, (i - 1) * step), std::min(sweep_, (i + 1) * step));
     for (double x : {lo, hi, 0.5 * (lo + hi), i * step}) {
       const double fx = f(std::clamp(x, 0.0, sweep_));
       if (fx < best) best = fx, best_phi = std::clamp(x, 0.0, sweep_);
@@ -164,6 +168,7 @@ double Segment::nearestAngle(const Eigen::Vector3d& p) const {
 }
 
 double Segment::distance(const Eigen::Vector3d& p) const {
+  if (blend_) return (p - blend_->closest(p)).norm();
   if (!arc_) {
     const double t = std::clamp((p - origin_).dot(u_), 0.0, length_);
     return (p - (origin_ + t * u_)).norm();
@@ -182,6 +187,7 @@ double Segment::distance(const Eigen::Vector3d& p) const {
 }
 
 Eigen::Vector3d Segment::closest(const Eigen::Vector3d& p) const {
+  if (blend_) return blend_->closest(p);
   if (!arc_) return origin_ + std::clamp((p - origin_).dot(u_), 0.0, length_) * u_;
   if (rise_ != 0.0) return point(nearestAngle(p) / sweep_ * length_);
   const Eigen::Vector3d q = p - center_;

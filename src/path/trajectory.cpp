@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/path/corner_blend.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -41,7 +42,37 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
       throw DesignError("trajectory: axis velocity and acceleration limits must be > 0");
   double vmax = std::numeric_limits<double>::infinity();
   double amax = l.acceleration;
-  if (!s.isArc()) {
+  if (s.isBlend()) {
+    // At constant speed v a blend's acceleration is v^2 k and its jerk v^3 dk/ds (k the curvature
+    // vector), sampled: the speed is capped so that the first stays within half the smallest
+    // acceleration of the axes it moves and the second within half the jerk.
+    Eigen::Vector3d lo, hi;
+    s.bounds(&lo, &hi);
+    double va = std::numeric_limits<double>::infinity();
+    double aa = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i)
+      if (hi[i] > lo[i]) {
+        va = std::min(va, l.axis_velocity[i]);
+        aa = std::min(aa, l.axis_acceleration[i]);
+      }
+    constexpr int kSamples = 256;
+    const double ds = s.length() / kSamples;
+    double kmax = 0.0;
+    double rate = 0.0;
+    Eigen::Vector3d before = s.curvature(0.0);
+    for (int k = 1; k <= kSamples; ++k) {
+      const Eigen::Vector3d c = s.curvature(k * ds);
+      kmax = std::max(kmax, c.norm());
+      rate = std::max(rate, (c - before).norm() / ds);
+      before = c;
+    }
+    vmax = std::min(va, std::cbrt(0.5 * l.jerk / rate));
+    if (std::isfinite(aa)) {
+      vmax = std::min(vmax, std::sqrt(0.5 * aa / kmax));
+      const double centripetal = vmax * vmax * kmax;
+      amax = std::min(amax, std::sqrt(aa * aa - centripetal * centripetal));
+    }
+  } else if (!s.isArc()) {
     const Eigen::Vector3d t = s.tangent(0.0).cwiseAbs();
     for (int i = 0; i < 3; ++i) {
       if (t[i] < 1e-12) continue;
@@ -105,9 +136,13 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
     if (modes[i].path == PathMode::kContinuous && feeds[i] == feeds[i + 1] && dwells_[i + 1] == 0.0)
       merge[i] = modes[i].naivecam_tolerance;
   pieces_ = mergeNaiveCam(segments_, merge);
+  for (const PathPiece& p : pieces_)
+    spans_.push_back(Span{ends_[p.first], ends_[p.last + 1], dwells_[p.first], feeds[p.first],
+                          modes[p.last].path == PathMode::kExactStop || dwells_[p.last + 1] > 0.0});
+  blendCorners(limits, modes);
   piece_ends_.push_back(0.0);
   for (const PathPiece& p : pieces_) piece_ends_.push_back(piece_ends_.back() + p.segment.length());
-  planMoves(limits, modes, feeds);
+  planMoves(limits);
 
   double t = 0.0;
   double v = 0.0;
@@ -137,6 +172,14 @@ double changeDistance(double v0, double v1, const MotionLimits& l) {
   return 0.5 * (v0 + v1) * time;
 }
 
+// The time lost against cruising at v when slowing from v to w and back (two symmetric ramps).
+double rampLoss(double v, double w, const MotionLimits& l) {
+  const double dv = std::max(0.0, v - w);
+  const double a = l.acceleration;
+  const double time = dv >= a * a / l.jerk ? dv / a + a / l.jerk : 2.0 * std::sqrt(dv / l.jerk);
+  return time * dv / v;
+}
+
 // The largest speed (at most l.velocity) reachable from w within `distance` (or back down to w).
 double reachable(double w, double distance, const MotionLimits& l) {
   if (w >= l.velocity || changeDistance(w, l.velocity, l) <= distance) return l.velocity;
@@ -155,34 +198,102 @@ bool same(double a, double b) {
 
 }  // namespace
 
-void Trajectory::planMoves(const PathLimits& limits, const std::vector<SegmentMode>& modes,
-                           const std::vector<double>& feeds) {
+// The speed a joint between a and b allows.
+double Trajectory::jointSpeed(const Segment& a, const Segment& b, double jerk) const {
+  const Eigen::Vector3d ta = a.tangent(a.length());
+  const Eigen::Vector3d tb = b.tangent(0.0);
+  const double theta = std::atan2(ta.cross(tb).norm(), ta.dot(tb));
+  const double dk = (a.curvature(a.length()) - b.curvature(0.0)).norm();
+  double v = std::numeric_limits<double>::infinity();
+  if (theta > 0.0) v = std::min(v, jerk * ts_ * ts_ / theta);
+  if (dk > 0.0) v = std::min(v, std::sqrt(jerk * ts_ / dk));
+  // Below what one cycle of jerk reaches from rest, a joint is a stop.
+  return v < jerk * ts_ * ts_ ? 0.0 : v;
+}
+
+// G64 P: a corner between two lines that would slow the feed gets a blend within P (reaching at
+// most all that is left of the line before it and half of the line after it) where the blend
+// saves time: the ramps down to its speed and back lose less than the ramps to the corner's speed
+// by more than the blend's length costs at its speed. A sharp corner at a small P is faster
+// stopped (the blend is short but slow), a shallow one blended.
+void Trajectory::blendCorners(const PathLimits& limits, const std::vector<SegmentMode>& modes) {
+  std::vector<PathPiece> pieces;
+  std::vector<Span> spans;
+  double trim = 0.0;       // of the present piece's start, by the blend before it
+  Eigen::Vector3d resume;  // where that blend ends
+  for (std::size_t p = 0; p < pieces_.size(); ++p) {
+    const PathPiece& piece = pieces_[p];
+    const Span& span = spans_[p];
+    const Segment& a = piece.segment;
+    std::optional<Segment> blend;
+    double reach = 0.0;
+    const SegmentMode& mode = modes[piece.last];
+    if (p + 1 < pieces_.size() && !span.stop_after && mode.path == PathMode::kContinuous &&
+        mode.tolerance > 0.0 && !a.isArc() && !pieces_[p + 1].segment.isArc()) {
+      const Segment& b = pieces_[p + 1].segment;
+      const Eigen::Vector3d in = a.tangent(0.0);
+      const Eigen::Vector3d out = b.tangent(0.0);
+      const double turn = std::atan2(in.cross(out).norm(), in.dot(out));
+      const double feed = std::min(span.feed, spans_[p + 1].feed);
+      const double corner = jointSpeed(a, b, limits.jerk);
+      const double cap = std::min(segmentLimits(a, feed, limits).motion.velocity,
+                                  segmentLimits(b, feed, limits).motion.velocity);
+      reach = std::min(
+          {CornerBlend::reachFor(mode.tolerance, turn), a.length() - trim, 0.5 * b.length()});
+      if (corner < cap && turn < M_PI - 1e-6 && reach > 1e-9) {
+        Segment candidate = Segment::blend(CornerBlend(a.end(), in, out, reach));
+        const MotionLimits line = segmentLimits(a, feed, limits).motion;
+        const double through = segmentLimits(candidate, feed, limits).motion.velocity;
+        if (through > corner &&
+            rampLoss(cap, corner, line) >
+                rampLoss(cap, through, line) + candidate.length() * (1.0 / through - 1.0 / cap))
+          blend = candidate;
+      }
+    }
+    if (!blend) reach = 0.0;
+    const double scale = (span.to - span.from) / a.length();  // programmed per run length
+    if (trim == 0.0 && reach == 0.0) {
+      pieces.push_back(piece);
+      spans.push_back(span);
+    } else if (a.length() - trim - reach > 1e-12) {
+      const Eigen::Vector3d end = blend ? blend->start() : a.end();
+      pieces.push_back(
+          PathPiece{Segment::line(trim > 0.0 ? resume : a.start(), end), piece.first, piece.last});
+      Span s = span;
+      s.from += trim * scale;
+      s.to -= reach * scale;
+      spans.push_back(s);
+    }
+    trim = 0.0;
+    if (blend) {
+      const Span& next = spans_[p + 1];
+      const double next_scale = (next.to - next.from) / pieces_[p + 1].segment.length();
+      pieces.push_back(PathPiece{*blend, piece.last, pieces_[p + 1].first});
+      spans.push_back(Span{span.to - reach * scale, span.to + reach * next_scale, 0.0,
+                           std::min(span.feed, next.feed), false});
+      trim = reach;
+      resume = blend->end();
+    }
+  }
+  pieces_ = std::move(pieces);
+  spans_ = std::move(spans);
+}
+
+void Trajectory::planMoves(const PathLimits& limits) {
   const std::size_t pieces = pieces_.size();
   std::vector<SegmentLimits> lim;
-  for (const PathPiece& p : pieces_)
-    lim.push_back(segmentLimits(p.segment, feeds[p.first], limits));
+  for (std::size_t p = 0; p < pieces; ++p)
+    lim.push_back(segmentLimits(pieces_[p].segment, spans_[p].feed, limits));
   // The speed each joint allows: a turn by theta changes the velocity by v theta, a change of the
   // curvature vector by dk the acceleration by v^2 dk, at once; within a cycle the jerk changes
   // them by jerk Ts^2 and jerk Ts.
   const double jerk = limits.jerk;
   std::vector<double> joint(pieces > 0 ? pieces - 1 : 0, 0.0);
-  for (std::size_t p = 0; p + 1 < pieces; ++p) {
-    const Segment& a = pieces_[p].segment;
-    const Segment& b = pieces_[p + 1].segment;
-    if (modes[pieces_[p].last].path == PathMode::kExactStop || dwells_[pieces_[p + 1].first] > 0.0)
-      continue;
-    const Eigen::Vector3d ta = a.tangent(a.length());
-    const Eigen::Vector3d tb = b.tangent(0.0);
-    const double theta = std::atan2(ta.cross(tb).norm(), ta.dot(tb));
-    const double dk = (a.curvature(a.length()) - b.curvature(0.0)).norm();
-    double v = std::numeric_limits<double>::infinity();
-    if (theta > 0.0) v = std::min(v, jerk * ts_ * ts_ / theta);
-    if (dk > 0.0) v = std::min(v, std::sqrt(jerk * ts_ / dk));
-    // Below what one cycle of jerk reaches from rest, a joint is a stop.
-    joint[p] = v < jerk * ts_ * ts_ ? 0.0 : v;
-  }
+  for (std::size_t p = 0; p + 1 < pieces; ++p)
+    if (!spans_[p].stop_after)
+      joint[p] = jointSpeed(pieces_[p].segment, pieces_[p + 1].segment, jerk);
   // Pieces under the same limits, joined where the joint does not slow them, are one move.
-  const auto startMove = [&](std::size_t p) {
+  const auto start_move = [&](std::size_t p) {
     Move m;
     m.first_piece = m.last_piece = p;
     m.length = pieces_[p].segment.length();
@@ -191,10 +302,10 @@ void Trajectory::planMoves(const PathLimits& limits, const std::vector<SegmentMo
     m.feed = lim[p].feed;
     m.max_velocity = lim[p].max_velocity;
     m.exit_speed = 0.0;
-    m.dwell = dwells_[pieces_[p].first];
+    m.dwell = spans_[p].dwell;
     moves_.push_back(m);
   };
-  startMove(0);
+  start_move(0);
   for (std::size_t p = 0; p + 1 < pieces; ++p) {
     Move& m = moves_.back();
     const SegmentLimits& next = lim[p + 1];
@@ -209,7 +320,7 @@ void Trajectory::planMoves(const PathLimits& limits, const std::vector<SegmentMo
       continue;
     }
     m.exit_speed = std::min({joint[p], m.motion.velocity, next.motion.velocity});
-    startMove(p + 1);
+    start_move(p + 1);
   }
   // Look-ahead: every move can slow to its exit speed (backward), and reach it (forward).
   for (std::size_t m = moves_.size() - 1; m-- > 0;) {
@@ -264,9 +375,8 @@ double Trajectory::programmed(double run_s) const {
       static_cast<std::size_t>(std::upper_bound(piece_ends_.begin(), piece_ends_.end(), run_s) -
                                piece_ends_.begin()) -
       1;
-  const PathPiece& piece = pieces_[p];
-  const double f = (run_s - piece_ends_[p]) / piece.segment.length();
-  return ends_[piece.first] + f * (ends_[piece.last + 1] - ends_[piece.first]);
+  const double f = (run_s - piece_ends_[p]) / pieces_[p].segment.length();
+  return spans_[p].from + f * (spans_[p].to - spans_[p].from);
 }
 
 std::size_t Trajectory::segmentAt(double run_s) const {
@@ -311,14 +421,16 @@ double Trajectory::plannedTimeAt(double s) const {
   if (s <= 0.0) return 0.0;
   if (s >= length()) return duration_;
   // Programmed arc length to the arc length as it runs (in proportion within a piece).
-  const std::size_t i =
-      static_cast<std::size_t>(std::upper_bound(ends_.begin(), ends_.end(), s) - ends_.begin()) - 1;
-  std::size_t p = 0;
-  while (p + 1 < pieces_.size() && pieces_[p + 1].first <= i) ++p;
-  const PathPiece& piece = pieces_[p];
-  const double run_s = piece_ends_[p] + (s - ends_[piece.first]) /
-                                            (ends_[piece.last + 1] - ends_[piece.first]) *
-                                            piece.segment.length();
+  const std::size_t p = static_cast<std::size_t>(std::upper_bound(spans_.begin(), spans_.end(), s,
+                                                                  [](double x, const Span& span) {
+                                                                    return x < span.from;
+                                                                  }) -
+                                                 spans_.begin()) -
+                        1;
+  const Span& span = spans_[p];
+  const double run_s =
+      piece_ends_[p] + (span.to > span.from ? (s - span.from) / (span.to - span.from) : 0.0) *
+                           pieces_[p].segment.length();
   std::size_t m = 0;
   while (m + 1 < moves_.size() && moves_[m + 1].first_piece <= p) ++m;
   // The time on the move's S-curve at which it gets there (its position does not decrease).

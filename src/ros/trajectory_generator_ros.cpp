@@ -509,7 +509,7 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
       << c.trajectory->length() * 1e3 << " mm, " << c.trajectory->duration() << " s at 100 %, "
       << c.trajectory->stops() << " moves from rest";
   if (c.trajectory->pieces().size() != c.trajectory->segments().size())
-    msg << ", run as " << c.trajectory->pieces().size() << " segments (G64 Q)";
+    msg << ", run as " << c.trajectory->pieces().size() << " pieces (G64 P Q)";
   res.message = msg.str();
   contour_ = std::move(c);
   publishEvent(TrajectoryEvent::STARTED, contour_->start_cycle, res.message);

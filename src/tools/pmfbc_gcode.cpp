@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     const std::string merged =
         tr.pieces().size() == path.segments.size()
             ? ""
-            : " (run as " + std::to_string(tr.pieces().size()) + ": G64 Q)";
+            : " (run as " + std::to_string(tr.pieces().size()) + " pieces: G64 P Q)";
     std::printf(
         "%s: %zu segments%s, %.3f mm, %.2f s at the programmed feeds without a stop, %.2f s "
         "planned (%.2f times; %zu moves from rest)\n",

@@ -1,7 +1,8 @@
-// The look-ahead through joints (G61, G64) and the naive-CAM merge (G64 Q): a circle posted as
-// 1,885 chords runs as fast as the arc and as smoothly; tangent joints are run through at the
-// speed their curvature change allows, corners stop; the feed override, a feed hold and pauses
-// still hold every limit and end exactly on the end point; random paths keep the axis limits.
+// The look-ahead through joints (G61, G64), the naive-CAM merge (G64 Q) and corner blends (G64 P):
+// a circle posted as 1,885 chords runs as fast as the arc and as smoothly; tangent joints are run
+// through at the speed their curvature change allows; a polygon's corners are blended within P
+// where that saves time, sharp corners stop; the feed override, a feed hold and pauses still hold
+// every limit and end exactly on the end point; random paths keep the axis limits.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <random>
 
 #include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/path/corner_blend.hpp"
 #include "pmfbc_motion/path/naive_cam.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
 #include "pmfbc_motion/program/part_program.hpp"
@@ -217,6 +219,17 @@ std::vector<Segment> slot() {
   return {l1, c1, l2, c2};
 }
 
+// A 20 mm hexagon: 60 degree corners.
+std::vector<Segment> hexagon() {
+  std::vector<Segment> out;
+  for (int i = 0; i < 6; ++i) {
+    const double a0 = M_PI / 3.0 * i, a1 = M_PI / 3.0 * (i + 1);
+    out.push_back(Segment::line(Eigen::Vector3d(0.02 * std::cos(a0), 0.02 * std::sin(a0), 0.0),
+                                Eigen::Vector3d(0.02 * std::cos(a1), 0.02 * std::sin(a1), 0.0)));
+  }
+  return out;
+}
+
 TEST(LookAhead, TangentJointsRunThroughAtTheirSpeedAndCornersStop) {
   const std::vector<Segment> s = slot();
   const std::vector<double> feeds(s.size(), kFeed);
@@ -275,13 +288,83 @@ TEST(LookAhead, TangentJointsRunThroughAtTheirSpeedAndCornersStop) {
       DesignError);
 }
 
+TEST(LookAhead, ACornerBlendGoesOnFromBothLinesWithinItsDeviation) {
+  const Eigen::Vector3d corner(0.01, 0.02, 0.0);
+  const Eigen::Vector3d in = Eigen::Vector3d(1.0, 0.2, 0.0).normalized();
+  const double turn = 0.7;
+  const Eigen::Vector3d out(std::cos(std::atan2(in.y(), in.x()) + turn),
+                            std::sin(std::atan2(in.y(), in.x()) + turn), 0.0);
+  const double reach = CornerBlend::reachFor(1e-5, turn);
+  const CornerBlend b(corner, in, out, reach);
+  EXPECT_LT((b.start() - (corner - reach * in)).norm(), 1e-15);
+  EXPECT_LT((b.end() - (corner + reach * out)).norm(), 1e-15);
+  EXPECT_LT((b.tangent(0.0) - in).norm(), 1e-12) << "on from the line before";
+  EXPECT_LT((b.tangent(b.length()) - out).norm(), 1e-12) << "into the line after";
+  EXPECT_LT(b.curvature(0.0).norm() * reach, 1e-9) << "zero curvature at both ends (G2)";
+  EXPECT_LT(b.curvature(b.length()).norm() * reach, 1e-9);
+  EXPECT_NEAR((b.closest(corner) - corner).norm(), 1e-5, 1e-10) << "P from the corner";
+  // Arc length: 2,000 steps of length() / 2000 are chords of that length (shorter by the chord's
+  // (ds k)^2 / 24, below 1e-7 here).
+  const double ds = b.length() / 2000.0;
+  for (int k = 0; k < 2000; ++k)
+    ASSERT_NEAR((b.point((k + 1) * ds) - b.point(k * ds)).norm(), ds, 1e-7 * ds) << "step " << k;
+  // closest() against 10^5 samples.
+  const Eigen::Vector3d p(0.0101, 0.0203, 0.0);
+  double brute = 1.0;
+  for (int k = 0; k <= 100000; ++k)
+    brute = std::min(brute, (b.point(k * b.length() / 1e5) - p).norm());
+  EXPECT_NEAR((b.closest(p) - p).norm(), brute, 1e-12);
+  EXPECT_THROW(CornerBlend(corner, in, in, reach), DesignError);
+  EXPECT_THROW(CornerBlend(corner, in, -in, reach), DesignError);
+  EXPECT_THROW(CornerBlend(corner, in, out, 0.0), DesignError);
+}
+
+// A 20 mm circle as a 36-gon: every 10 degree corner blended within P, faster than stopping, the
+// tangential jerk and the axis limits on every sample.
+TEST(LookAhead, APolygonsCornersAreBlendedWithinP) {
+  std::vector<Segment> gon;
+  for (int i = 0; i < 36; ++i) {
+    const double a0 = 2.0 * M_PI * i / 36.0, a1 = 2.0 * M_PI * (i + 1) / 36.0;
+    gon.push_back(Segment::line(Eigen::Vector3d(0.02 * std::cos(a0), 0.02 * std::sin(a0), 0.0),
+                                Eigen::Vector3d(0.02 * std::cos(a1), 0.02 * std::sin(a1), 0.0)));
+  }
+  const std::vector<double> feeds(36, 0.05);
+  const double p = 1e-5;
+  const Trajectory blended(gon, feeds, machine(), kTs, {}, modes(36, PathMode::kContinuous, p));
+  const Trajectory exact(gon, feeds, machine(), kTs);
+  std::size_t blends = 0;
+  for (const PathPiece& piece : blended.pieces()) blends += piece.segment.isBlend() ? 1 : 0;
+  EXPECT_EQ(blends, 35u) << "every corner but the path's end";
+  EXPECT_EQ(blended.stops(), 1u);
+  EXPECT_LT(blended.duration(), 0.95 * exact.duration());
+  const Samples x = run(blended, {}, true);
+  double deviation = 0.0;
+  for (const Eigen::Vector3d& q : x.p) deviation = std::max(deviation, distanceToPath(gon, q));
+  EXPECT_LE(deviation, p * (1.0 + 1e-6));
+  EXPECT_GT(deviation, 0.9 * p) << "the blends use their tolerance";
+  const Peaks peak = peaks(x.p);
+  EXPECT_LE(peak.jerk, 20.0 * 1.01);
+  expectAxisLimits(peak, machine());
+  EXPECT_EQ(x.p.back(), gon.back().end());
+  for (std::size_t k = 1; k < x.s.size(); ++k) {
+    ASSERT_GE(x.s[k], x.s[k - 1]) << "cycle " << k;
+    ASSERT_GE(x.segment[k], x.segment[k - 1]) << "cycle " << k;
+  }
+  // Under G61 nothing is blended: each corner slows to jerk Ts^2 / 10 deg, about as slow as a stop.
+  const Trajectory path(gon, feeds, machine(), kTs, {}, modes(36, PathMode::kExactPath));
+  EXPECT_EQ(path.pieces().size(), 36u);
+  EXPECT_GT(path.duration(), 0.99 * exact.duration());
+}
+
 TEST(LookAhead, OverridesAndAFeedHoldOnAContinuousPathKeepTheLimitsAndEndOnTheEnd) {
   const std::vector<Segment> chords = chordedCircle();
   for (const Trajectory& tr :
        {Trajectory(chords, std::vector<double>(chords.size(), kFeed), machine(), kTs, {},
                    modes(chords.size(), PathMode::kContinuous, 1e-6)),
         Trajectory(slot(), std::vector<double>(4, kFeed), machine(), kTs, {},
-                   modes(4, PathMode::kExactPath))}) {
+                   modes(4, PathMode::kExactPath)),
+        Trajectory(hexagon(), std::vector<double>(6, kFeed), machine(), kTs, {},
+                   modes(6, PathMode::kContinuous, 1e-4))}) {
     const std::int64_t n = static_cast<std::int64_t>(tr.cycles());
     std::int64_t held_from = -1;
     const Samples x = run(tr, [&](TrajectoryRunner& r, std::int64_t k) {

@@ -1,17 +1,21 @@
 // Contour primitives of a part program: a straight line or a circular arc (CW or CCW, up to a full
 // turn) in the XY, ZX or YZ plane (G17, G18, G19), or a helix (such an arc rising uniformly along
-// the plane's normal), positions in m. A segment is parametrised by its arc length s in
+// the plane's normal), positions in m; and the corner blends the planner puts between lines
+// (corner_blend.hpp). A segment is parametrised by its arc length s in
 // [0, length()]; distance() is the exact shortest distance from a point to it (what the
 // contour-error monitor reports; on a helix, to the rounding of a bounded 1-D minimisation).
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 #include <optional>
 #include <vector>
 
 namespace pmfbc_motion {
 
 enum class Plane { kXY, kZX, kYZ };
+
+class CornerBlend;
 
 class Segment {
  public:
@@ -26,7 +30,10 @@ class Segment {
                      bool ccw, Plane plane,
                      const std::optional<Eigen::Vector3d>& end = std::nullopt, double rise = 0.0);
 
+  static Segment blend(const CornerBlend& blend);
+
   bool isArc() const { return arc_; }
+  bool isBlend() const { return blend_ != nullptr; }
   double length() const { return length_; }
   Eigen::Vector3d point(double s) const;    // s clamped to [0, length()]
   Eigen::Vector3d tangent(double s) const;  // unit
@@ -36,7 +43,8 @@ class Segment {
   Eigen::Vector3d start() const { return point(0.0); }
   Eigen::Vector3d end() const { return end_; }
   double distance(const Eigen::Vector3d& p) const;
-  // The box the segment lies in, exactly (an arc's extremes along each axis included).
+  // The box the segment lies in, exactly (an arc's extremes along each axis included; a blend:
+  // its control points' box).
   void bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const;
   // The point of the segment nearest to p (on an arc's axis: the start point).
   Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
@@ -66,6 +74,7 @@ class Segment {
   Plane plane_ = Plane::kXY;
   double length_ = 0.0;
   Eigen::Vector3d end_ = Eigen::Vector3d::Zero();  // exact: the programmed end point
+  std::shared_ptr<const CornerBlend> blend_;       // a blend: the curve
 };
 
 // Over a path of segments: the shortest distance from p, and the nearest point (exact).

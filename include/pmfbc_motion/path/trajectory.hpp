@@ -5,8 +5,10 @@
 // override, and holds before a segment until resumed (M0, M1).
 //
 // Each segment's end is run under its path mode (path_mode.hpp): exact stop ends at rest; exact
-// path and continuous go on through a joint at the speed the joint allows, and continuous first
-// merges runs of short lines within Q (naive_cam.hpp). A joint where the path turns by an angle
+// path and continuous go on through a joint at the speed the joint allows; continuous first
+// merges runs of short lines within Q (naive_cam.hpp) and blends corners between lines within P
+// where that saves time (corner_blend.hpp: G2, its speed capped by its curvature and the rate of
+// change of its curvature). A joint where the path turns by an angle
 // theta, or its curvature changes by dk, allows at most the speed that changes the velocity by
 // jerk * Ts^2 and the acceleration by jerk * Ts within a cycle (the tangential jerk): the speed
 // v <= jerk Ts^2 / theta and v^2 <= jerk Ts / dk; below jerk Ts^2 (a turn of more than a radian)
@@ -15,7 +17,7 @@
 // stops can slow to the next joint's speed within its length; every move is an S-curve from its
 // entry speed to its exit speed at zero acceleration.
 //
-// Not here: blends within G64 P at corners (a corner is a stop), jerk limits of each axis.
+// Not here: blends at corners with an arc, jerk limits of each axis.
 #pragma once
 
 #include <limits>
@@ -77,7 +79,8 @@ class Trajectory {
   const std::vector<SegmentLimits>& limits() const { return limits_; }
   double dwellBefore(std::size_t segment) const { return dwells_[segment]; }  // [s], n: after
   double length() const { return ends_.back(); }  // of the programmed segments
-  // The path as it runs: the programmed segments, runs of them merged (naive CAM).
+  // The path as it runs: the programmed segments, runs of them merged (naive CAM), corners
+  // blended.
   const std::vector<PathPiece>& pieces() const { return pieces_; }
   // S-curves, each from its entry speed to its exit speed (0 at a stop); how many of them start at
   // rest; whether the path is at rest before a segment (where a pause may hold it).
@@ -110,14 +113,22 @@ class Trajectory {
   // Planned arc length (as it runs) to programmed arc length, and the segment there.
   double programmed(double run_s) const;
   std::size_t segmentAt(double run_s) const;
-  void planMoves(const PathLimits& limits, const std::vector<SegmentMode>& modes,
-                 const std::vector<double>& feeds);
+  // What a piece stands for: programmed arc length [from, to]; its dwell before, its feed, and
+  // whether the path stops after it.
+  struct Span {
+    double from, to, dwell, feed;
+    bool stop_after;
+  };
+  double jointSpeed(const Segment& a, const Segment& b, double jerk) const;
+  void blendCorners(const PathLimits& limits, const std::vector<SegmentMode>& modes);
+  void planMoves(const PathLimits& limits);
 
   std::vector<Segment> segments_;
   std::vector<SegmentLimits> limits_;
   std::vector<double> ends_;    // programmed arc length at the end of each segment (front: 0)
   std::vector<double> dwells_;  // one per segment and one after the last
   std::vector<PathPiece> pieces_;
+  std::vector<Span> spans_;         // one per piece
   std::vector<double> piece_ends_;  // arc length as it runs at each piece's end (front: 0)
   std::vector<Move> moves_;
   std::vector<SCurve> curves_;  // one per move, at 100 %

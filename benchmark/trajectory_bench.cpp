@@ -1,0 +1,172 @@
+// The planner's figures (not a test), as a markdown table on stdout: paths the way CAM posts them,
+// planned under G61.1 (exact stop) and G64 P Q with config/dyna1007.yaml's limits at 1 kHz. For
+// each: the machining time of both and against the ideal (the path at its feed, no stop), the
+// reference's largest deviation from the programmed path and from the true curve it stands for,
+// the corner blends and merged runs, the peak axis acceleration and jerk vector of the samples;
+// then the planning rate of long programs.
+//
+//   trajectory_bench CONFIG
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pmfbc_motion/config/trajectory_config.hpp"
+#include "pmfbc_motion/path/trajectory.hpp"
+
+using namespace pmfbc_motion;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Vector3d posted(const Eigen::Vector3d& p) {  // 4 decimals in mm
+  return (p * 1e7).array().round() / 1e7;
+}
+
+std::vector<Segment> polyline(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<Segment> out;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i)
+    out.push_back(Segment::line(posted(points[i]), posted(points[i + 1])));
+  return out;
+}
+
+std::vector<Eigen::Vector3d> polygon(double radius, int sides, int turns = 1) {
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i <= sides * turns; ++i) {
+    const double a = 2.0 * kPi * i / sides;
+    p.emplace_back(radius * std::cos(a), radius * std::sin(a), 0.0);
+  }
+  return p;
+}
+
+struct Case {
+  std::string name;
+  std::vector<Segment> path;
+  double feed;       // [m/s]
+  double tolerance;  // [m] G64 P (= Q)
+  // The true curve's distance from a point, where the path stands for one (else none).
+  std::function<double(const Eigen::Vector3d&)> truth;
+};
+
+struct Figures {
+  double time, deviation, truth, acceleration, jerk;
+};
+
+Figures measure(const Trajectory& tr, const Case& c) {
+  Figures f{tr.duration(), 0.0, 0.0, 0.0, 0.0};
+  std::vector<Eigen::Vector3d> p;
+  const auto n = static_cast<std::int64_t>(tr.cycles());
+  for (std::int64_t k = -3; k < n + 3; ++k) p.push_back(tr.at(k));
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (k % 5 == 0) f.deviation = std::max(f.deviation, distanceToPath(c.path, p[k]));
+    if (c.truth) f.truth = std::max(f.truth, c.truth(p[k]));
+    if (k < 3) continue;
+    const double ts = tr.sampleTime();
+    f.acceleration = std::max(f.acceleration,
+                              (p[k] - 2.0 * p[k - 1] + p[k - 2]).cwiseAbs().maxCoeff() / (ts * ts));
+    f.jerk = std::max(f.jerk,
+                      (p[k] - 3.0 * p[k - 1] + 3.0 * p[k - 2] - p[k - 3]).norm() / (ts * ts * ts));
+  }
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: trajectory_bench CONFIG\n");
+    return 2;
+  }
+  const TrajectoryConfig cfg = loadTrajectoryConfig(argv[1]);
+  const double f5000 = 5.0 / 60.0;
+  std::vector<Case> cases;
+  const auto circle = [](double r) {
+    return [r](const Eigen::Vector3d& p) { return std::abs(std::hypot(p.x(), p.y()) - r); };
+  };
+  cases.push_back({"30 mm circle as 1,885 chords of 0.1 mm, F5000", polyline(polygon(0.03, 1885)),
+                   f5000, 1e-6, circle(0.03)});
+  cases.push_back({"the same circle, one G3 arc, F5000",
+                   {Segment::arc(Eigen::Vector3d(0.03, 0, 0), Eigen::Vector3d::Zero(), 2.0 * kPi,
+                                 true, Plane::kXY)},
+                   f5000,
+                   1e-6,
+                   circle(0.03)});
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i <= 1000; ++i) line.emplace_back(2.5e-5 * i, 1.5e-5 * i, 0.0);
+  cases.push_back({"1,000 collinear lines of 0.029 mm, F3000", polyline(line), 0.05, 1e-6, {}});
+  cases.push_back({"10 mm square, F3000",
+                   polyline({{0, 0, 0}, {0.01, 0, 0}, {0.01, 0.01, 0}, {0, 0.01, 0}, {0, 0, 0}}),
+                   0.05,
+                   1e-5,
+                   {}});
+  std::vector<Eigen::Vector3d> zigzag;
+  for (int i = 0; i <= 20; ++i) zigzag.emplace_back(1e-3 * i, (i % 2) * 1e-3, 0.0);
+  cases.push_back({"zig-zag, 20 teeth of 1 mm at 90 deg, F3000", polyline(zigzag), 0.05, 1e-5, {}});
+  std::vector<Eigen::Vector3d> star;
+  for (int i = 0; i <= 5; ++i) {
+    const double a = 4.0 * kPi * i / 5.0;
+    star.emplace_back(0.01 * std::cos(a), 0.01 * std::sin(a), 0.0);
+  }
+  cases.push_back({"five-point star, 10 mm, F3000", polyline(star), 0.05, 1e-5, {}});
+  cases.push_back({"20 mm circle as a 36-gon (10 deg turns), F3000",
+                   polyline(polygon(0.02, 36)),
+                   0.05,
+                   1e-5,
+                   {}});
+  cases.push_back({"20 mm circle as a 360-gon (1 deg turns), F3000",
+                   polyline(polygon(0.02, 360)),
+                   0.05,
+                   1e-5,
+                   {}});
+
+  std::printf(
+      "| path | segments | G64 P [mm] | ideal [s] | G61.1 [s] | G64 [s] | G64 / ideal | pieces "
+      "(blends) | from rest | deviation from the program [um] | from the true curve [um] | peak "
+      "axis acceleration [m/s^2] | peak jerk [m/s^3] |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    const std::size_t n = c.path.size();
+    const std::vector<double> feeds(n, c.feed);
+    double ideal = 0.0;
+    for (const Segment& s : c.path) ideal += s.length() / c.feed;
+    const Trajectory exact(c.path, feeds, cfg.limits, cfg.sample_time);
+    const std::vector<SegmentMode> modes(
+        n, SegmentMode{PathMode::kContinuous, c.tolerance, c.tolerance});
+    const Trajectory g64(c.path, feeds, cfg.limits, cfg.sample_time, {}, modes);
+    std::size_t blends = 0;
+    for (const PathPiece& p : g64.pieces()) blends += p.segment.isBlend() ? 1 : 0;
+    const Figures f = measure(g64, c);
+    char truth[32] = "";
+    if (c.truth) std::snprintf(truth, sizeof truth, "%.3f", f.truth * 1e6);
+    std::printf(
+        "| %s | %zu | %g | %.3f | %.3f | %.3f | %.3f | %zu (%zu) | %zu | %.3f | %s | %.3f | %.1f "
+        "|\n",
+        c.name.c_str(), n, c.tolerance * 1e3, ideal, exact.duration(), f.time, f.time / ideal,
+        g64.pieces().size(), blends, g64.stops(), f.deviation * 1e6, truth, f.acceleration, f.jerk);
+  }
+
+  std::printf("\n| long program | segments | planned in [s] | segments/s |\n|---|---|---|---|\n");
+  for (const std::size_t n : {std::size_t{100000}, std::size_t{1000000}}) {
+    // A spiral of 0.1 mm chords (turns of about 0.2 deg) under G64 P0.001: every run merged and
+    // every joint planned.
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i = 0; i <= n; ++i) {
+      const double a = 1e-4 * static_cast<double>(i) / 0.03;
+      const double r = 0.03 + 1e-7 * static_cast<double>(i);
+      points.emplace_back(r * std::cos(a), r * std::sin(a), 0.0);
+    }
+    const std::vector<Segment> path = polyline(points);
+    const std::vector<double> feeds(path.size(), f5000);
+    const std::vector<SegmentMode> modes(path.size(),
+                                         SegmentMode{PathMode::kContinuous, 1e-6, 1e-6});
+    const auto t0 = std::chrono::steady_clock::now();
+    const Trajectory tr(path, feeds, cfg.limits, cfg.sample_time, {}, modes);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("| spiral of 0.1 mm chords, G64 P0.001 (%zu pieces) | %zu | %.3f | %.0f |\n",
+                tr.pieces().size(), path.size(), s, static_cast<double>(path.size()) / s);
+  }
+  return 0;
+}
