@@ -96,5 +96,7 @@ trajectory:
   jerk: 20.0          # [m/s^3]
   rapid_feed: 0.1     # [m/s]
   max_override: 1.5
+  path_mode: exact_stop  # a program's until it sets one: exact_stop (G61.1), exact_path (G61), continuous (G64)
+  path_tolerance: 0.0    # [m] G64's P and Q where a program gives none (0: G64 without P blends nothing)
   axes:
     default: {max_velocity: 0.12, max_acceleration: 2.0}

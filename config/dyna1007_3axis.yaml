@@ -100,6 +100,8 @@ trajectory:
   jerk: 20.0          # [m/s^3]
   rapid_feed: 0.1     # [m/s]
   max_override: 1.5
+  path_mode: exact_stop   # a program's until it sets one (dyna1007.yaml)
+  path_tolerance: 1.0e-5  # [m] G64's P and Q where a program gives none: 0.01 mm
   axes:
     default: {max_velocity: 0.12, max_acceleration: 2.0}
     z: {max_velocity: 0.08, max_acceleration: 1.0}

@@ -10,6 +10,7 @@ uint64 end_cycle               # the last cycle measured
 uint64 samples
 float64 contour_rms            # [m]
 float64 contour_max            # [m]
+float64 beyond_tolerance_max   # [m] the largest distance beyond the segments' tolerance (G64 P) band
 float64 tracking_rms           # [m] of |r - a|
 float64 tracking_max           # [m]
 float64[] tracking_rms_axis    # [m]

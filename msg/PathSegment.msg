@@ -13,3 +13,4 @@ bool ccw                     # arc: counter-clockwise seen from the plane's posi
 float64 sweep                # [rad] arc, > 0 (2 pi = full circle)
 float64 rise                 # [m] arc: along the plane's normal over the sweep (a helix; 0: none)
 float64 feed                 # [m/s] as programmed
+float64 tolerance            # [m] how far the path may leave it (G64 P); 0: none

@@ -41,7 +41,8 @@ TrajectoryConfig parseTrajectoryConfig(const std::string& yaml_text, const std::
                      std::to_string(c.axis_names.size()));
   if (!top.has("trajectory")) return c;
   const Field t = top["trajectory"];
-  t.requireMap({"acceleration", "jerk", "rapid_feed", "max_override", "axes"});
+  t.requireMap({"acceleration", "jerk", "rapid_feed", "max_override", "axes", "path_mode",
+                "path_tolerance"});
   if (t.has("acceleration")) c.limits.acceleration = t["acceleration"].positive();
   if (t.has("jerk")) c.limits.jerk = t["jerk"].positive();
   if (t.has("rapid_feed")) c.rapid_feed = t["rapid_feed"].positive();
@@ -49,6 +50,24 @@ TrajectoryConfig parseTrajectoryConfig(const std::string& yaml_text, const std::
     c.max_override = t["max_override"].number();
     if (c.max_override < 1.0 || c.max_override > 10.0)
       t["max_override"].fail("must be in [1, 10], got " + std::to_string(c.max_override));
+  }
+  if (t.has("path_mode")) {
+    const std::string m = t["path_mode"].text();
+    if (m == "exact_stop")
+      c.path_mode.path = PathMode::kExactStop;
+    else if (m == "exact_path")
+      c.path_mode.path = PathMode::kExactPath;
+    else if (m == "continuous")
+      c.path_mode.path = PathMode::kContinuous;
+    else
+      t["path_mode"].fail(
+          "expected exact_stop (G61.1), exact_path (G61) or continuous (G64), got '" + m + "'");
+  }
+  if (t.has("path_tolerance")) {
+    const double p = t["path_tolerance"].number();
+    if (!(p >= 0.0) || !(p <= 0.01))
+      t["path_tolerance"].fail("must be in [0, 0.01] m, got " + std::to_string(p));
+    c.path_mode.tolerance = c.path_mode.naivecam_tolerance = p;
   }
   if (t.has("axes")) {
     const Field axes = t["axes"];

@@ -15,8 +15,16 @@ PathIndex indexOf(std::vector<Segment> path) {
 }
 }  // namespace
 
-ContourMetrics::ContourMetrics(std::vector<Segment> path) : index_(indexOf(std::move(path))) {
+ContourMetrics::ContourMetrics(std::vector<Segment> path, std::vector<double> tolerance)
+    : index_(indexOf(std::move(path))), tolerance_(std::move(tolerance)) {
   const std::vector<Segment>& p = index_.segments();
+  if (!tolerance_.empty() && tolerance_.size() != p.size())
+    throw DesignError("contour metrics: one path tolerance per segment");
+  for (double t : tolerance_) {
+    if (!(t >= 0.0) || !std::isfinite(t))
+      throw DesignError("contour metrics: a path tolerance must be finite and >= 0 m");
+    widest_ = std::max(widest_, t);
+  }
   circle_ =
       p.size() == 1 && p[0].isArc() && p[0].sweep() >= 2.0 * M_PI - 1e-12 && p[0].rise() == 0.0;
   rmin_ = std::numeric_limits<double>::infinity();
@@ -36,6 +44,7 @@ double ContourMetrics::add(const Eigen::Vector3d& r, const Eigen::Vector3d& a) {
   ++n_;
   contour_sq_ += e * e;
   contour_max_ = std::max(contour_max_, e);
+  beyond_max_ = std::max(beyond_max_, widest_ > 0.0 ? index_.beyond(a, tolerance_, widest_) : e);
   const Eigen::Vector3d t = r - a;
   tracking_sq_ += t.squaredNorm();
   tracking_max_ = std::max(tracking_max_, t.norm());
@@ -60,6 +69,7 @@ ContourFigures ContourMetrics::figures() const {
   const double n = static_cast<double>(n_);
   f.contour_rms = std::sqrt(contour_sq_ / n);
   f.contour_max = contour_max_;
+  f.beyond_tolerance_max = beyond_max_;
   f.tracking_rms = std::sqrt(tracking_sq_ / n);
   f.tracking_max = tracking_max_;
   f.tracking_rms_axis = (tracking_sq_axis_ / n).cwiseSqrt();

@@ -11,9 +11,9 @@
 // "line:<feed mm/min>", [circle:5000]): the paper's 30 mm circle (counter-clockwise from the 0 deg
 // point) and 100 mm line at 45 deg; ~csv (string, "": append one row per report: case, contour,
 // feed_mm_min, contour_rms_mm, contour_max_mm, tracking_rms_mm, roundness_mm,
-// circular_deviation_mm, tracking_max_mm, samples, contour_id; a header first when the file is
-// new); ~timeout (double, 600 s wall per contour); ~ignore_axes (string, "": a program's axis
-// letters to leave out of its path, e.g. Z on the two-axis cell).
+// circular_deviation_mm, tracking_max_mm, samples, contour_id, beyond_tolerance_max_mm; a header
+// first when the file is new); ~timeout (double, 600 s wall per contour); ~ignore_axes (string, "":
+// a program's axis letters to leave out of its path, e.g. Z on the two-axis cell).
 #include <pmfbc_motion/BridgeStatus.h>
 #include <pmfbc_motion/CellDesignCoefficients.h>
 #include <pmfbc_motion/ContourReport.h>
@@ -226,14 +226,15 @@ class CellRun {
       std::ofstream out(csv_, std::ios::app);
       if (fresh)
         out << "case,contour,feed_mm_min,contour_rms_mm,contour_max_mm,tracking_rms_mm,"
-               "roundness_mm,circular_deviation_mm,tracking_max_mm,samples,contour_id\n";
+               "roundness_mm,circular_deviation_mm,tracking_max_mm,samples,contour_id,"
+               "beyond_tolerance_max_mm\n";
       char row[400];
-      std::snprintf(row, sizeof(row), "%s,%s,%.0f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%lu,%u\n",
+      std::snprintf(row, sizeof(row), "%s,%s,%.0f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%lu,%u,%.6f\n",
                     case_name.c_str(), c.name.c_str(), feed * 6e4, rep.contour_rms * 1e3,
                     rep.contour_max * 1e3, rep.tracking_rms * 1e3,
                     rep.circle ? rep.roundness * 1e3 : 0.0,
                     rep.circle ? rep.circular_deviation * 1e3 : 0.0, rep.tracking_max * 1e3,
-                    static_cast<unsigned long>(rep.samples), id);
+                    static_cast<unsigned long>(rep.samples), id, rep.beyond_tolerance_max * 1e3);
       out << row;
       if (!out) ROS_ERROR("cell_run: ~csv: cannot write %s", csv_.c_str());
     }

@@ -90,6 +90,18 @@ double PathIndex::distance(const Eigen::Vector3d& p, std::size_t* visited) const
   return best;
 }
 
+double PathIndex::beyond(const Eigen::Vector3d& p, const std::vector<double>& tolerance,
+                         double widest) const {
+  if (tolerance.size() != path_.size()) throw DesignError("path index: one tolerance per segment");
+  // search() skips a box farther than its best: with best = excess + widest, no segment in it can
+  // lie less far beyond its band (its excess + widest >= its distance >= the box's).
+  double best = std::numeric_limits<double>::infinity();
+  search(p, best, [&](std::uint32_t i, double& b) {
+    b = std::min(b, std::max(0.0, path_[i].distance(p) - tolerance[i]) + widest);
+  });
+  return std::max(0.0, best - widest);
+}
+
 Eigen::Vector3d PathIndex::closest(const Eigen::Vector3d& p) const {
   double best = std::numeric_limits<double>::infinity();
   std::uint32_t best_index = 0;

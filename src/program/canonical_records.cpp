@@ -26,6 +26,12 @@ struct Pose9 {
 class Reader {
  public:
   explicit Reader(const ProgramOptions& o) : options_(o) {
+    if (!(o.path_mode.tolerance >= 0.0) || !std::isfinite(o.path_mode.tolerance) ||
+        !(o.path_mode.naivecam_tolerance >= 0.0) || !std::isfinite(o.path_mode.naivecam_tolerance))
+      throw ProgramError(o.label, 0, "the default path tolerance must be finite and >= 0 m");
+    mode_ = o.path_mode.path;
+    tolerance_ = o.path_mode.tolerance;
+    naivecam_ = o.path_mode.naivecam_tolerance;
     for (int i = 0; i < 3; ++i) here_.v[i] = o.start[i];
     at_ = o.start;
     for (char c : o.ignore_axes) {
@@ -82,6 +88,10 @@ class Reader {
       mode_ = m == "exact_path"   ? PathMode::kExactPath
               : m == "continuous" ? PathMode::kContinuous
                                   : PathMode::kExactStop;
+      if (mode_ == PathMode::kContinuous && tolerance_ == 0.0) {  // G64 without P: the machine's
+        tolerance_ = options_.path_mode.tolerance;
+        naivecam_ = options_.path_mode.naivecam_tolerance;
+      }
     } else if (kind == "dwell") {
       double s = 0.0;
       in >> s;

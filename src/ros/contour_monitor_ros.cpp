@@ -107,10 +107,14 @@ void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (run_ && run_->active) finish("aborted");  // a new contour before the last one was measured
   std::vector<Segment> segments;
+  std::vector<double> tolerance;
   try {
-    for (const PathSegment& s : m->segments) segments.push_back(fromMsg(s));
+    for (const PathSegment& s : m->segments) {
+      segments.push_back(fromMsg(s));
+      tolerance.push_back(s.tolerance);
+    }
     Run r;
-    r.metrics = std::make_unique<ContourMetrics>(segments);
+    r.metrics = std::make_unique<ContourMetrics>(segments, tolerance);
     for (const geometry_msgs::PoseStamped& p : displayPath(segments, frame_id_).poses)
       r.programmed.push_back(p.pose.position);
     r.path = *m;
@@ -300,6 +304,7 @@ void ContourMonitorRos::finish(const std::string& status) {
   rep.samples = f.samples;
   rep.contour_rms = f.contour_rms;
   rep.contour_max = f.contour_max;
+  rep.beyond_tolerance_max = f.beyond_tolerance_max;
   rep.tracking_rms = f.tracking_rms;
   rep.tracking_max = f.tracking_max;
   for (std::size_t i = 0; i < axes_.size(); ++i)
@@ -310,12 +315,13 @@ void ContourMonitorRos::finish(const std::string& status) {
   report_pub_.publish(rep);
   ++reports_;
   ROS_INFO(
-      "contour report | id %u | case %s | %s | %.0f mm/min | %s | contour RMS %.4f max %.4f mm | "
-      "tracking RMS %.4f max %.4f mm | roundness %.4f mm | circular deviation %.4f mm | %lu "
-      "samples",
+      "contour report | id %u | case %s | %s | %.0f mm/min | %s | contour RMS %.4f max %.4f mm, "
+      "beyond the tolerance %.4f mm | tracking RMS %.4f max %.4f mm | roundness %.4f mm | "
+      "circular deviation %.4f mm | %lu samples",
       rep.contour_id, rep.case_name.c_str(), rep.name.c_str(), rep.feed * 6e4, status.c_str(),
-      rep.contour_rms * 1e3, rep.contour_max * 1e3, rep.tracking_rms * 1e3, rep.tracking_max * 1e3,
-      rep.roundness * 1e3, rep.circular_deviation * 1e3, static_cast<unsigned long>(rep.samples));
+      rep.contour_rms * 1e3, rep.contour_max * 1e3, rep.beyond_tolerance_max * 1e3,
+      rep.tracking_rms * 1e3, rep.tracking_max * 1e3, rep.roundness * 1e3,
+      rep.circular_deviation * 1e3, static_cast<unsigned long>(rep.samples));
   // Stop measuring; the run's markers stay on screen until the next contour.
   run.active = false;
   run.record.close();

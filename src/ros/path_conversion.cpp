@@ -22,8 +22,9 @@ geometry_msgs::Point toPoint(const Eigen::Vector3d& p) {
   return m;
 }
 
-PathSegment toMsg(const Segment& s, double feed) {
+PathSegment toMsg(const Segment& s, double feed, double tolerance) {
   PathSegment m;
+  m.tolerance = tolerance;
   m.type = s.isArc() ? PathSegment::ARC : PathSegment::LINE;
   m.start = toPoint(s.start());
   m.end = toPoint(s.end());

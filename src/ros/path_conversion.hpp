@@ -13,7 +13,7 @@
 namespace pmfbc_motion {
 
 geometry_msgs::Point toPoint(const Eigen::Vector3d& p);
-PathSegment toMsg(const Segment& segment, double feed);
+PathSegment toMsg(const Segment& segment, double feed, double tolerance = 0.0);
 // Throws DesignError for a segment that is not valid geometry (names what is wrong).
 Segment fromMsg(const PathSegment& msg);
 // Points every `step` [m] along the path (arcs at least every 2 degrees), ends exact.

@@ -278,6 +278,7 @@ PartProgram TrajectoryGeneratorRos::interpret(const RunContour::Request& req,
   options.axes = config_.axis_names.size();
   options.ignore_axes = req.ignore_axes;
   options.rapid_feed = config_.rapid_feed;
+  options.path_mode = config_.path_mode;
   PartProgram p = interpretProgram(program, options, interpreter);
   if (p.moves.empty()) throw ProgramError(options.label, 0, "the program has no moves");
   return p;
@@ -322,6 +323,8 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
     for (const ProgramMove& m : p.moves) {
       c.lines.push_back(m.line);
       c.files.push_back(m.file);
+      // The program's own tolerance: also where the path stops for an event.
+      c.tolerances.push_back(m.mode == PathMode::kContinuous ? m.tolerance : 0.0);
     }
     modes = std::move(path.modes);
     c.events = p.events;
@@ -491,7 +494,8 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   path->length = c.trajectory->length();
   for (std::size_t i = 0; i < c.trajectory->segments().size(); ++i) {
     const double feed = c.trajectory->limits()[i].feed;
-    path->segments.push_back(toMsg(c.trajectory->segments()[i], feed));
+    path->segments.push_back(
+        toMsg(c.trajectory->segments()[i], feed, i < c.tolerances.size() ? c.tolerances[i] : 0.0));
     path->feed = std::max(path->feed, feed);
   }
   path_pub_.publish(path);

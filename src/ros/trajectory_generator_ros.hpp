@@ -73,6 +73,7 @@ class TrajectoryGeneratorRos {
     std::uint64_t start_cycle = 0;
     std::vector<int> lines;                      // a program's: the line of each segment
     std::vector<std::uint32_t> files;            // ... in which of file_names
+    std::vector<double> tolerances;              // ... its G64 P [m] (0: none, or not G64)
     std::vector<std::string> file_names = {""};  // "": the program's; a subroutine's
     // A program's segment in execution (the last once all have run), for its line and file.
     std::size_t programSegment() const { return std::min(runner->segment(), lines.size() - 1); }

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     options.axes = cfg.axis_names.size();
     options.ignore_axes = ignore;
     options.rapid_feed = cfg.rapid_feed;
+    options.path_mode = cfg.path_mode;
     options.label = file;
     InterpreterOptions interpreter;
     interpreter.interpreter = PMFBC_RS274;

@@ -65,7 +65,7 @@ class MonitorHarness {
   }
 
   // A line along X from the reference of `start`, planned to end at `end`.
-  void path(std::uint32_t id, std::uint64_t start, std::uint64_t end) {
+  void path(std::uint32_t id, std::uint64_t start, std::uint64_t end, double tolerance = 0.0) {
     auto p = boost::make_shared<ProgrammedPath>();
     p->contour_id = id;
     p->name = "line";
@@ -78,6 +78,7 @@ class MonitorHarness {
     s.start.x = -1.0;  // the line extends past every reference of the test
     s.end.x = 1.0;
     s.feed = p->feed;
+    s.tolerance = tolerance;
     p->segments.push_back(s);
     p->length = 2.0;
     path_pub_.publish(p);
@@ -150,6 +151,7 @@ TEST(Monitor, ALateDoneEventStillGivesTheReportOfExactlyTheContoursCycles) {
   EXPECT_EQ(r->samples, 100u + kSettle);
   EXPECT_NEAR(r->contour_rms, kOffset, 1e-12) << "the distance beside the line";
   EXPECT_NEAR(r->contour_max, kOffset, 1e-12);
+  EXPECT_NEAR(r->beyond_tolerance_max, kOffset, 1e-12) << "no tolerance: the contour error";
   EXPECT_NEAR(r->tracking_rms, kOffset, 1e-12);
   EXPECT_FALSE(r->circle);
   ASSERT_TRUE(test::spinUntil([&] { return h.errors_[1] == r->samples; }, 5.0))
@@ -218,6 +220,24 @@ TEST(Monitor, AMalformedPathIsRefusedAndCounted) {
   h.event(TrajectoryEvent::DONE, 5, 5099);
   EXPECT_EQ(h.diagnostic("paths rejected", "1"), "1");
   EXPECT_EQ(h.report(5, 1.0), nullptr) << "no report of a refused path";
+}
+
+// A segment's G64 P is a band about it: the report says how far the axes went beyond it; a
+// negative tolerance refuses the path.
+TEST(Monitor, HowFarBeyondTheSegmentsToleranceIsReported) {
+  MonitorHarness& h = *harness;
+  h.path(6, 6000, 6099, 1.5e-6);
+  h.cycles(6000, 6099 + kSettle + 5);
+  h.event(TrajectoryEvent::DONE, 6, 6099);
+  const ContourReport* r = h.report(6);
+  ASSERT_NE(r, nullptr) << "no report";
+  EXPECT_NEAR(r->contour_max, kOffset, 1e-12);
+  EXPECT_NEAR(r->beyond_tolerance_max, kOffset - 1.5e-6, 1e-12);
+  h.path(7, 7000, 7099, -1e-6);
+  h.cycles(7000, 7099 + kSettle + 5);
+  h.event(TrajectoryEvent::DONE, 7, 7099);
+  EXPECT_EQ(h.diagnostic("paths rejected", "2"), "2");
+  EXPECT_EQ(h.report(7, 1.0), nullptr) << "no report of a refused path";
 }
 
 }  // namespace

@@ -337,8 +337,9 @@ TEST(TrajectoryGenerator, AProgramsEventsPauseAndResume) {
   EXPECT_NE(resumed.find("resumed after line 4"), std::string::npos) << resumed;
   const TrajectoryEvent* done = c.waitFor(TrajectoryEvent::DONE, id);
   ASSERT_NE(done, nullptr);
-  ASSERT_NE(find(PartProgramEvent::RESUMED), nullptr);
-  ASSERT_NE(find(PartProgramEvent::DWELL), nullptr);
+  // Program events come on a topic of their own: in order among themselves, not with `done`.
+  ASSERT_TRUE(c.spinUntil([&] { return find(PartProgramEvent::RESUMED) != nullptr; }, 5.0));
+  ASSERT_TRUE(c.spinUntil([&] { return find(PartProgramEvent::DWELL) != nullptr; }, 5.0));
   EXPECT_EQ(find(PartProgramEvent::DWELL)->seconds, 0.2);
   ASSERT_TRUE(c.spinUntil([&] { return find(PartProgramEvent::END) != nullptr; }, 5.0));
   EXPECT_EQ(find(PartProgramEvent::END)->line, 8u);

@@ -51,6 +51,30 @@ TEST(ContourMetrics, ContourErrorIsTheAnalyticDistanceOnAnLShapedPath) {
   EXPECT_THROW(ContourMetrics({}), DesignError);
 }
 
+// Beyond the tolerance: a segment's G64 P is a band about it; without one, the contour error.
+TEST(ContourMetrics, BeyondTheToleranceIsTheDistanceOutsideEachSegmentsBand) {
+  const double mm = 1e-3;
+  const std::vector<Segment> path{
+      Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(10 * mm, 0, 0)),
+      Segment::line(Eigen::Vector3d(10 * mm, 0, 0), Eigen::Vector3d(10 * mm, 10 * mm, 0))};
+  ContourMetrics banded(path, {0.01 * mm, 0.0});
+  banded.add(Eigen::Vector3d(5 * mm, 0, 0), Eigen::Vector3d(5 * mm, 0.008 * mm, 0));  // inside
+  EXPECT_EQ(banded.figures().beyond_tolerance_max, 0.0);
+  banded.add(Eigen::Vector3d(5 * mm, 0, 0), Eigen::Vector3d(5 * mm, 0.013 * mm, 0));
+  EXPECT_NEAR(banded.figures().beyond_tolerance_max, 0.003 * mm, 1e-15);
+  // By the second segment, which has none: the distance itself.
+  banded.add(Eigen::Vector3d(10 * mm, 5 * mm, 0), Eigen::Vector3d(10.004 * mm, 5 * mm, 0));
+  EXPECT_NEAR(banded.figures().beyond_tolerance_max, 0.004 * mm, 1e-15);
+  EXPECT_NEAR(banded.figures().contour_max, 0.013 * mm, 1e-15);
+  // No tolerances: beyond them is the contour error.
+  ContourMetrics plain(path);
+  plain.add(Eigen::Vector3d(5 * mm, 0, 0), Eigen::Vector3d(5 * mm, 0.013 * mm, 0));
+  EXPECT_EQ(plain.figures().beyond_tolerance_max, plain.figures().contour_max);
+  EXPECT_THROW(ContourMetrics(path, {1e-5}), DesignError);
+  EXPECT_THROW(ContourMetrics(path, {1e-5, -1.0}), DesignError);
+  EXPECT_THROW(ContourMetrics(path, {1e-5, std::nan("")}), DesignError);
+}
+
 TEST(ContourMetrics, RoundnessAndCircularDeviationOfKnownShapes) {
   const double r = 0.03;
   const int n = 3600;

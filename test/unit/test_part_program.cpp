@@ -88,6 +88,27 @@ TEST(PartProgram, LinesArcsPlanesUnitsAndModes) {
   EXPECT_EQ(p.events.back().before_move, 7u);
 }
 
+// The machine config's path mode holds until the program sets one; G64 without P takes the
+// config's tolerance; G64 P and G61 are the program's own.
+TEST(PartProgram, TheConfigsPathModeHoldsUntilTheProgramSetsOne) {
+  ProgramOptions options;
+  options.path_mode = SegmentMode{PathMode::kContinuous, 1e-5, 1e-5};
+  const PartProgram p =
+      run("G21 G1 X1 F100\nG61\nG1 X2\nG64\nG1 X3\nG64 P0.002\nG1 X4\nM2\n", options);
+  ASSERT_EQ(p.moves.size(), 4u);
+  EXPECT_EQ(p.moves[0].mode, PathMode::kContinuous);
+  EXPECT_EQ(p.moves[0].tolerance, 1e-5);
+  EXPECT_EQ(p.moves[1].mode, PathMode::kExactPath);
+  EXPECT_EQ(p.moves[2].mode, PathMode::kContinuous);
+  EXPECT_EQ(p.moves[2].tolerance, 1e-5) << "G64 without P: the config's";
+  EXPECT_EQ(p.moves[2].naivecam_tolerance, 1e-5);
+  EXPECT_NEAR(p.moves[3].tolerance, 2e-6, 1e-18) << "G64 P: the program's";
+  EXPECT_EQ(run("G21 G1 X1 F100\nM2\n").moves[0].mode, PathMode::kExactStop) << "the default";
+  options.path_mode.tolerance = -1.0;
+  EXPECT_NE(refusal("G21 G1 X1 F100\nM2\n", options).find("default path tolerance"),
+            std::string::npos);
+}
+
 // What LinuxCNC users write: parameters, subroutines, loops, work offsets, canned cycles.
 TEST(PartProgram, TheLanguageLinuxcncUsersWrite) {
   const std::string program =

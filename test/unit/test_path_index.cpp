@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "pmfbc_motion/design/design_error.hpp"
@@ -96,6 +97,35 @@ TEST(PathIndex, ALongPathIsSearchedNotScanned) {
   const double per_point = static_cast<double>(visited) / points;
   std::printf("path index: %.1f of 10000 segments visited per point\n", per_point);
   EXPECT_LT(per_point, 100.0);
+}
+
+// beyond(): against the scan of max(0, distance - tolerance) over every segment, with random
+// tolerances (some zero) on random paths.
+TEST(PathIndex, HowFarBeyondTheToleranceBandEqualsTheScan) {
+  std::mt19937 rng(26);
+  std::uniform_real_distribution<double> near(-0.012, 0.012), unit(0.0, 1.0);
+  for (std::size_t n : {1, 4, 50, 600}) {
+    const std::vector<Segment> path = randomPath(rng, n);
+    std::vector<double> tolerance;
+    double widest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      tolerance.push_back(unit(rng) < 0.3 ? 0.0 : 2e-3 * unit(rng));
+      widest = std::max(widest, tolerance.back());
+    }
+    const PathIndex index(path);
+    int inside = 0;
+    for (int k = 0; k < 500; ++k) {
+      const Eigen::Vector3d p(near(rng), near(rng), near(rng));
+      double want = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < n; ++i)
+        want = std::min(want, std::max(0.0, path[i].distance(p) - tolerance[i]));
+      ASSERT_NEAR(index.beyond(p, tolerance, widest), want, 1e-15) << n << " segments";
+      inside += want == 0.0 ? 1 : 0;
+    }
+    EXPECT_GT(inside, 0) << "some points inside the band";
+  }
+  const std::vector<Segment> one = randomPath(rng, 3);
+  EXPECT_THROW(PathIndex(one).beyond(Eigen::Vector3d::Zero(), {1e-3}, 1e-3), DesignError);
 }
 
 TEST(PathIndex, RefusesAnEmptyPath) {

@@ -1,13 +1,16 @@
 // The trajectory generator's part of the machine config (section `trajectory`): the tangential
 // acceleration and jerk of the feed, per-axis velocity and acceleration limits of the planner (a
-// machine axis per config axis, in order: the first is X, then Y, Z), the rapid feed of G0 and the
-// largest feed override; the travel of every axis from the `limits` section. Validated once, here;
+// machine axis per config axis, in order: the first is X, then Y, Z), the rapid feed of G0, the
+// largest feed override, and a program's path mode until it sets one (`path_mode`: exact_stop,
+// exact_path or continuous; `path_tolerance` [m]: G64's P and Q when a program gives none); the
+// travel of every axis from the `limits` section. Validated once, here;
 // errors name the file, line, key and value.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "pmfbc_motion/path/path_mode.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
 
 namespace pmfbc_motion {
@@ -18,6 +21,7 @@ struct TrajectoryConfig {
   PathLimits limits;          // defaults: DESIGN.md's 1 m/s^2 and 20 m/s^3, no axis limits
   double rapid_feed = 0.1;    // [m/s]
   double max_override = 1.5;  // [1] 150 %
+  SegmentMode path_mode;      // exact stop, no tolerance
   // Per axis, the soft travel limits of the bridge's `limits` [m] (no path may leave them).
   std::vector<double> min_position, max_position;
 };

@@ -2,6 +2,8 @@
 // accumulated one cycle at a time from the programmed path, the reference r(k) and the actual
 // position a(k):
 //   contour error   e_c(k) = shortest distance from a(k) to the programmed path (exact);
+//   beyond the tolerance: how far a(k) lies beyond the band of each segment's path tolerance
+//                   (G64 P; a segment without one: its distance), the largest over the run;
 //   tracking error  |r(k) - a(k)| (and per axis r_i(k) - a_i(k));
 //   roundness       (circles) max - min of |a(k) - c| about the programmed centre c;
 //   circular deviation (ISO 230-4 G) max - min of |a(k) - c_ls| about the least-squares centre
@@ -23,6 +25,7 @@ namespace pmfbc_motion {
 struct ContourFigures {
   std::uint64_t samples = 0;
   double contour_rms = 0.0, contour_max = 0.0;
+  double beyond_tolerance_max = 0.0;
   double tracking_rms = 0.0, tracking_max = 0.0;
   Eigen::Vector3d tracking_rms_axis = Eigen::Vector3d::Zero();
   bool circle = false;              // the path is a single full circle
@@ -32,8 +35,9 @@ struct ContourFigures {
 
 class ContourMetrics {
  public:
-  // Throws DesignError for an empty path.
-  explicit ContourMetrics(std::vector<Segment> path);
+  // `tolerance`: empty (none) or one per segment [m], finite and >= 0. Throws DesignError for an
+  // empty path or tolerances that do not fit it.
+  explicit ContourMetrics(std::vector<Segment> path, std::vector<double> tolerance = {});
 
   // The contour error of a(k), and accumulates the sample.
   double add(const Eigen::Vector3d& reference, const Eigen::Vector3d& actual);
@@ -45,9 +49,11 @@ class ContourMetrics {
 
  private:
   PathIndex index_;
+  std::vector<double> tolerance_;
+  double widest_ = 0.0;
   bool circle_ = false;
   std::uint64_t n_ = 0;
-  double contour_sq_ = 0.0, contour_max_ = 0.0;
+  double contour_sq_ = 0.0, contour_max_ = 0.0, beyond_max_ = 0.0;
   double tracking_sq_ = 0.0, tracking_max_ = 0.0;
   Eigen::Vector3d tracking_sq_axis_ = Eigen::Vector3d::Zero();
   double rmin_ = 0.0, rmax_ = 0.0;

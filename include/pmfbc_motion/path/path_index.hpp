@@ -27,6 +27,11 @@ class PathIndex {
   // `visited`, when given, counts the segments whose distance was computed.
   double distance(const Eigen::Vector3d& p, std::size_t* visited = nullptr) const;
   Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
+  // How far p lies beyond the band of width tolerance[i] about every segment i: the least of
+  // max(0, distance to segment i - tolerance[i]) (0 inside the band). `widest` is the largest
+  // tolerance. Throws DesignError for a tolerance per segment that does not match the path.
+  double beyond(const Eigen::Vector3d& p, const std::vector<double>& tolerance,
+                double widest) const;
   const std::vector<Segment>& segments() const { return path_; }
 
  private:

@@ -85,7 +85,9 @@ struct ProgramOptions {
   std::size_t axes = 3;                             // the cell's: X, Y, Z in that order
   std::string ignore_axes;                          // letters, e.g. "Z" or "ABC"
   double rapid_feed = 0.15;                         // [m/s] for G0
-  std::string label = "program";                    // names the program in errors
+  // Until the program sets one (G61.1, G61, G64); its tolerances also G64's without P.
+  SegmentMode path_mode;
+  std::string label = "program";  // names the program in errors
 };
 
 // The helper's records (pmfbc_rs274's stdout), one per line, lengths in m, feeds in m/s:
