@@ -297,12 +297,55 @@ TEST(PartProgram, ErrorsNameTheLineAndSayWhatTheInterpreterSays) {
   EXPECT_TRUE(has(why, "(G3 X0 Y0 I-5 J0)")) << why;
   why = refusal("G21 F100\nG1 X1\nG1 X2 Q5\n", {}, helper(), &line);
   EXPECT_EQ(line, 3) << why;
-  why = refusal("G21 F100\nG1 X1 Y1\nG5.1 X3 Y2 I1 J1\n", {}, helper(), &line);
+  why = refusal("G21 F100\nG18\nG5.1 X3 Z2 I1 J1\n", {}, helper(), &line);
   EXPECT_EQ(line, 3) << why;
-  EXPECT_TRUE(has(why, "splines (G5, G5.1, G5.2: NURBS) are not supported yet")) << why;
+  EXPECT_TRUE(has(why, "G5.1")) << why;
   why = refusal("G21 F100\nG38.2 Z-5\n", {}, helper(), &line);
   EXPECT_EQ(line, 2) << why;
   EXPECT_TRUE(has(why, "probing needs a probe input")) << why;
+}
+
+// Splines: G5.1 (quadratic), G5 (cubic), G5.2/G5.3 (NURBS) run as lines within 0.1 um of the
+// curve, the joints inside run through (G61), the end under the mode in force.
+TEST(PartProgram, SplinesRunAsLinesWithinATenthOfAMicronOfTheCurve) {
+  const PartProgram q = run("G21 G17\nF600\nG5.1 X10 Y0 I5 J5\nG5 I0 J3 P0 Q-3 X11 Y1\nM2\n");
+  // The quadratic from (0, 0) through the control point (5, 5) to (10, 0): y = x - x^2 / 10 [mm].
+  const auto parabola = [](const Eigen::Vector3d& p) {
+    const double x = p.x() * 1e3;
+    return (x - x * x / 10.0) * 1e-3;
+  };
+  std::size_t quadratic = 0;
+  for (const ProgramMove& m : q.moves) {
+    if (m.line != 3) continue;
+    ++quadratic;
+    EXPECT_NEAR(m.segment.end().y(), parabola(m.segment.end()), 1e-12);
+    const Eigen::Vector3d mid = m.segment.point(0.5 * m.segment.length());
+    EXPECT_NEAR(mid.y(), parabola(mid), 1.1e-7) << "the line within 0.1 um of the curve";
+  }
+  ASSERT_GT(quadratic, 20u);
+  const ProgramMove& end = q.moves[quadratic - 1];
+  EXPECT_LT((end.segment.end() - Eigen::Vector3d(0.01, 0.0, 0.0)).norm(), 1e-15);
+  EXPECT_EQ(end.mode, PathMode::kExactStop) << "the spline's end: the mode in force";
+  EXPECT_EQ(q.moves[0].mode, PathMode::kExactPath) << "inside: run through";
+  // The cubic leaves along (I, J) = (0, 3) and ends on (11, 1) mm.
+  const ProgramMove& cubic = q.moves[quadratic];
+  EXPECT_EQ(cubic.line, 4);
+  EXPECT_GT(cubic.segment.tangent(0.0).y(), 0.999);
+  EXPECT_LT((q.moves.back().segment.end() - Eigen::Vector3d(0.011, 0.001, 0.0)).norm(), 1e-15);
+  // A NURBS (G5.2 ... G5.3): a closed curve through its first and last control point.
+  const PartProgram n =
+      run("G21 G17\nF600\nG5.2 X0 Y1 P1 L3\nX2 Y2 P1\nX2 Y0 P1\nX0 Y0 P2\nG5.3\nM2\n");
+  ASSERT_GT(n.moves.size(), 10u);
+  EXPECT_LT(n.moves.back().segment.end().norm(), 1e-15);
+  // Under G64 the look-ahead runs them near their feed (1.4 times the ideal here: the 135 degree
+  // corner between the two splines stops, the steps of curvature between merged arcs slow it).
+  const ProgramPath path =
+      programPath(run("G21 G17 G64 P0.001\nF600\nG5.1 X10 Y0 I5 J5\nG5 I0 J3 P0 Q-3 X11 Y1\nM2\n"));
+  const Trajectory tr(path.segments, path.feeds, PathLimits{}, 1e-3, path.dwells, path.modes);
+  double ideal = 0.0;
+  for (const Segment& s : path.segments) ideal += s.length() / 0.01;
+  EXPECT_LT(tr.pieces().size(), path.segments.size() / 4);
+  EXPECT_LT(tr.duration(), 1.5 * ideal);
 }
 
 // A subroutine in a file of its own (o<name> call, found in the program's directory): its moves'

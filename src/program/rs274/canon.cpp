@@ -1,7 +1,8 @@
 // The canonical machining commands LinuxCNC's RS274NGC interpreter (librs274) calls, for a cell
 // that only moves: positions and arcs become records of the path (in machine coordinates, m and
-// m/s), what has no machine here (spindle, coolant, tool change, outputs) becomes an event record,
-// and what the cell cannot do at all (probing, spindle-synchronised motion, NURBS) an error record
+// m/s), a spline (G5, G5.1, G5.2: the interpreter hands all three on as a NURBS) lines within
+// 0.1 um of it, what has no machine here (spindle, coolant, tool change, outputs) becomes an event
+// record, and what the cell cannot do at all (probing, spindle-synchronised motion) an error record
 // that ends the program. The queries answer from the world model (canon_world.hpp) in the units and
 // coordinates the interpreter expects: program units, work coordinates.
 #include <interp_base.hh>
@@ -304,8 +305,69 @@ void ARC_FEED(int lineno, double first_end, double second_end, double first_axis
   world().position = e;
 }
 
-void NURBS_FEED(int, std::vector<CONTROL_POINT>, unsigned int) {
-  rs::refuse("splines (G5, G5.1, G5.2: NURBS) are not supported yet");
+// A spline in the XY plane: lines through points of the curve, split until the curve at a
+// quarter, the half and three quarters of each line's parameter interval lies within 0.1 um of the
+// line (as LinuxCNC's own NURBS_FEED does, with lines). The joints inside the spline are not
+// programmed corners: under G61.1 they run as G61, the spline's end under the mode in force.
+void NURBS_FEED(int lineno, std::vector<CONTROL_POINT> points, unsigned int order) {
+  if (points.size() < 2 || order < 2 || order > points.size()) {
+    rs::refuse("a spline (G5, G5.1, G5.2) with " + std::to_string(points.size()) +
+               " control points of order " + std::to_string(order));
+    return;
+  }
+  // LinuxCNC's knots for n + 1 points run from 0 to n - k + 2 (its emccanon's NURBS_FEED); u
+  // here from 0 to 1.
+  const unsigned int n = static_cast<unsigned int>(points.size() - 1);
+  const std::vector<unsigned int> knots = knot_vector_creator(n, order);
+  const double span = static_cast<double>(n) - order + 2.0;
+  const auto at = [&](double u) {
+    if (u >= 1.0) return PLANE_POINT{points.back().X, points.back().Y};
+    return nurbs_point(u * span, order, points, knots);
+  };
+  const double tolerance = 1e-4 / rs::unitFactor();  // [program units] 0.1 um
+  constexpr std::size_t kMaxLines = 100000;
+  std::vector<double> us{0.0};
+  // Depth first, so the parameters come in order.
+  const auto split = [&](const auto& self, double u0, double u1, int depth) -> void {
+    const PLANE_POINT a = at(u0), b = at(u1);
+    const double dx = b.X - a.X, dy = b.Y - a.Y, len = std::hypot(dx, dy);
+    double worst = 0.0;
+    for (double f : {0.25, 0.5, 0.75}) {
+      const PLANE_POINT p = at(u0 + f * (u1 - u0));
+      const double d = len > 0.0 ? std::abs((p.X - a.X) * dy - (p.Y - a.Y) * dx) / len
+                                 : std::hypot(p.X - a.X, p.Y - a.Y);
+      worst = std::max(worst, d);
+    }
+    if ((worst > tolerance || depth < 3) && depth < 24 && us.size() < kMaxLines) {
+      self(self, u0, 0.5 * (u0 + u1), depth + 1);
+      self(self, 0.5 * (u0 + u1), u1, depth + 1);
+    } else {
+      us.push_back(u1);
+    }
+  };
+  split(split, 0.0, 1.0, 0);
+  std::vector<PLANE_POINT> line_ends;
+  for (std::size_t i = 1; i < us.size(); ++i) {
+    const PLANE_POINT p = at(us[i]);
+    const PLANE_POINT& before = line_ends.empty() ? at(0.0) : line_ends.back();
+    if (p.X != before.X || p.Y != before.Y) line_ends.push_back(p);
+  }
+  const rs::Pose here = rs::toProgram(world().position);
+  const CANON_MOTION_MODE mode = world().motion_mode;
+  for (std::size_t i = 0; i < line_ends.size(); ++i) {
+    const bool inside = i + 1 < line_ends.size();
+    const CANON_MOTION_MODE joint = inside && mode == CANON_EXACT_STOP ? CANON_EXACT_PATH : mode;
+    if (joint != world().motion_mode) {
+      world().motion_mode = joint;
+      world().mode_changed = true;
+    }
+    const PLANE_POINT& p = line_ends[i];
+    STRAIGHT_FEED(lineno, p.X, p.Y, here.z, here.a, here.b, here.c, here.u, here.v, here.w);
+  }
+  if (world().motion_mode != mode) {
+    world().motion_mode = mode;
+    world().mode_changed = true;
+  }
 }
 void RIGID_TAP(int, double, double, double, double) {
   rs::refuse("G33.1 rigid tapping needs a spindle encoder; this cell has none");
