@@ -103,5 +103,5 @@ trajectory:
   path_mode: exact_stop   # a program's until it sets one (dyna1007.yaml)
   path_tolerance: 1.0e-5  # [m] G64's P and Q where a program gives none: 0.01 mm
   axes:
-    default: {max_velocity: 0.12, max_acceleration: 2.0}
-    z: {max_velocity: 0.08, max_acceleration: 1.0}
+    default: {max_velocity: 0.12, max_acceleration: 2.0, max_jerk: 200.0}
+    z: {max_velocity: 0.08, max_acceleration: 1.0, max_jerk: 100.0}

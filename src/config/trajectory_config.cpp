@@ -10,9 +10,10 @@ namespace pmfbc_motion {
 namespace {
 
 void readAxis(const Field& f, PathLimits& l, int i) {
-  f.requireMap({"max_velocity", "max_acceleration"});
+  f.requireMap({"max_velocity", "max_acceleration", "max_jerk"});
   if (f.has("max_velocity")) l.axis_velocity[i] = f["max_velocity"].positive();
   if (f.has("max_acceleration")) l.axis_acceleration[i] = f["max_acceleration"].positive();
+  if (f.has("max_jerk")) l.axis_jerk[i] = f["max_jerk"].positive();
 }
 
 }  // namespace

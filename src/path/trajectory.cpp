@@ -38,10 +38,26 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
     if (!(x > 0.0) || !std::isfinite(x))
       throw DesignError("trajectory: acceleration and jerk must be finite and > 0");
   for (int i = 0; i < 3; ++i)
-    if (!(l.axis_velocity[i] > 0.0) || !(l.axis_acceleration[i] > 0.0))
-      throw DesignError("trajectory: axis velocity and acceleration limits must be > 0");
+    if (!(l.axis_velocity[i] > 0.0) || !(l.axis_acceleration[i] > 0.0) || !(l.axis_jerk[i] > 0.0))
+      throw DesignError("trajectory: axis velocity, acceleration and jerk limits must be > 0");
   double vmax = std::numeric_limits<double>::infinity();
   double amax = l.acceleration;
+  double jmax = l.jerk;
+  // Along a segment an axis gets half its jerk (the other half is for the joints).
+  const Eigen::Vector3d axis_jerk = 0.5 * l.axis_jerk;
+  // A curved segment of curvature up to `kappa` in the axes `moved`: j, v^3 k^2 and 3 a v k (and
+  // `rate`: v^3 |dk/ds|) each within a share of the smallest axis jerk.
+  const auto curved = [&](double kappa, double rate, const std::array<bool, 3>& moved) {
+    double jerk = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i)
+      if (moved[static_cast<std::size_t>(i)]) jerk = std::min(jerk, axis_jerk[i]);
+    if (!std::isfinite(jerk)) return;
+    const double share = jerk / (rate > 0.0 ? 4.0 : 3.0);
+    jmax = std::min(jmax, share);
+    vmax = std::min(vmax, std::cbrt(share / (kappa * kappa)));
+    if (rate > 0.0) vmax = std::min(vmax, std::cbrt(share / rate));
+    amax = std::min(amax, share / (3.0 * vmax * kappa));
+  };
   if (s.isBlend()) {
     // At constant speed v a blend's acceleration is v^2 k and its jerk v^3 dk/ds (k the curvature
     // vector), sampled: the speed is capped so that the first stays within half the smallest
@@ -72,12 +88,14 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
       const double centripetal = vmax * vmax * kmax;
       amax = std::min(amax, std::sqrt(aa * aa - centripetal * centripetal));
     }
+    curved(kmax, rate, {hi[0] > lo[0], hi[1] > lo[1], hi[2] > lo[2]});
   } else if (!s.isArc()) {
     const Eigen::Vector3d t = s.tangent(0.0).cwiseAbs();
     for (int i = 0; i < 3; ++i) {
       if (t[i] < 1e-12) continue;
       vmax = std::min(vmax, l.axis_velocity[i] / t[i]);
       amax = std::min(amax, l.axis_acceleration[i] / t[i]);
+      jmax = std::min(jmax, axis_jerk[i] / t[i]);
     }
   } else {
     const std::array<int, 3> ax = planeAxes(s);
@@ -95,12 +113,16 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
     if (t_n > 1e-12) {
       vmax = std::min(vmax, l.axis_velocity[ax[2]] / t_n);
       amax = std::min(amax, l.axis_acceleration[ax[2]] / t_n);
+      jmax = std::min(jmax, axis_jerk[ax[2]] / t_n);
     }
+    std::array<bool, 3> moved{};
+    moved[static_cast<std::size_t>(ax[0])] = moved[static_cast<std::size_t>(ax[1])] = true;
+    curved(1.0 / s.radius(), 0.0, moved);
   }
   SegmentLimits out;
   out.feed = feed;
   out.max_velocity = vmax;
-  out.motion = MotionLimits{std::min(feed, vmax), amax, l.jerk};
+  out.motion = MotionLimits{std::min(feed, vmax), amax, jmax};
   return out;
 }
 
@@ -198,8 +220,11 @@ bool same(double a, double b) {
 
 }  // namespace
 
-// The speed a joint between a and b allows.
-double Trajectory::jointSpeed(const Segment& a, const Segment& b, double jerk) const {
+// The speed a joint between a and b allows: a turn by theta changes the velocity by v theta, a
+// change of the curvature vector by dk the acceleration by v^2 dk, at once; within a cycle the
+// tangential jerk changes them by jerk Ts^2 and jerk Ts (and each axis's by a quarter of its own).
+double Trajectory::jointSpeed(const Segment& a, const Segment& b, const PathLimits& limits) const {
+  const double jerk = limits.jerk;
   const Eigen::Vector3d ta = a.tangent(a.length());
   const Eigen::Vector3d tb = b.tangent(0.0);
   const double theta = std::atan2(ta.cross(tb).norm(), ta.dot(tb));
@@ -207,8 +232,19 @@ double Trajectory::jointSpeed(const Segment& a, const Segment& b, double jerk) c
   double v = std::numeric_limits<double>::infinity();
   if (theta > 0.0) v = std::min(v, jerk * ts_ * ts_ / theta);
   if (dk > 0.0) v = std::min(v, std::sqrt(jerk * ts_ / dk));
+  // Each axis's velocity and acceleration step within a quarter of its jerk each.
+  const Eigen::Vector3d dt = (tb - ta).cwiseAbs();
+  const Eigen::Vector3d dka = (a.curvature(a.length()) - b.curvature(0.0)).cwiseAbs();
+  double least = jerk;
+  for (int i = 0; i < 3; ++i) {
+    const double j = 0.25 * limits.axis_jerk[i];
+    if (!std::isfinite(j)) continue;
+    least = std::min(least, j);
+    if (dt[i] > 0.0) v = std::min(v, j * ts_ * ts_ / dt[i]);
+    if (dka[i] > 0.0) v = std::min(v, std::sqrt(j * ts_ / dka[i]));
+  }
   // Below what one cycle of jerk reaches from rest, a joint is a stop.
-  return v < jerk * ts_ * ts_ ? 0.0 : v;
+  return v < least * ts_ * ts_ ? 0.0 : v;
 }
 
 // G64 P: a corner between two lines that would slow the feed gets a blend within P (reaching at
@@ -235,7 +271,7 @@ void Trajectory::blendCorners(const PathLimits& limits, const std::vector<Segmen
       const Eigen::Vector3d out = b.tangent(0.0);
       const double turn = std::atan2(in.cross(out).norm(), in.dot(out));
       const double feed = std::min(span.feed, spans_[p + 1].feed);
-      const double corner = jointSpeed(a, b, limits.jerk);
+      const double corner = jointSpeed(a, b, limits);
       const double cap = std::min(segmentLimits(a, feed, limits).motion.velocity,
                                   segmentLimits(b, feed, limits).motion.velocity);
       reach = std::min(
@@ -284,14 +320,11 @@ void Trajectory::planMoves(const PathLimits& limits) {
   std::vector<SegmentLimits> lim;
   for (std::size_t p = 0; p < pieces; ++p)
     lim.push_back(segmentLimits(pieces_[p].segment, spans_[p].feed, limits));
-  // The speed each joint allows: a turn by theta changes the velocity by v theta, a change of the
-  // curvature vector by dk the acceleration by v^2 dk, at once; within a cycle the jerk changes
-  // them by jerk Ts^2 and jerk Ts.
-  const double jerk = limits.jerk;
+  // The speed each joint allows (jointSpeed).
   std::vector<double> joint(pieces > 0 ? pieces - 1 : 0, 0.0);
   for (std::size_t p = 0; p + 1 < pieces; ++p)
     if (!spans_[p].stop_after)
-      joint[p] = jointSpeed(pieces_[p].segment, pieces_[p + 1].segment, jerk);
+      joint[p] = jointSpeed(pieces_[p].segment, pieces_[p + 1].segment, limits);
   // Pieces under the same limits, joined where the joint does not slow them, are one move.
   const auto start_move = [&](std::size_t p) {
     Move m;

@@ -80,6 +80,7 @@ struct Peaks {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // per axis
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // per axis
   double jerk = 0.0;                                       // of the position vector
+  Eigen::Vector3d axis_jerk = Eigen::Vector3d::Zero();
 };
 Peaks peaks(const std::vector<Eigen::Vector3d>& p) {
   Peaks out;
@@ -87,8 +88,10 @@ Peaks peaks(const std::vector<Eigen::Vector3d>& p) {
     out.velocity = out.velocity.cwiseMax((p[k] - p[k - 1]).cwiseAbs() / kTs);
     out.acceleration =
         out.acceleration.cwiseMax((p[k] - 2.0 * p[k - 1] + p[k - 2]).cwiseAbs() / (kTs * kTs));
-    out.jerk = std::max(
-        out.jerk, (p[k] - 3.0 * p[k - 1] + 3.0 * p[k - 2] - p[k - 3]).norm() / (kTs * kTs * kTs));
+    const Eigen::Vector3d j =
+        (p[k] - 3.0 * p[k - 1] + 3.0 * p[k - 2] - p[k - 3]) / (kTs * kTs * kTs);
+    out.jerk = std::max(out.jerk, j.norm());
+    out.axis_jerk = out.axis_jerk.cwiseMax(j.cwiseAbs());
   }
   return out;
 }
@@ -398,7 +401,8 @@ TEST(LookAhead, PausesOnlyWhereThePathStops) {
 }
 
 // Random chains of lines and arcs, tangent or turning by up to 3 degrees, under random modes and
-// overrides: every sample within the axis limits, progress monotone, exactly on the end.
+// overrides (every other one with a jerk per axis): every sample within the axis limits, progress
+// monotone, exactly on the end.
 TEST(LookAhead, RandomPathsKeepTheAxisLimitsAndEndOnTheEnd) {
   std::mt19937 rng(26);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -434,7 +438,9 @@ TEST(LookAhead, RandomPathsKeepTheAxisLimitsAndEndOnTheEnd) {
     std::vector<double> feeds;
     for (std::size_t i = 0; i < segs.size(); ++i)
       feeds.push_back(u(rng) < 0.8 ? kFeed : 0.5 * kFeed);
-    const Trajectory tr(segs, feeds, machine(), kTs, {}, m);
+    PathLimits l = machine();
+    if (trial % 2 == 1) l.axis_jerk = Eigen::Vector3d::Constant(16.0);  // every other trial
+    const Trajectory tr(segs, feeds, l, kTs, {}, m);
     const std::int64_t n = static_cast<std::int64_t>(tr.cycles());
     std::vector<std::pair<std::int64_t, double>> changes;
     for (int c = 0; c < 4; ++c)
@@ -445,12 +451,64 @@ TEST(LookAhead, RandomPathsKeepTheAxisLimitsAndEndOnTheEnd) {
         if (k == when) r.setOverride(scale);
     });
     EXPECT_EQ(x.p.back(), segs.back().end());
-    expectAxisLimits(peaks(x.p), machine());
+    const Peaks p = peaks(x.p);
+    expectAxisLimits(p, l);
+    if (trial % 2 == 1) {
+      for (int i = 0; i < 3; ++i) EXPECT_LE(p.axis_jerk[i], 16.0 * (1.0 + 1e-6)) << "axis " << i;
+    }
     for (std::size_t k = 1; k < x.s.size(); ++k) {
       ASSERT_GE(x.s[k], x.s[k - 1]) << "cycle " << k;
       ASSERT_GE(x.segment[k], x.segment[k - 1]) << "cycle " << k;
     }
   }
+}
+
+// With a jerk per axis (16 m/s^3: 8 along a segment, 4 each for a joint's steps) no axis's jerk
+// exceeds it on any sample: on the chord circle, the slot, the 36-gon and a hexagon, under
+// overrides and a feed hold too (without the caps some axis sees more).
+TEST(LookAhead, AJerkPerAxisHoldsOnEverySample) {
+  PathLimits l = machine();
+  l.axis_jerk = Eigen::Vector3d::Constant(16.0);
+  std::vector<Segment> gon;
+  for (int i = 0; i < 36; ++i) {
+    const double a0 = 2.0 * M_PI * i / 36.0, a1 = 2.0 * M_PI * (i + 1) / 36.0;
+    gon.push_back(Segment::line(Eigen::Vector3d(0.02 * std::cos(a0), 0.02 * std::sin(a0), 0.0),
+                                Eigen::Vector3d(0.02 * std::cos(a1), 0.02 * std::sin(a1), 0.0)));
+  }
+  struct Path {
+    std::vector<Segment> segments;
+    PathMode mode;
+    double tolerance;
+  };
+  const std::vector<Path> paths{{chordedCircle(), PathMode::kContinuous, 1e-6},
+                                {slot(), PathMode::kExactPath, 0.0},
+                                {gon, PathMode::kContinuous, 1e-5},
+                                {hexagon(), PathMode::kContinuous, 1e-4}};
+  double unbounded = 0.0;  // the largest axis jerk without the caps
+  for (const Path& path : paths) {
+    const std::size_t n = path.segments.size();
+    const std::vector<double> feeds(n, kFeed);
+    const Trajectory tr(path.segments, feeds, l, kTs, {}, modes(n, path.mode, path.tolerance));
+    const Trajectory free(path.segments, feeds, machine(), kTs, {},
+                          modes(n, path.mode, path.tolerance));
+    unbounded = std::max(unbounded, peaks(run(free).p).axis_jerk.maxCoeff());
+    const std::int64_t cycles = static_cast<std::int64_t>(tr.cycles());
+    for (const bool overrides : {false, true}) {
+      const Samples x = run(tr, [&](TrajectoryRunner& r, std::int64_t k) {
+        if (!overrides) return;
+        if (k == cycles / 5) r.setOverride(1.5);
+        if (k == cycles / 3) r.setOverride(0.4);
+        if (k == cycles / 2) r.setOverride(0.0);
+        if (k == cycles / 2 + 600) r.setOverride(1.0);
+      });
+      const Peaks p = peaks(x.p);
+      for (int i = 0; i < 3; ++i)
+        EXPECT_LE(p.axis_jerk[i], 16.0 * (1.0 + 1e-6)) << n << " segments, axis " << i;
+      expectAxisLimits(p, l);
+      EXPECT_EQ(x.p.back(), path.segments.back().end());
+    }
+  }
+  EXPECT_GT(unbounded, 16.0) << "without them an axis sees more";
 }
 
 // Through the interpreter: G64 P blends the chords, and a spindle word between moves stops there.

@@ -249,6 +249,9 @@ TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {
   const TrajectoryConfig z = loadTrajectoryConfig(test::sourcePath("config/dyna1007_3axis.yaml"));
   EXPECT_EQ(z.limits.axis_velocity[2], 0.08) << "z's own limit over the default";
   EXPECT_EQ(z.limits.axis_acceleration[0], 2.0);
+  EXPECT_EQ(z.limits.axis_jerk[0], 200.0);
+  EXPECT_EQ(z.limits.axis_jerk[2], 100.0);
+  EXPECT_EQ(t.limits.axis_jerk[0], std::numeric_limits<double>::infinity()) << "none given";
   EXPECT_EQ(t.path_mode.path, PathMode::kExactStop);
   EXPECT_EQ(t.path_mode.tolerance, 0.0);
   EXPECT_EQ(z.path_mode.tolerance, 1e-5) << "G64's P where a program gives none";
@@ -264,6 +267,7 @@ TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {
   rejected("default: \\{max_velocity: 0.12", "q: {max_velocity: 0.12",
            {"trajectory.axes", "unknown key 'q'"});
   rejected("max_acceleration: 2.0", "max_acceleration: -2", {"max_acceleration", "> 0"});
+  rejected("max_acceleration: 2.0}", "max_acceleration: 2.0, max_jerk: 0}", {"max_jerk", "> 0"});
   rejected("path_mode: exact_stop", "path_mode: G64",
            {"trajectory.path_mode", "exact_stop (G61.1), exact_path (G61) or continuous (G64)"});
   rejected("path_tolerance: 0.0", "path_tolerance: -1e-5",

@@ -17,7 +17,7 @@
 // stops can slow to the next joint's speed within its length; every move is an S-curve from its
 // entry speed to its exit speed at zero acceleration.
 //
-// Not here: blends at corners with an arc, jerk limits of each axis.
+// Not here: blends at corners with an arc.
 #pragma once
 
 #include <limits>
@@ -38,6 +38,9 @@ struct PathLimits {
       Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d axis_acceleration =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  // The jerk each axis may see [m/s^3]: half of it for the motion along a segment, a quarter each
+  // for the velocity and the acceleration step at a joint (a cycle's worth).
+  Eigen::Vector3d axis_jerk = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
 };
 
 // What one segment runs under. On a line, axis i moves |t_i| of the path: the speed is capped at
@@ -46,7 +49,10 @@ struct PathLimits {
 // speed is capped so that the centripetal part v^2/R stays within half of the smallest axis
 // acceleration of the plane, and the tangential acceleration at sqrt(a^2 - (v_cap^2/R)^2); on a
 // helix the normal axis moves |rise| / length of the path and is capped as on a line. The caps
-// hold for any speed up to max_velocity, so a feed override cannot break them.
+// hold for any speed up to max_velocity, so a feed override cannot break them. An axis jerk J
+// (half of axis_jerk) caps the tangential jerk at J / |t_i| on a line; on an arc or a blend, where
+// an axis's jerk is at most j + v^3 k^2 + 3 a v k (+ v^3 |dk/ds| on a blend), each term at a third
+// (a quarter on a blend) of J.
 struct SegmentLimits {
   MotionLimits motion;  // velocity = min(feed, max_velocity)
   double feed;          // as programmed [m/s]
@@ -119,7 +125,7 @@ class Trajectory {
     double from, to, dwell, feed;
     bool stop_after;
   };
-  double jointSpeed(const Segment& a, const Segment& b, double jerk) const;
+  double jointSpeed(const Segment& a, const Segment& b, const PathLimits& limits) const;
   void blendCorners(const PathLimits& limits, const std::vector<SegmentMode>& modes);
   void planMoves(const PathLimits& limits);
 
