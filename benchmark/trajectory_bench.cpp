@@ -3,7 +3,7 @@
 // each: the machining time of both and against the ideal (the path at its feed, no stop), the
 // reference's largest deviation from the programmed path and from the true curve it stands for,
 // the corner blends and merged runs, the peak axis acceleration and jerk vector of the samples;
-// then the planning rate of long programs.
+// then the planning rate of long programs and the monitor's cost per cycle on them.
 //
 //   trajectory_bench CONFIG
 #include <chrono>
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "pmfbc_motion/config/trajectory_config.hpp"
+#include "pmfbc_motion/metrics/contour_metrics.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
 
 using namespace pmfbc_motion;
@@ -148,7 +149,9 @@ int main(int argc, char** argv) {
         g64.pieces().size(), blends, g64.stops(), f.deviation * 1e6, truth, f.acceleration, f.jerk);
   }
 
-  std::printf("\n| long program | segments | planned in [s] | segments/s |\n|---|---|---|---|\n");
+  std::printf(
+      "\n| long program | segments | planned in [s] | segments/s | monitor's index built in [s] | "
+      "monitor per cycle [us] |\n|---|---|---|---|---|---|\n");
   for (const std::size_t n : {std::size_t{100000}, std::size_t{1000000}}) {
     // A spiral of 0.1 mm chords (turns of about 0.2 deg) under G64 P0.001: every run merged and
     // every joint planned.
@@ -165,8 +168,23 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const Trajectory tr(path, feeds, cfg.limits, cfg.sample_time, {}, modes);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("| spiral of 0.1 mm chords, G64 P0.001 (%zu pieces) | %zu | %.3f | %.0f |\n",
-                tr.pieces().size(), path.size(), s, static_cast<double>(path.size()) / s);
+    // The monitor: its index over the programmed segments, then the contour error of 20,000
+    // cycles spread over the run (the axes 1.4 um off the reference).
+    const auto t1 = std::chrono::steady_clock::now();
+    ContourMetrics metrics(path);
+    const auto t2 = std::chrono::steady_clock::now();
+    constexpr int kCycles = 20000;
+    const auto last = static_cast<std::int64_t>(tr.cycles()) - 1;
+    for (int k = 0; k < kCycles; ++k) {
+      const Eigen::Vector3d r = tr.at(last * k / kCycles);
+      metrics.add(r, r + Eigen::Vector3d(1e-6, -1e-6, 0.0));
+    }
+    const auto t3 = std::chrono::steady_clock::now();
+    std::printf(
+        "| spiral of 0.1 mm chords, G64 P0.001 (%zu pieces) | %zu | %.3f | %.0f | %.3f | %.2f |\n",
+        tr.pieces().size(), path.size(), s, static_cast<double>(path.size()) / s,
+        std::chrono::duration<double>(t2 - t1).count(),
+        std::chrono::duration<double>(t3 - t2).count() / kCycles * 1e6);
   }
   return 0;
 }
