@@ -166,6 +166,7 @@ foreach(t ${PMFBC_UNIT_TESTS})
   target_compile_definitions(${t} PRIVATE
     PMFBC_SOURCE_DIR="${PMFBC_ROOT}"
     PMFBC_DESIGN_TOOL="$<TARGET_FILE:pmfbc_design>"
+    PMFBC_GCODE_TOOL="$<TARGET_FILE:pmfbc_gcode>"
     PMFBC_RS274="$<TARGET_FILE:pmfbc_rs274>")
-  add_dependencies(${t} pmfbc_design pmfbc_rs274)
+  add_dependencies(${t} pmfbc_design pmfbc_gcode pmfbc_rs274)
 endforeach()

@@ -419,6 +419,14 @@ std::size_t Trajectory::segmentAt(double run_s) const {
   return std::min(i, segments_.size()) - 1;
 }
 
+std::vector<Trajectory::Joint> Trajectory::joints() const {
+  std::vector<Joint> out;
+  for (std::size_t m = 0; m + 1 < moves_.size(); ++m)
+    out.push_back(Joint{pieces_[moves_[m].last_piece].last, moves_[m].exit_speed,
+                        std::min(moves_[m].feed, moves_[m + 1].feed)});
+  return out;
+}
+
 std::size_t Trajectory::stops() const {
   std::size_t n = 1;
   for (std::size_t m = 0; m + 1 < moves_.size(); ++m) n += moves_[m].exit_speed == 0.0 ? 1 : 0;

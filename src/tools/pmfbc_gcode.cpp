@@ -1,8 +1,10 @@
 // pmfbc_gcode: reads a part program through LinuxCNC's interpreter the way the cell's trajectory
 // generator does, without running it, and prints what the cell would do: its segments, path
 // length, the time at the programmed feeds with no stop at all, the time planned under the
-// config's limits and path modes (G64 runs through the joints that allow it), and its events
-// with their lines; or the interpreter's error with its line. No ROS master needed.
+// config's limits and path modes (G64 runs through the joints that allow it), what the planner
+// made of it (runs merged, corners blended, moves from rest) and the lines where it slows below
+// half the feed, and its events with their lines; or the interpreter's error with its line. No ROS
+// master needed.
 //
 //   pmfbc_gcode --config FILE [--ignore-axes LETTERS] [--tool-table FILE] [--brief] PROGRAM
 //
@@ -12,8 +14,10 @@
 // [s].
 //
 // Exit status 0: the program would run; 1: it is refused (the reason on stderr); 2: bad arguments.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -93,6 +97,41 @@ int main(int argc, char** argv) {
         "planned (%.2f times; %zu moves from rest)\n",
         file.c_str(), path.segments.size(), merged.c_str(), length * 1e3, ideal, tr.duration(),
         tr.duration() / ideal, tr.stops());
+    // Where the program slows: G64's merged runs and blends, the stops, the slowest joints run
+    // through (at 100 %), with their lines.
+    std::size_t blends = 0, runs = 0;
+    for (const PathPiece& piece : tr.pieces()) {
+      blends += piece.segment.isBlend() ? 1 : 0;
+      runs += !piece.segment.isBlend() && piece.last > piece.first ? 1 : 0;
+    }
+    // By line (a loop's body is one line for many joints): how many, and the slowest of them.
+    std::map<std::pair<std::uint32_t, int>, std::pair<std::size_t, double>> slow;
+    std::size_t slow_joints = 0;
+    for (const Trajectory::Joint& j : tr.joints()) {
+      if (!(j.speed > 0.0) || !(j.speed < 0.5 * j.feed)) continue;
+      ++slow_joints;
+      const ProgramMove& m = p.moves[j.segment];
+      auto [it, fresh] = slow.try_emplace({m.file, m.line}, 0, 1.0);
+      it->second.first += 1;
+      it->second.second = std::min(it->second.second, j.speed / j.feed);
+      (void)fresh;
+    }
+    std::vector<std::pair<std::pair<std::uint32_t, int>, std::pair<std::size_t, double>>> lines(
+        slow.begin(), slow.end());
+    std::sort(lines.begin(), lines.end(),
+              [](const auto& a, const auto& b) { return a.second.second < b.second.second; });
+    std::printf(
+        "  %zu runs of lines merged (G64 Q), %zu corners blended (G64 P), %zu moves from rest, %zu "
+        "joints run through below half the feed",
+        runs, blends, tr.stops(), slow_joints);
+    for (std::size_t i = 0; i < lines.size() && i < 5; ++i) {
+      const auto& [where, what] = lines[i];
+      const std::string& f = p.files[where.first];
+      std::printf("%s line %d%s%s (%zu, down to %.0f %%)", i == 0 ? "; the slowest:" : ",",
+                  where.second, f.empty() ? "" : " of ", f.c_str(), what.first,
+                  100.0 * what.second);
+    }
+    std::printf("\n");
     for (const ProgramEvent& e : p.events)
       std::printf("  line %d: %s %s\n", e.line, e.kind.c_str(), e.text.c_str());
     return 0;

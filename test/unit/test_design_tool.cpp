@@ -1,10 +1,8 @@
 // The pmfbc_design command line: output parses and equals the library's design, errors exit
 // non-zero naming the key, the Bode CSV has the figures' columns.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
-#include <array>
 #include <cstdio>
 #include <fstream>
 
@@ -14,22 +12,10 @@
 namespace pmfbc_motion {
 namespace {
 
-struct ToolRun {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using test::ToolRun;
 
 ToolRun runTool(const std::string& args) {
-  const std::string cmd = std::string(PMFBC_DESIGN_TOOL) + " " + args + " 2>&1";
-  ToolRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::runCommand(std::string(PMFBC_DESIGN_TOOL) + " " + args);
 }
 
 std::vector<double> list(const YAML::Node& n) {

@@ -247,6 +247,14 @@ TEST(LookAhead, TangentJointsRunThroughAtTheirSpeedAndCornersStop) {
   const Peaks p = peaks(x.p);
   EXPECT_LE(p.jerk, 2.0 * 20.0);
   expectAxisLimits(p, machine());
+  // joints(): each one's segment and speed, for the tools that say where a program slows.
+  const std::vector<Trajectory::Joint> joints = path.joints();
+  ASSERT_EQ(joints.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(joints[i].segment, i);
+    EXPECT_NEAR(joints[i].speed, std::sqrt(20.0 * kTs * 0.01), 1e-9) << "a line-arc joint";
+    EXPECT_EQ(joints[i].feed, kFeed);
+  }
   // The speed through the line-to-arc joint is sqrt(jerk Ts R), not rest.
   double slowest = 1.0;
   for (std::size_t k = 4; k < x.p.size() - 4; ++k)

@@ -13,6 +13,7 @@
 
 #include "pmfbc_motion/path/trajectory.hpp"
 #include "pmfbc_motion/program/part_program.hpp"
+#include "test_support.hpp"
 #include "trajectory_check.hpp"
 
 namespace pmfbc_motion {
@@ -346,6 +347,32 @@ TEST(PartProgram, SplinesRunAsLinesWithinATenthOfAMicronOfTheCurve) {
   for (const Segment& s : path.segments) ideal += s.length() / 0.01;
   EXPECT_LT(tr.pieces().size(), path.segments.size() / 4);
   EXPECT_LT(tr.duration(), 1.5 * ideal);
+}
+
+// pmfbc_gcode, as a user reads a program before running it: what the planner made of it and where
+// it slows, with the line; a file that cannot be read exits 1 naming it.
+TEST(PartProgram, TheGcodeToolSaysWhereAProgramSlows) {
+  const auto tool = [](const std::string& args, int* status) {
+    const test::ToolRun r =
+        test::runCommand(std::string(PMFBC_GCODE_TOOL) + " --config " + PMFBC_SOURCE_DIR +
+                         "/config/dyna1007_3axis.yaml " + args);
+    *status = r.status;
+    return r.output;
+  };
+  int status = -1;
+  const std::string out =
+      tool(std::string(PMFBC_SOURCE_DIR) + "/programs/circle_chords.ngc", &status);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("1885 segments (run as 3 pieces: G64 P Q)"), std::string::npos) << out;
+  EXPECT_NE(
+      out.find("2 runs of lines merged (G64 Q), 0 corners blended (G64 P), 1 moves from rest"),
+      std::string::npos)
+      << out;
+  EXPECT_NE(out.find("the slowest: line 1889 (1, down to 7 %)"), std::string::npos) << out;
+  const std::string missing = tool("/nonexistent/part.ngc", &status);
+  EXPECT_EQ(status, 1);
+  EXPECT_NE(missing.find("/nonexistent/part.ngc"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("cannot be read"), std::string::npos) << missing;
 }
 
 // A subroutine in a file of its own (o<name> call, found in the program's directory): its moves'

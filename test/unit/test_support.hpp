@@ -2,14 +2,34 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "pmfbc_motion/config/machine_config.hpp"
 
 namespace pmfbc_motion::test {
+
+// A command line's exit status and its output (stdout and stderr).
+struct ToolRun {
+  int status = -1;
+  std::string output;
+};
+inline ToolRun runCommand(const std::string& command) {
+  ToolRun r;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
 
 inline std::string sourcePath(const std::string& relative) {
   return std::string(PMFBC_SOURCE_DIR) + "/" + relative;

@@ -92,6 +92,13 @@ class Trajectory {
   // rest; whether the path is at rest before a segment (where a pause may hold it).
   std::size_t moves() const { return moves_.size(); }
   std::size_t stops() const;
+  // Every joint between two moves, in order: the programmed segment it ends, its speed at 100 %
+  // (0: a stop) and the lower of the two moves' feeds [m/s].
+  struct Joint {
+    std::size_t segment;
+    double speed, feed;
+  };
+  std::vector<Joint> joints() const;
   bool startsAtRest(std::size_t segment) const;
   // The time [s] at 100 % at which the path reaches programmed arc length s: what a progress
   // estimate needs, not a sample.
