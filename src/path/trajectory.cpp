@@ -185,21 +185,22 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
 
 namespace {
 
-// The distance of a jerk-limited speed change between v0 and v1 at zero acceleration at both
-// ends (the profile is symmetric: the mean speed is the mean of the two).
-double changeDistance(double v0, double v1, const MotionLimits& l) {
-  const double dv = std::abs(v1 - v0);
+// The time of a jerk-limited change of the speed by dv >= 0, at zero acceleration at both ends.
+double rampTime(double dv, const MotionLimits& l) {
   const double a = l.acceleration;
-  const double time = dv >= a * a / l.jerk ? dv / a + a / l.jerk : 2.0 * std::sqrt(dv / l.jerk);
-  return 0.5 * (v0 + v1) * time;
+  return dv >= a * a / l.jerk ? dv / a + a / l.jerk : 2.0 * std::sqrt(dv / l.jerk);
+}
+
+// The distance of such a change between v0 and v1 (the profile is symmetric: the mean speed is
+// the mean of the two).
+double changeDistance(double v0, double v1, const MotionLimits& l) {
+  return 0.5 * (v0 + v1) * rampTime(std::abs(v1 - v0), l);
 }
 
 // The time lost against cruising at v when slowing from v to w and back (two symmetric ramps).
 double rampLoss(double v, double w, const MotionLimits& l) {
   const double dv = std::max(0.0, v - w);
-  const double a = l.acceleration;
-  const double time = dv >= a * a / l.jerk ? dv / a + a / l.jerk : 2.0 * std::sqrt(dv / l.jerk);
-  return time * dv / v;
+  return rampTime(dv, l) * dv / v;
 }
 
 // The largest speed (at most l.velocity) reachable from w within `distance` (or back down to w).
@@ -228,13 +229,14 @@ double Trajectory::jointSpeed(const Segment& a, const Segment& b, const PathLimi
   const Eigen::Vector3d ta = a.tangent(a.length());
   const Eigen::Vector3d tb = b.tangent(0.0);
   const double theta = std::atan2(ta.cross(tb).norm(), ta.dot(tb));
-  const double dk = (a.curvature(a.length()) - b.curvature(0.0)).norm();
+  const Eigen::Vector3d dkv = a.curvature(a.length()) - b.curvature(0.0);
+  const double dk = dkv.norm();
   double v = std::numeric_limits<double>::infinity();
   if (theta > 0.0) v = std::min(v, jerk * ts_ * ts_ / theta);
   if (dk > 0.0) v = std::min(v, std::sqrt(jerk * ts_ / dk));
   // Each axis's velocity and acceleration step within a quarter of its jerk each.
   const Eigen::Vector3d dt = (tb - ta).cwiseAbs();
-  const Eigen::Vector3d dka = (a.curvature(a.length()) - b.curvature(0.0)).cwiseAbs();
+  const Eigen::Vector3d dka = dkv.cwiseAbs();
   double least = jerk;
   for (int i = 0; i < 3; ++i) {
     const double j = 0.25 * limits.axis_jerk[i];
@@ -272,13 +274,12 @@ void Trajectory::blendCorners(const PathLimits& limits, const std::vector<Segmen
       const double turn = std::atan2(in.cross(out).norm(), in.dot(out));
       const double feed = std::min(span.feed, spans_[p + 1].feed);
       const double corner = jointSpeed(a, b, limits);
-      const double cap = std::min(segmentLimits(a, feed, limits).motion.velocity,
-                                  segmentLimits(b, feed, limits).motion.velocity);
+      const MotionLimits line = segmentLimits(a, feed, limits).motion;
+      const double cap = std::min(line.velocity, segmentLimits(b, feed, limits).motion.velocity);
       reach = std::min(
           {CornerBlend::reachFor(mode.tolerance, turn), a.length() - trim, 0.5 * b.length()});
       if (corner < cap && turn < M_PI - 1e-6 && reach > 1e-9) {
         Segment candidate = Segment::blend(CornerBlend(a.end(), in, out, reach));
-        const MotionLimits line = segmentLimits(a, feed, limits).motion;
         const double through = segmentLimits(candidate, feed, limits).motion.velocity;
         if (through > corner &&
             rampLoss(cap, corner, line) >
@@ -412,8 +413,7 @@ double Trajectory::programmed(double run_s) const {
   return spans_[p].from + f * (spans_[p].to - spans_[p].from);
 }
 
-std::size_t Trajectory::segmentAt(double run_s) const {
-  const double s = programmed(run_s);
+std::size_t Trajectory::segmentAt(double s) const {
   const std::size_t i =
       static_cast<std::size_t>(std::upper_bound(ends_.begin(), ends_.end(), s) - ends_.begin());
   return std::min(i, segments_.size()) - 1;
@@ -433,13 +433,15 @@ std::size_t Trajectory::stops() const {
   return n;
 }
 
-bool Trajectory::startsAtRest(std::size_t segment) const {
-  for (std::size_t m = 0; m < moves_.size(); ++m) {
-    const std::size_t first = pieces_[moves_[m].first_piece].first;
-    if (first == segment) return m == 0 || moves_[m - 1].exit_speed == 0.0;
-    if (first > segment) break;
-  }
-  return false;
+std::optional<std::size_t> Trajectory::restBefore(std::size_t segment) const {
+  // The first move whose first piece starts with the segment (pieces start in segment order).
+  const auto it = std::lower_bound(
+      moves_.begin(), moves_.end(), segment,
+      [&](const Move& move, std::size_t s) { return pieces_[move.first_piece].first < s; });
+  if (it == moves_.end() || pieces_[it->first_piece].first != segment) return std::nullopt;
+  const auto m = static_cast<std::size_t>(it - moves_.begin());
+  if (m > 0 && moves_[m - 1].exit_speed != 0.0) return std::nullopt;
+  return m;
 }
 
 Eigen::Vector3d Trajectory::at(std::int64_t k) const {
@@ -472,8 +474,13 @@ double Trajectory::plannedTimeAt(double s) const {
   const double run_s =
       piece_ends_[p] + (span.to > span.from ? (s - span.from) / (span.to - span.from) : 0.0) *
                            pieces_[p].segment.length();
-  std::size_t m = 0;
-  while (m + 1 < moves_.size() && moves_[m + 1].first_piece <= p) ++m;
+  const std::size_t m =
+      static_cast<std::size_t>(std::upper_bound(moves_.begin(), moves_.end(), p,
+                                                [](std::size_t piece, const Move& move) {
+                                                  return piece < move.first_piece;
+                                                }) -
+                               moves_.begin()) -
+      1;
   // The time on the move's S-curve at which it gets there (its position does not decrease).
   const double target = run_s - moves_[m].start;
   double lo = 0.0;
@@ -500,12 +507,9 @@ TrajectoryRunner::TrajectoryRunner(const Trajectory& trajectory, double max_over
 }
 
 void TrajectoryRunner::pauseBefore(std::size_t segment) {
-  const auto& moves = trajectory_.moves_;
-  for (std::size_t m = 0; m < moves.size(); ++m) {
-    if (trajectory_.pieces_[moves[m].first_piece].first != segment) continue;
-    if (!trajectory_.startsAtRest(segment)) break;
-    pauses_[m] = true;
-    if (m == 0 && k_ == 0) paused_ = true;
+  if (const std::optional<std::size_t> m = trajectory_.restBefore(segment)) {
+    pauses_[*m] = true;
+    if (*m == 0 && k_ == 0) paused_ = true;
     return;
   }
   throw DesignError("trajectory runner: no stop before segment " + std::to_string(segment) +
@@ -590,8 +594,8 @@ Eigen::Vector3d TrajectoryRunner::pointAt(double run_s) noexcept {
   const Trajectory::Move& move = trajectory_.moves_[move_];
   piece_ = std::clamp(piece_, move.first_piece, move.last_piece);
   while (piece_ < move.last_piece && ends[piece_ + 1] <= run_s) ++piece_;
-  segment_ = trajectory_.segmentAt(run_s);
   path_position_ = trajectory_.programmed(run_s);
+  segment_ = trajectory_.segmentAt(path_position_);
   return pieces[piece_].segment.point(run_s - ends[piece_]);
 }
 

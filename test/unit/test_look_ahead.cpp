@@ -222,11 +222,11 @@ std::vector<Segment> slot() {
   return {l1, c1, l2, c2};
 }
 
-// A 20 mm hexagon: 60 degree corners.
-std::vector<Segment> hexagon() {
+// A 20 mm circle as a polygon of `sides` lines, once round (6: 60 degree corners, 36: 10 degree).
+std::vector<Segment> polygon(int sides) {
   std::vector<Segment> out;
-  for (int i = 0; i < 6; ++i) {
-    const double a0 = M_PI / 3.0 * i, a1 = M_PI / 3.0 * (i + 1);
+  for (int i = 0; i < sides; ++i) {
+    const double a0 = 2.0 * M_PI * i / sides, a1 = 2.0 * M_PI * (i + 1) / sides;
     out.push_back(Segment::line(Eigen::Vector3d(0.02 * std::cos(a0), 0.02 * std::sin(a0), 0.0),
                                 Eigen::Vector3d(0.02 * std::cos(a1), 0.02 * std::sin(a1), 0.0)));
   }
@@ -333,12 +333,7 @@ TEST(LookAhead, ACornerBlendGoesOnFromBothLinesWithinItsDeviation) {
 // A 20 mm circle as a 36-gon: every 10 degree corner blended within P, faster than stopping, the
 // tangential jerk and the axis limits on every sample.
 TEST(LookAhead, APolygonsCornersAreBlendedWithinP) {
-  std::vector<Segment> gon;
-  for (int i = 0; i < 36; ++i) {
-    const double a0 = 2.0 * M_PI * i / 36.0, a1 = 2.0 * M_PI * (i + 1) / 36.0;
-    gon.push_back(Segment::line(Eigen::Vector3d(0.02 * std::cos(a0), 0.02 * std::sin(a0), 0.0),
-                                Eigen::Vector3d(0.02 * std::cos(a1), 0.02 * std::sin(a1), 0.0)));
-  }
+  const std::vector<Segment> gon = polygon(36);
   const std::vector<double> feeds(36, 0.05);
   const double p = 1e-5;
   const Trajectory blended(gon, feeds, machine(), kTs, {}, modes(36, PathMode::kContinuous, p));
@@ -374,7 +369,7 @@ TEST(LookAhead, OverridesAndAFeedHoldOnAContinuousPathKeepTheLimitsAndEndOnTheEn
                    modes(chords.size(), PathMode::kContinuous, 1e-6)),
         Trajectory(slot(), std::vector<double>(4, kFeed), machine(), kTs, {},
                    modes(4, PathMode::kExactPath)),
-        Trajectory(hexagon(), std::vector<double>(6, kFeed), machine(), kTs, {},
+        Trajectory(polygon(6), std::vector<double>(6, kFeed), machine(), kTs, {},
                    modes(6, PathMode::kContinuous, 1e-4))}) {
     const std::int64_t n = static_cast<std::int64_t>(tr.cycles());
     std::int64_t held_from = -1;
@@ -477,12 +472,7 @@ TEST(LookAhead, RandomPathsKeepTheAxisLimitsAndEndOnTheEnd) {
 TEST(LookAhead, AJerkPerAxisHoldsOnEverySample) {
   PathLimits l = machine();
   l.axis_jerk = Eigen::Vector3d::Constant(16.0);
-  std::vector<Segment> gon;
-  for (int i = 0; i < 36; ++i) {
-    const double a0 = 2.0 * M_PI * i / 36.0, a1 = 2.0 * M_PI * (i + 1) / 36.0;
-    gon.push_back(Segment::line(Eigen::Vector3d(0.02 * std::cos(a0), 0.02 * std::sin(a0), 0.0),
-                                Eigen::Vector3d(0.02 * std::cos(a1), 0.02 * std::sin(a1), 0.0)));
-  }
+  const std::vector<Segment> gon = polygon(36);
   struct Path {
     std::vector<Segment> segments;
     PathMode mode;
@@ -491,7 +481,7 @@ TEST(LookAhead, AJerkPerAxisHoldsOnEverySample) {
   const std::vector<Path> paths{{chordedCircle(), PathMode::kContinuous, 1e-6},
                                 {slot(), PathMode::kExactPath, 0.0},
                                 {gon, PathMode::kContinuous, 1e-5},
-                                {hexagon(), PathMode::kContinuous, 1e-4}};
+                                {polygon(6), PathMode::kContinuous, 1e-4}};
   double unbounded = 0.0;  // the largest axis jerk without the caps
   for (const Path& path : paths) {
     const std::size_t n = path.segments.size();

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "pmfbc_motion/path/naive_cam.hpp"
@@ -99,7 +100,7 @@ class Trajectory {
     double speed, feed;
   };
   std::vector<Joint> joints() const;
-  bool startsAtRest(std::size_t segment) const;
+  bool startsAtRest(std::size_t segment) const { return restBefore(segment).has_value(); }
   // The time [s] at 100 % at which the path reaches programmed arc length s: what a progress
   // estimate needs, not a sample.
   double plannedTimeAt(double s) const;
@@ -123,9 +124,9 @@ class Trajectory {
   MotionLimits target(std::size_t m, double feed_override) const;
   double exitSpeed(std::size_t m, double feed_override) const;
   SCurve plan(std::size_t m, double v_in, double feed_override) const;
-  // Planned arc length (as it runs) to programmed arc length, and the segment there.
+  // Planned arc length (as it runs) to programmed arc length; the segment at programmed s.
   double programmed(double run_s) const;
-  std::size_t segmentAt(double run_s) const;
+  std::size_t segmentAt(double s) const;
   // What a piece stands for: programmed arc length [from, to]; its dwell before, its feed, and
   // whether the path stops after it.
   struct Span {
@@ -133,6 +134,8 @@ class Trajectory {
     bool stop_after;
   };
   double jointSpeed(const Segment& a, const Segment& b, const PathLimits& limits) const;
+  // The move that starts at rest at the start of `segment`, if one does.
+  std::optional<std::size_t> restBefore(std::size_t segment) const;
   void blendCorners(const PathLimits& limits, const std::vector<SegmentMode>& modes);
   void planMoves(const PathLimits& limits);
 

@@ -347,10 +347,12 @@ void NURBS_FEED(int lineno, std::vector<CONTROL_POINT> points, unsigned int orde
   };
   split(split, 0.0, 1.0, 0);
   std::vector<PLANE_POINT> line_ends;
+  PLANE_POINT before = at(0.0);
   for (std::size_t i = 1; i < us.size(); ++i) {
     const PLANE_POINT p = at(us[i]);
-    const PLANE_POINT& before = line_ends.empty() ? at(0.0) : line_ends.back();
-    if (p.X != before.X || p.Y != before.Y) line_ends.push_back(p);
+    if (p.X == before.X && p.Y == before.Y) continue;
+    line_ends.push_back(p);
+    before = p;
   }
   const rs::Pose here = rs::toProgram(world().position);
   const CANON_MOTION_MODE mode = world().motion_mode;
