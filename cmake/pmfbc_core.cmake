@@ -66,6 +66,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/path/corner_blend.cpp
   ${PMFBC_ROOT}/src/path/naive_cam.cpp
   ${PMFBC_ROOT}/src/path/path_index.cpp
+  ${PMFBC_ROOT}/src/path/path_stream.cpp
   ${PMFBC_ROOT}/src/path/s_curve.cpp
   ${PMFBC_ROOT}/src/path/segment.cpp
   ${PMFBC_ROOT}/src/path/trajectory.cpp
@@ -137,6 +138,7 @@ set(PMFBC_UNIT_TESTS
   test_core_cell
   test_feed_override
   test_look_ahead
+  test_path_stream
   test_cycle_join
   test_cycle_statistics
   test_runtime_blocks

@@ -128,8 +128,12 @@ SegmentLimits segmentLimits(const Segment& s, double feed, const PathLimits& l) 
 
 Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
                        const PathLimits& limits, double sample_time, std::vector<double> dwells,
-                       std::vector<SegmentMode> modes)
-    : segments_(std::move(segments)), dwells_(std::move(dwells)), ts_(sample_time) {
+                       std::vector<SegmentMode> modes, const PathContinuation& continuation)
+    : segments_(std::move(segments)),
+      dwells_(std::move(dwells)),
+      ts_(sample_time),
+      entry_speed_(continuation.entry_speed),
+      more_(continuation.more) {
   if (segments_.empty()) throw DesignError("trajectory: no segments");
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw DesignError("trajectory: sample_time must be > 0");
@@ -147,6 +151,9 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
     if (!(m.tolerance >= 0.0) || !std::isfinite(m.tolerance) || !(m.naivecam_tolerance >= 0.0) ||
         !std::isfinite(m.naivecam_tolerance))
       throw DesignError("trajectory: a path tolerance (G64 P, Q) must be finite and >= 0 m");
+  if (!(entry_speed_ >= 0.0) || !std::isfinite(entry_speed_) ||
+      (entry_speed_ > 0.0 && dwells_.front() > 0.0))
+    throw DesignError("trajectory: the entry speed must be finite, >= 0, and 0 before a dwell");
   ends_.push_back(0.0);
   for (std::size_t i = 0; i < n; ++i) {
     ends_.push_back(ends_.back() + segments_[i].length());
@@ -165,9 +172,13 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
   piece_ends_.push_back(0.0);
   for (const PathPiece& p : pieces_) piece_ends_.push_back(piece_ends_.back() + p.segment.length());
   planMoves(limits);
+  if (entry_speed_ > moves_.front().motion.velocity * (1.0 + 1e-9))
+    throw DesignError("trajectory: the entry speed " + std::to_string(entry_speed_) +
+                      " m/s is above the first segment's " +
+                      std::to_string(moves_.front().motion.velocity) + " m/s");
 
   double t = 0.0;
-  double v = 0.0;
+  double v = entry_speed_;
   for (std::size_t m = 0; m < moves_.size(); ++m) {
     t += moves_[m].dwell;
     starts_.push_back(t);
@@ -357,17 +368,48 @@ void Trajectory::planMoves(const PathLimits& limits) {
     start_move(p + 1);
   }
   // Look-ahead: every move can slow to its exit speed (backward), and reach it (forward).
+  std::vector<double> caps;
+  if (more_)
+    for (const Move& m : moves_) caps.push_back(m.exit_speed);
   for (std::size_t m = moves_.size() - 1; m-- > 0;) {
     MotionLimits l = moves_[m + 1].motion;
     moves_[m].exit_speed = std::min(moves_[m].exit_speed,
                                     reachable(moves_[m + 1].exit_speed, moves_[m + 1].length, l));
   }
-  double entry = 0.0;
+  double entry = entry_speed_;
   for (Move& m : moves_) {
     m.exit_speed = std::min(m.exit_speed, reachable(entry, m.length, m.motion));
     entry = m.exit_speed;
   }
   moves_.back().exit_speed = 0.0;
+  if (more_) findCut(caps);
+}
+
+// The segments after this plan's last can change its last piece (a naive-CAM run may go on), the
+// blend before that piece and the piece that blend trims, and so the moves that hold them: the
+// exit speed of the move before those lies anywhere between 0 and its own cap. A joint whose
+// backward speed is the same from both ends of that range does not depend on what follows (the
+// backward pass is monotone, the forward pass does not look ahead); the last such joint between two
+// programmed segments that no blend touches is the cut.
+void Trajectory::findCut(const std::vector<double>& caps) {
+  const std::size_t pieces = pieces_.size();
+  const std::size_t uncertain = pieces >= 3 ? pieces - 3 : 0;
+  std::size_t mu = 0;  // the first move that holds an uncertain piece
+  while (mu < moves_.size() && moves_[mu].last_piece < uncertain) ++mu;
+  if (mu < 2) return;
+  double lo = 0.0;
+  double hi = caps[mu - 1];
+  for (std::size_t m = mu - 1; m-- > 0;) {
+    const MotionLimits& l = moves_[m + 1].motion;
+    lo = std::min(caps[m], reachable(lo, moves_[m + 1].length, l));
+    hi = std::min(caps[m], reachable(hi, moves_[m + 1].length, l));
+    const PathPiece& before = pieces_[moves_[m].last_piece];
+    const PathPiece& after = pieces_[moves_[m + 1].first_piece];
+    if (lo == hi && !before.segment.isBlend() && !after.segment.isBlend()) {
+      cut_ = Cut{m + 1, after.first, moves_[m].exit_speed};
+      return;
+    }
+  }
 }
 
 Trajectory::Trajectory(const std::vector<Segment>& segments, const MotionLimits& limits,
@@ -497,7 +539,7 @@ double Trajectory::distance(const Eigen::Vector3d& p) const {
 }
 
 TrajectoryRunner::TrajectoryRunner(const Trajectory& trajectory, double max_override)
-    : trajectory_(trajectory),
+    : plan_(&trajectory),
       max_override_(max_override),
       pauses_(trajectory.moves_.size(), false),
       curve_(trajectory.curves_.front()),
@@ -506,21 +548,83 @@ TrajectoryRunner::TrajectoryRunner(const Trajectory& trajectory, double max_over
     throw DesignError("trajectory runner: max_override must be finite and >= 1");
 }
 
+TrajectoryRunner::TrajectoryRunner(std::shared_ptr<const Trajectory> first, double max_override)
+    : TrajectoryRunner(*first, max_override) {
+  own_ = std::move(first);
+}
+
+std::vector<bool> TrajectoryRunner::pausesOf(const Trajectory& plan, std::size_t base) const {
+  std::vector<bool> out(plan.moves_.size(), false);
+  const std::size_t n = plan.segments_.size();
+  for (auto it = std::lower_bound(pause_segments_.begin(), pause_segments_.end(), base);
+       it != pause_segments_.end() && *it < base + n; ++it)
+    if (const std::optional<std::size_t> m = plan.restBefore(*it - base)) out[*m] = true;
+  return out;
+}
+
 void TrajectoryRunner::pauseBefore(std::size_t segment) {
-  if (const std::optional<std::size_t> m = trajectory_.restBefore(segment)) {
-    pauses_[*m] = true;
-    if (*m == 0 && k_ == 0) paused_ = true;
-    return;
+  const auto check = [&](const Trajectory& plan, std::size_t base) -> std::optional<std::size_t> {
+    if (segment < base || segment >= base + plan.segments_.size()) return std::nullopt;
+    if (const std::optional<std::size_t> m = plan.restBefore(segment - base)) return m;
+    throw DesignError("trajectory runner: no stop before segment " + std::to_string(segment) +
+                      " to pause at");
+  };
+  const auto beyond = [&](const Trajectory& plan, std::size_t base) {
+    return !plan.more() && segment >= base + plan.segments_.size();
+  };
+  if (segment < segment_base_ || beyond(*plan_, segment_base_) ||
+      (next_ && beyond(*next_, next_base_)))
+    throw DesignError("trajectory runner: segment " + std::to_string(segment) +
+                      " is not ahead in the program");
+  const std::optional<std::size_t> here = check(*plan_, segment_base_);
+  if (next_) check(*next_, next_base_);
+  const auto at = std::lower_bound(pause_segments_.begin(), pause_segments_.end(), segment);
+  if (at == pause_segments_.end() || *at != segment) pause_segments_.insert(at, segment);
+  if (here) {
+    pauses_[*here] = true;
+    if (*here == 0 && k_ == 0) paused_ = true;
   }
-  throw DesignError("trajectory runner: no stop before segment " + std::to_string(segment) +
-                    " to pause at");
+}
+
+std::optional<TrajectoryRunner::NextPlan> TrajectoryRunner::wanted() const {
+  if (next_ || !plan_->more()) return std::nullopt;
+  const std::optional<Trajectory::Cut>& cut = plan_->cut();
+  if (cut && !past_cut_) return NextPlan{segment_base_ + cut->segment, cut->speed};
+  return NextPlan{segment_base_ + plan_->segments_.size(), 0.0};
+}
+
+bool TrajectoryRunner::offer(std::shared_ptr<const Trajectory> next, std::size_t first_segment) {
+  const std::optional<NextPlan> w = wanted();
+  if (!next || !w || w->segment != first_segment || next->entrySpeed() != w->speed) return false;
+  const std::optional<Trajectory::Cut>& cut = plan_->cut();
+  next_base_ = first_segment;
+  next_length_base_ =
+      length_base_ + (cut && !past_cut_ ? plan_->ends_[cut->segment] : plan_->length());
+  next_ = std::move(next);
+  // At rest on the end of the plan in force: on at the next cycle.
+  if (move_ >= plan_->moves_.size()) adopt(static_cast<double>(k_) * plan_->sampleTime(), 0.0);
+  return true;
+}
+
+void TrajectoryRunner::adopt(double t, double v_in) noexcept {
+  segment_base_ = next_base_;
+  length_base_ = next_length_base_;
+  own_ = std::move(next_);
+  next_.reset();
+  plan_ = own_.get();
+  move_ = 0;
+  piece_ = 0;
+  past_cut_ = false;
+  end_reached_ = false;
+  pauses_ = pausesOf(*plan_, segment_base_);
+  enter(t, v_in);
 }
 
 // At the start of move_ at time t with speed v_in: its dwell, then its pause.
 void TrajectoryRunner::enter(double t, double v_in) noexcept {
-  move_start_ = t + trajectory_.moves_[move_].dwell;
+  move_start_ = t + plan_->moves_[move_].dwell;
   move_offset_ = 0.0;
-  curve_ = trajectory_.plan(move_, v_in, override_);
+  curve_ = plan_->plan(move_, v_in, override_);
   if (pauses_[move_]) paused_ = true;
 }
 
@@ -534,16 +638,16 @@ void TrajectoryRunner::setOverride(double scale) {
 }
 
 void TrajectoryRunner::replan(double t) noexcept {
-  const Trajectory::Move& move = trajectory_.moves_[move_];
+  const Trajectory::Move& move = plan_->moves_[move_];
   if (t < move_start_) {  // in a dwell, at rest: the move from rest at the new feed, on time
-    curve_ = trajectory_.plan(move_, 0.0, override_);
+    curve_ = plan_->plan(move_, 0.0, override_);
     return;
   }
   const SCurve::State x = curve_.at(t - move_start_);
   try {
-    std::optional<SCurve> next = SCurve::fromState(move.length - move_offset_ - x.s, x.v, x.a,
-                                                   trajectory_.target(move_, override_),
-                                                   trajectory_.exitSpeed(move_, override_));
+    std::optional<SCurve> next =
+        SCurve::fromState(move.length - move_offset_ - x.s, x.v, x.a,
+                          plan_->target(move_, override_), plan_->exitSpeed(move_, override_));
     if (!next) return;  // already in the final change: it ends where it must
     move_offset_ += x.s;
     move_start_ = t;
@@ -554,24 +658,38 @@ void TrajectoryRunner::replan(double t) noexcept {
 }
 
 Eigen::Vector3d TrajectoryRunner::next() noexcept {
-  const auto& moves = trajectory_.moves_;
-  const double t = static_cast<double>(k_++) * trajectory_.sampleTime();
-  if (paused_ && move_ < moves.size()) return heldAtStart(t);
-  while (move_ < moves.size() && curve_.reachesEnd() && t >= move_start_ + curve_.duration()) {
+  const double t = static_cast<double>(k_++) * plan_->sampleTime();
+  if (paused_ && move_ < plan_->moves_.size()) return heldAtStart(t);
+  while (move_ < plan_->moves_.size() && curve_.reachesEnd() &&
+         t >= move_start_ + curve_.duration()) {
     const double end = move_start_ + curve_.duration();
     const double v = curve_.endSpeed();
-    if (++move_ < moves.size()) {
+    ++move_;
+    const std::optional<Trajectory::Cut>& cut = plan_->cut();
+    if (cut && move_ == cut->move && !past_cut_) {
+      if (next_) {
+        adopt(end, v);
+        if (paused_) return heldAtStart(t);
+        continue;
+      }
+      past_cut_ = true;  // on to this plan's end, where it stops
+      ++starved_;
+    }
+    if (move_ < plan_->moves_.size()) {
       enter(end, v);
       if (paused_) return heldAtStart(t);
+    } else if (plan_->more() && next_) {
+      adopt(end, 0.0);  // the next plan, from this one's end at rest
+      if (paused_) return heldAtStart(t);
     } else {
-      end_time_ = end + trajectory_.dwellBefore(trajectory_.segments().size());
+      end_time_ = end + (plan_->more() ? 0.0 : plan_->dwellBefore(plan_->segments().size()));
     }
   }
-  if (move_ >= moves.size()) {
-    segment_ = trajectory_.segments().size();
-    path_position_ = trajectory_.length();
+  if (move_ >= plan_->moves_.size()) {
+    segment_ = plan_->segments().size();
+    path_position_ = plan_->length();
     end_reached_ = t >= end_time_;
-    return trajectory_.segments().back().end();
+    return plan_->segments().back().end();
   }
   // At rest short of the end (a feed hold) with a feed again: on from rest.
   if (!curve_.reachesEnd() && override_ > 0.0 && t >= move_start_ + curve_.duration())
@@ -582,32 +700,32 @@ Eigen::Vector3d TrajectoryRunner::next() noexcept {
   }
   if (t <= 0.0) {
     path_position_ = 0.0;
-    return trajectory_.segments().front().start();
+    return plan_->segments().front().start();
   }
-  return pointAt(moves[move_].start + move_offset_ +
+  return pointAt(plan_->moves_[move_].start + move_offset_ +
                  curve_.position(std::max(0.0, t - move_start_)));  // 0 in a dwell
 }
 
 Eigen::Vector3d TrajectoryRunner::pointAt(double run_s) noexcept {
-  const auto& pieces = trajectory_.pieces_;
-  const auto& ends = trajectory_.piece_ends_;
-  const Trajectory::Move& move = trajectory_.moves_[move_];
+  const auto& pieces = plan_->pieces_;
+  const auto& ends = plan_->piece_ends_;
+  const Trajectory::Move& move = plan_->moves_[move_];
   piece_ = std::clamp(piece_, move.first_piece, move.last_piece);
   while (piece_ < move.last_piece && ends[piece_ + 1] <= run_s) ++piece_;
-  path_position_ = trajectory_.programmed(run_s);
-  segment_ = trajectory_.segmentAt(path_position_);
+  path_position_ = plan_->programmed(run_s);
+  segment_ = plan_->segmentAt(path_position_);
   return pieces[piece_].segment.point(run_s - ends[piece_]);
 }
 
 // Paused at rest on the move's start: its curve (after what is left of its dwell) begins with the
 // first sample after resume().
 Eigen::Vector3d TrajectoryRunner::heldAtStart(double t) noexcept {
-  move_start_ = std::max(move_start_, t + trajectory_.sampleTime());
-  const Trajectory::Move& move = trajectory_.moves_[move_];
+  move_start_ = std::max(move_start_, t + plan_->sampleTime());
+  const Trajectory::Move& move = plan_->moves_[move_];
   piece_ = move.first_piece;
-  segment_ = trajectory_.pieces_[piece_].first;
-  path_position_ = trajectory_.programmed(move.start);
-  return trajectory_.pieces_[piece_].segment.start();
+  segment_ = plan_->pieces_[piece_].first;
+  path_position_ = plan_->programmed(move.start);
+  return plan_->pieces_[piece_].segment.start();
 }
 
 }  // namespace pmfbc_motion

@@ -17,10 +17,17 @@
 // stops can slow to the next joint's speed within its length; every move is an S-curve from its
 // entry speed to its exit speed at zero acceleration.
 //
+// A long program is planned in parts (path_stream.hpp): a plan of a window of segments that more
+// segments follow starts at the speed the plan before it left off at, ends at rest after its last
+// segment as if the program ended there, and says up to which joint it is final (cut()): where no
+// segment after the window could change a speed, a merge or a blend. The runner goes on into the
+// next plan at that joint, so a program run in parts gives the samples of the whole.
+//
 // Not here: blends at corners with an arc.
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -61,16 +68,23 @@ struct SegmentLimits {
 };
 SegmentLimits segmentLimits(const Segment& segment, double feed, const PathLimits& limits);
 
+// How a plan joins the program around it (path_stream.hpp).
+struct PathContinuation {
+  double entry_speed = 0.0;  // [m/s] at the first segment's start (0: from rest)
+  bool more = false;         // segments follow the last one: find the cut
+};
+
 class Trajectory {
  public:
   // One feed per segment; `dwells` empty or one per segment and one more: [s] at rest before
   // segment i (dwells[n]: after the last); `modes` empty (every segment an exact stop) or one per
   // segment: how its end joins the next (the last always ends at rest). Throws DesignError for no
   // segments, a feed that is not finite and > 0, a dwell that is not finite and >= 0, a tolerance
-  // that is not finite and >= 0, invalid limits, or a sample time that is not > 0.
+  // that is not finite and >= 0, invalid limits, a sample time that is not > 0, or an entry speed
+  // that is negative, above the first segment's speed or into a dwell.
   Trajectory(std::vector<Segment> segments, std::vector<double> feeds, const PathLimits& limits,
              double sample_time, std::vector<double> dwells = {},
-             std::vector<SegmentMode> modes = {});
+             std::vector<SegmentMode> modes = {}, const PathContinuation& continuation = {});
   // Every segment at limits.velocity, no axis limits.
   Trajectory(const std::vector<Segment>& segments, const MotionLimits& limits, double sample_time,
              const std::vector<double>& feeds = {});
@@ -106,6 +120,16 @@ class Trajectory {
   double plannedTimeAt(double s) const;
   // Shortest distance from p to the programmed path.
   double distance(const Eigen::Vector3d& p) const;
+  double entrySpeed() const { return entry_speed_; }
+  // A plan with more segments after it: the last joint up to which it is final, the move that
+  // starts there (the next plan starts with `segment` at `speed`). Empty for the program's last
+  // plan, and for a plan no joint of which is final (its window is within a stop of its end).
+  struct Cut {
+    std::size_t move, segment;
+    double speed;
+  };
+  const std::optional<Cut>& cut() const { return cut_; }
+  bool more() const { return more_; }
 
  private:
   friend class TrajectoryRunner;
@@ -138,6 +162,7 @@ class Trajectory {
   std::optional<std::size_t> restBefore(std::size_t segment) const;
   void blendCorners(const PathLimits& limits, const std::vector<SegmentMode>& modes);
   void planMoves(const PathLimits& limits);
+  void findCut(const std::vector<double>& caps);
 
   std::vector<Segment> segments_;
   std::vector<SegmentLimits> limits_;
@@ -152,52 +177,91 @@ class Trajectory {
   double duration_ = 0.0;
   double ts_;
   std::size_t cycles_ = 0;
+  double entry_speed_ = 0.0;
+  bool more_ = false;
+  std::optional<Cut> cut_;
 };
 
 // Samples a trajectory one cycle after the other under a feed override (a scale of every
 // segment's feed, 0 = feed hold, up to max_override): a change re-plans the move from its current
 // speed and acceleration, so the feed changes smoothly and no limit of the trajectory is broken
 // (the override never raises a segment above its max_velocity, nor a joint above its speed). With
-// the override at 1 it gives exactly Trajectory::at(k). Not realtime-safe only in its constructor.
+// the override at 1 it gives exactly Trajectory::at(k). A program planned in parts runs from one
+// plan into the next offered at its cut; segments and path positions count from the program's
+// start. Not realtime-safe only in its constructor and in pauseBefore().
 class TrajectoryRunner {
  public:
   explicit TrajectoryRunner(const Trajectory& trajectory, double max_override = 1.5);
+  explicit TrajectoryRunner(std::shared_ptr<const Trajectory> first, double max_override = 1.5);
 
   // Throws DesignError outside [0, max_override] or for a non-finite scale.
   void setOverride(double scale);
   double feedOverride() const { return override_; }
   // The sample of the next cycle (k = 0, 1, ...).
   Eigen::Vector3d next() noexcept;
-  // Holds at rest before `segment` (after its dwell) until resume(). Before the first sample.
-  // Throws DesignError for a segment the path does not stop before (Trajectory::startsAtRest).
+  // Holds at rest before program segment `segment` (after its dwell) until resume(); before the
+  // first sample, also before the first move. Throws DesignError for a segment not ahead in the
+  // program, and for one of the plan in force or the one offered that the plan does not stop before
+  // (Trajectory::startsAtRest); a later segment is held at when its plan comes (where that plan
+  // does not stop, it is not).
   void pauseBefore(std::size_t segment);
   bool paused() const { return paused_; }
   void resume() { paused_ = false; }
-  // The programmed segment in execution (segments().size() once every segment has run).
-  std::size_t segment() const { return segment_; }
+  // The programmed segment in execution, from the program's start (its count once every segment
+  // has run).
+  std::size_t segment() const { return segment_base_ + segment_; }
   // The last sample returned was at rest on the end point, after the last dwell.
-  bool done() const { return move_ >= trajectory_.moves_.size() && end_reached_; }
+  bool done() const { return move_ >= plan_->moves_.size() && end_reached_ && !plan_->more(); }
   std::int64_t cycle() const { return k_; }
-  // Programmed arc length from the path's start to the last sample returned [m].
-  double pathPosition() const { return path_position_; }
+  // Programmed arc length from the program's start to the last sample returned [m].
+  double pathPosition() const { return length_base_ + path_position_; }
+
+  // A program planned in parts (path_stream.hpp). The next plan the runner can take: from program
+  // segment `segment` at `speed` (the present plan's cut; once the runner has gone past the cut
+  // without a next plan, or for a plan with no cut, the present plan's end at rest). Empty for the
+  // program's last plan and once a plan is offered.
+  struct NextPlan {
+    std::size_t segment;
+    double speed;
+  };
+  std::optional<NextPlan> wanted() const;
+  // Takes `next`, the plan of the program's segments from `first_segment` on, if it starts where
+  // wanted() says (that segment, that entry speed); false (and nothing changes) when it does not,
+  // e.g. a plan from the cut offered once the runner has gone past it. The plan in force is
+  // released when the runner leaves it: a caller that keeps its own reference frees it elsewhere.
+  bool offer(std::shared_ptr<const Trajectory> next, std::size_t first_segment);
+  // Times the runner went past a cut with no next plan, stopping at the present plan's end.
+  std::size_t starved() const { return starved_; }
 
  private:
   void replan(double t) noexcept;
   void enter(double t, double v_in) noexcept;
+  void adopt(double t, double v_in) noexcept;  // next_ from its first move
   Eigen::Vector3d heldAtStart(double t) noexcept;
   Eigen::Vector3d pointAt(double run_s) noexcept;
+  // The plan's moves the runner holds before (per move, from the program's pauses).
+  std::vector<bool> pausesOf(const Trajectory& plan, std::size_t base) const;
 
-  const Trajectory& trajectory_;
+  std::shared_ptr<const Trajectory> own_;  // the plan in force when the runner shares it
+  const Trajectory* plan_;
+  std::shared_ptr<const Trajectory> next_;  // offered, from the cut or the end
+  std::size_t next_base_ = 0;
+  double next_length_base_ = 0.0;
+  std::size_t segment_base_ = 0;  // the plan's first segment in the program
+  double length_base_ = 0.0;      // [m] programmed arc length before it
   double max_override_;
   double override_ = 1.0;
   bool replan_ = false;
 
   std::size_t move_ = 0;
   std::size_t segment_ = 0;
-  std::size_t piece_ = 0;     // the piece the last sample was on
-  std::vector<bool> pauses_;  // per move
+  std::size_t piece_ = 0;                    // the piece the last sample was on
+  std::vector<bool> pauses_;                 // per move of the plan in force
+  std::vector<std::size_t> pause_segments_;  // program segments, sorted
   bool paused_ = false;
   bool end_reached_ = false;
+  bool past_cut_ = false;  // in the plan's moves after its cut, with no next plan
+  std::size_t starved_ = 0;
   SCurve curve_;
   double move_start_ = 0.0;   // [s] time of curve_'s start
   double move_offset_ = 0.0;  // [m] where in the move curve_ starts
