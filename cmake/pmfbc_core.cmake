@@ -98,6 +98,7 @@ add_library(pmfbc_program
   ${PMFBC_ROOT}/src/program/canonical_records.cpp
   ${PMFBC_ROOT}/src/program/child_process.cpp
   ${PMFBC_ROOT}/src/program/part_program.cpp
+  ${PMFBC_ROOT}/src/program/program_stream.cpp
 )
 target_link_libraries(pmfbc_program PUBLIC pmfbc_core)
 target_compile_options(pmfbc_program PRIVATE ${PMFBC_WARNINGS})
@@ -146,6 +147,7 @@ set(PMFBC_UNIT_TESTS
   test_cpu_latency_request
   test_paper_designs
   test_part_program
+  test_program_stream
   test_identify
   test_stability_margins
   test_design_check

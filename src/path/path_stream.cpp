@@ -30,7 +30,8 @@ std::size_t PathStream::needs(std::size_t from) const {
   return finished_ ? std::min(want, pushed()) : want;
 }
 
-std::shared_ptr<const Trajectory> PathStream::plan(std::size_t from, double speed) {
+std::shared_ptr<const Trajectory> PathStream::plan(const TrajectoryRunner::NextPlan& start) {
+  const std::size_t from = start.segment;
   if (!finished_ && from >= pushed()) return nullptr;
   if (from < base_ || from >= pushed())
     throw DesignError("path stream: no segment " + std::to_string(from) +
@@ -52,9 +53,9 @@ std::shared_ptr<const Trajectory> PathStream::plan(std::size_t from, double spee
       modes.push_back(held_[i].mode);
     }
     dwells.push_back(more ? held_[n].dwell : dwell_after_);
-    auto plan = std::make_shared<const Trajectory>(std::move(segments), std::move(feeds), limits_,
-                                                   ts_, std::move(dwells), std::move(modes),
-                                                   PathContinuation{speed, more});
+    auto plan = std::make_shared<const Trajectory>(
+        std::move(segments), std::move(feeds), limits_, ts_, std::move(dwells), std::move(modes),
+        PathContinuation{start.speed, more, start.trim, start.resume});
     if (!more || plan->cut() || windowFor(from) >= max_window_) return plan;
     grown_ = std::min(2 * windowFor(from), max_window_);  // no joint final: look further ahead
     grown_from_ = from;

@@ -133,7 +133,9 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
       dwells_(std::move(dwells)),
       ts_(sample_time),
       entry_speed_(continuation.entry_speed),
-      more_(continuation.more) {
+      more_(continuation.more),
+      trim_(continuation.trim),
+      resume_(continuation.resume) {
   if (segments_.empty()) throw DesignError("trajectory: no segments");
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw DesignError("trajectory: sample_time must be > 0");
@@ -154,6 +156,9 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
   if (!(entry_speed_ >= 0.0) || !std::isfinite(entry_speed_) ||
       (entry_speed_ > 0.0 && dwells_.front() > 0.0))
     throw DesignError("trajectory: the entry speed must be finite, >= 0, and 0 before a dwell");
+  if (!(trim_ >= 0.0) || !(trim_ < segments_.front().length()) || !resume_.allFinite() ||
+      (trim_ > 0.0 && segments_.front().isArc()))
+    throw DesignError("trajectory: a trim must be finite, >= 0, within a first segment (a line)");
   ends_.push_back(0.0);
   for (std::size_t i = 0; i < n; ++i) {
     ends_.push_back(ends_.back() + segments_[i].length());
@@ -268,8 +273,8 @@ double Trajectory::jointSpeed(const Segment& a, const Segment& b, const PathLimi
 void Trajectory::blendCorners(const PathLimits& limits, const std::vector<SegmentMode>& modes) {
   std::vector<PathPiece> pieces;
   std::vector<Span> spans;
-  double trim = 0.0;       // of the present piece's start, by the blend before it
-  Eigen::Vector3d resume;  // where that blend ends
+  double trim = trim_;               // of the present piece's start, by the blend before it
+  Eigen::Vector3d resume = resume_;  // where that blend ends
   for (std::size_t p = 0; p < pieces_.size(); ++p) {
     const PathPiece& piece = pieces_[p];
     const Span& span = spans_[p];
@@ -389,8 +394,9 @@ void Trajectory::planMoves(const PathLimits& limits) {
 // blend before that piece and the piece that blend trims, and so the moves that hold them: the
 // exit speed of the move before those lies anywhere between 0 and its own cap. A joint whose
 // backward speed is the same from both ends of that range does not depend on what follows (the
-// backward pass is monotone, the forward pass does not look ahead); the last such joint between two
-// programmed segments that no blend touches is the cut.
+// backward pass is monotone, the forward pass does not look ahead); the last such joint before a
+// piece that is not a blend (a segment's start, or a line's where a blend before it ends) is the
+// cut.
 void Trajectory::findCut(const std::vector<double>& caps) {
   const std::size_t pieces = pieces_.size();
   const std::size_t uncertain = pieces >= 3 ? pieces - 3 : 0;
@@ -403,10 +409,11 @@ void Trajectory::findCut(const std::vector<double>& caps) {
     const MotionLimits& l = moves_[m + 1].motion;
     lo = std::min(caps[m], reachable(lo, moves_[m + 1].length, l));
     hi = std::min(caps[m], reachable(hi, moves_[m + 1].length, l));
-    const PathPiece& before = pieces_[moves_[m].last_piece];
     const PathPiece& after = pieces_[moves_[m + 1].first_piece];
-    if (lo == hi && !before.segment.isBlend() && !after.segment.isBlend()) {
-      cut_ = Cut{m + 1, after.first, moves_[m].exit_speed};
+    if (lo == hi && !after.segment.isBlend()) {
+      const Eigen::Vector3d corner = segments_[after.first].start();
+      cut_ = Cut{m + 1, after.first, moves_[m].exit_speed, (after.segment.start() - corner).norm(),
+                 after.segment.start()};
       return;
     }
   }
@@ -589,13 +596,16 @@ void TrajectoryRunner::pauseBefore(std::size_t segment) {
 std::optional<TrajectoryRunner::NextPlan> TrajectoryRunner::wanted() const {
   if (next_ || !plan_->more()) return std::nullopt;
   const std::optional<Trajectory::Cut>& cut = plan_->cut();
-  if (cut && !past_cut_) return NextPlan{segment_base_ + cut->segment, cut->speed};
-  return NextPlan{segment_base_ + plan_->segments_.size(), 0.0};
+  if (cut && !past_cut_)
+    return NextPlan{segment_base_ + cut->segment, cut->speed, cut->trim, cut->resume};
+  return NextPlan{segment_base_ + plan_->segments_.size(), 0.0, 0.0, Eigen::Vector3d::Zero()};
 }
 
 bool TrajectoryRunner::offer(std::shared_ptr<const Trajectory> next, std::size_t first_segment) {
   const std::optional<NextPlan> w = wanted();
-  if (!next || !w || w->segment != first_segment || next->entrySpeed() != w->speed) return false;
+  if (!next || !w || w->segment != first_segment || next->entrySpeed() != w->speed ||
+      next->trim_ != w->trim)
+    return false;
   const std::optional<Trajectory::Cut>& cut = plan_->cut();
   next_base_ = first_segment;
   next_length_base_ =

@@ -97,17 +97,27 @@ class Reader {
       in >> s;
       if (!in || !(s >= 0.0) || !std::isfinite(s)) fail("G4: the dwell must be finite and >= 0 s");
       program_.events.push_back(
-          {program_.moves.size(), line_, ProgramEvent::kDwell, "G4 P" + number(s), s, file_});
+          {moved(), line_, ProgramEvent::kDwell, "G4 P" + number(s), s, file_});
     } else if (kind == "event") {
       std::string k;
       in >> k;
-      program_.events.push_back({program_.moves.size(), line_, k, rest(in), 0.0, file_});
+      program_.events.push_back({moved(), line_, k, rest(in), 0.0, file_});
     } else {
       fail("an unknown record '" + kind + "'");
     }
   }
 
   PartProgram take() { return std::move(program_); }
+  // The moves and events since the last takeSoFar() (the file names so far with them).
+  PartProgram takeSoFar() {
+    PartProgram out;
+    out.moves.swap(program_.moves);
+    out.events.swap(program_.events);
+    out.files = program_.files;
+    taken_ += out.moves.size();
+    return out;
+  }
+  std::size_t moved() const { return taken_ + program_.moves.size(); }
 
  private:
   struct Feed {
@@ -251,7 +261,7 @@ class Reader {
     }
   }
 
-  const ProgramOptions& options_;
+  const ProgramOptions options_;
   bool ignored_[9] = {};
   Pose9 here_;          // the last position the program commanded (every axis)
   Eigen::Vector3d at_;  // where the path is: here_ on the cell's axes
@@ -261,9 +271,28 @@ class Reader {
   double tolerance_ = 0.0;
   double naivecam_ = 0.0;
   PartProgram program_;
+  std::size_t taken_ = 0;  // moves taken by takeSoFar()
 };
 
 }  // namespace
+
+struct CanonicalReader::Impl {
+  explicit Impl(const ProgramOptions& o) : reader(o) {}
+  Reader reader;
+};
+
+CanonicalReader::CanonicalReader(const ProgramOptions& options)
+    : impl_(std::make_unique<Impl>(options)) {}
+CanonicalReader::~CanonicalReader() = default;
+void CanonicalReader::record(const std::string& text) {
+  if (!text.empty()) impl_->reader.record(text);
+}
+PartProgram CanonicalReader::take() {
+  return impl_->reader.takeSoFar();
+}
+std::size_t CanonicalReader::moves() const {
+  return impl_->reader.moved();
+}
 
 ProgramPath programPath(const PartProgram& program) {
   ProgramPath p;
@@ -282,10 +311,9 @@ ProgramPath programPath(const PartProgram& program) {
 }
 
 PartProgram readCanonical(std::istream& records, const ProgramOptions& options) {
-  Reader reader(options);
+  CanonicalReader reader(options);
   std::string text;
-  while (std::getline(records, text))
-    if (!text.empty()) reader.record(text);
+  while (std::getline(records, text)) reader.record(text);
   return reader.take();
 }
 

@@ -39,29 +39,27 @@ class ScratchFile {
   std::string path_;
 };
 
-std::string firstLines(const std::string& text, std::size_t n) {
-  std::istringstream in(text);
-  std::string line, out;
-  for (std::size_t i = 0; i < n && std::getline(in, line); ++i) out += (i ? " | " : "") + line;
-  return out;
-}
-
 }  // namespace
+
+std::vector<std::string> interpreterCommand(const InterpreterOptions& interpreter,
+                                            const Eigen::Vector3d& start, const std::string& file) {
+  std::vector<std::string> argv = {interpreter.interpreter};
+  if (!interpreter.tool_table.empty())
+    argv.insert(argv.end(), {"--tool-table", interpreter.tool_table});
+  if (!interpreter.parameters.empty())
+    argv.insert(argv.end(), {"--parameters", interpreter.parameters});
+  char at[3][32];
+  for (int i = 0; i < 3; ++i) std::snprintf(at[i], sizeof at[i], "%.17g", start[i]);
+  argv.insert(argv.end(), {"--start", at[0], at[1], at[2], file});
+  return argv;
+}
 
 PartProgram interpretProgram(const std::string& program, const ProgramOptions& options,
                              const InterpreterOptions& interpreter) {
   const ScratchFile file(program);
   if (file.path().empty())
     throw ProgramError(options.label, 0, "cannot write the program to a private file in /tmp");
-  std::vector<std::string> argv = {interpreter.interpreter};
-  if (!interpreter.tool_table.empty())
-    argv.insert(argv.end(), {"--tool-table", interpreter.tool_table});
-  if (!interpreter.parameters.empty())
-    argv.insert(argv.end(), {"--parameters", interpreter.parameters});
-  char start[3][32];
-  for (int i = 0; i < 3; ++i) std::snprintf(start[i], sizeof start[i], "%.17g", options.start[i]);
-  argv.insert(argv.end(), {"--start", start[0], start[1], start[2], file.path()});
-
+  const std::vector<std::string> argv = interpreterCommand(interpreter, options.start, file.path());
   const ChildResult r =
       runChild(argv, interpreter.directory, interpreter.timeout, interpreter.max_output);
   if (!r.failure.empty())

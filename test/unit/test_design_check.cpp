@@ -54,8 +54,9 @@ TEST(DesignCheck, TheModulusMarginLimitIsTheMarginOfTheLoop) {
   const AxisRuntimeDesign r = runtimeDesign(d.axes[1]);
   EXPECT_EQ(checkAxisDesign(r, plant, 8, DesignLimits{margin - 1e-9}), "");
   const std::string why = checkAxisDesign(r, plant, 8, DesignLimits{0.5});
-  EXPECT_TRUE(contains(why, "modulus margin min |1 + L| on the machine's model is 0.365, below "
-                            "the 0.500 allowed (peak sensitivity 2.74 above 2.00)"))
+  EXPECT_TRUE(contains(why,
+                       "modulus margin min |1 + L| on the machine's model is 0.365, below "
+                       "the 0.500 allowed (peak sensitivity 2.74 above 2.00)"))
       << why;
 }
 

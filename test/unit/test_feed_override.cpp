@@ -127,8 +127,7 @@ TEST(FeedOverride, PerAxisLimitsHoldOnLinesArcsAndAProgramAtAnyOverride) {
     const test::Samples x = test::sample(th, [&](TrajectoryRunner& r, std::int64_t k) {
       if (k == 100) r.setOverride(scale);
     });
-    test::expectWithinLimits(x, test::Bounds{th.limits().front().max_velocity, 1.0, 20.0, lz},
-                             kTs);
+    test::expectWithinLimits(x, test::Bounds{th.limits().front().max_velocity, 1.0, 20.0, lz}, kTs);
     EXPECT_LT((x.p.back() - helix.end()).norm(), 1e-15);
   }
   const Trajectory p = program();

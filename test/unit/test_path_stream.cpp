@@ -123,9 +123,10 @@ struct Streamed {
 struct Feeder {
   Feeder(const Program& program, std::size_t window, std::size_t max_window = 65536)
       : p(program), stream(machine(), kTs, window, max_window) {}
-  std::shared_ptr<const Trajectory> plan(std::size_t from, double speed) {
+  std::shared_ptr<const Trajectory> plan(const TrajectoryRunner::NextPlan& start) {
+    const std::size_t from = start.segment;
     for (;;) {
-      if (auto t = stream.plan(from, speed)) return t;
+      if (auto t = stream.plan(start)) return t;
       while (pushed < stream.needs(from) && pushed < p.segments.size()) {
         stream.push(p.segments[pushed], p.feeds[pushed], p.dwells[pushed], p.modes[pushed]);
         ++pushed;
@@ -144,9 +145,10 @@ Streamed streamed(const Program& p, std::size_t window, std::size_t max_window =
                   int late = 0) {
   Feeder feed(p, window, max_window);
   PathStream& stream = feed.stream;
-  const auto plan = [&](std::size_t from, double speed) { return feed.plan(from, speed); };
+  const auto plan = [&](const TrajectoryRunner::NextPlan& start) { return feed.plan(start); };
+  const TrajectoryRunner::NextPlan start{0, 0.0, 0.0, Eigen::Vector3d::Zero()};
   Streamed out;
-  auto first = plan(0, 0.0);
+  auto first = plan(start);
   out.cuts += first->cut() ? 1 : 0;
   TrajectoryRunner r(first);
   for (int i = 0; i < 3; ++i) {
@@ -159,7 +161,7 @@ Streamed streamed(const Program& p, std::size_t window, std::size_t max_window =
   for (std::int64_t k = 0; k < 10'000'000 && !r.done(); ++k) {
     if (const auto w = r.wanted()) {
       if (!next || next_from != w->segment || next->entrySpeed() != w->speed) {
-        next = plan(w->segment, w->speed);
+        next = plan(*w);
         next_from = w->segment;
         wait = late;
       }
@@ -263,14 +265,15 @@ TEST(PathStream, PausesInALaterPlan) {
     if (p.dwells[i] > 0.0) held = i;
   ASSERT_GT(held, 60u);
   Feeder feed(p, 60);
-  const auto plan = [&](std::size_t from, double speed) { return feed.plan(from, speed); };
-  TrajectoryRunner r(plan(0, 0.0));
+  const auto plan = [&](const TrajectoryRunner::NextPlan& start) { return feed.plan(start); };
+  const TrajectoryRunner::NextPlan start{0, 0.0, 0.0, Eigen::Vector3d::Zero()};
+  TrajectoryRunner r(plan(start));
   r.pauseBefore(held);
   EXPECT_THROW(r.pauseBefore(1), DesignError);  // the first plan runs through segment 1
   std::int64_t k = 0;
   for (; k < 1'000'000 && !r.paused(); ++k) {
     if (const auto w = r.wanted()) {
-      EXPECT_TRUE(r.offer(plan(w->segment, w->speed), w->segment));
+      EXPECT_TRUE(r.offer(plan(*w), w->segment));
     }
     r.next();
   }
@@ -282,7 +285,7 @@ TEST(PathStream, PausesInALaterPlan) {
   r.resume();
   for (; k < 2'000'000 && !r.done(); ++k) {
     if (const auto w = r.wanted()) {
-      EXPECT_TRUE(r.offer(plan(w->segment, w->speed), w->segment));
+      EXPECT_TRUE(r.offer(plan(*w), w->segment));
     }
     r.next();
   }
@@ -301,15 +304,15 @@ TEST(PathStream, RefusesBadUse) {
   PathStream stream(machine(), kTs, 20);
   for (std::size_t i = 0; i < 40; ++i)
     stream.push(p.segments[i], p.feeds[i], p.dwells[i], p.modes[i]);
-  EXPECT_NE(stream.plan(0, 0.0), nullptr);
-  EXPECT_NE(stream.plan(5, 0.0), nullptr);
-  EXPECT_THROW(stream.plan(4, 0.0), DesignError);  // forgotten
-  EXPECT_EQ(stream.plan(400, 0.0), nullptr);       // not pushed yet
-  EXPECT_EQ(stream.plan(30, 0.0), nullptr);        // needs more segments
+  EXPECT_NE(stream.plan(0), nullptr);
+  EXPECT_NE(stream.plan(5), nullptr);
+  EXPECT_THROW(stream.plan(4), DesignError);  // forgotten
+  EXPECT_EQ(stream.plan(400), nullptr);       // not pushed yet
+  EXPECT_EQ(stream.plan(30), nullptr);        // needs more segments
   stream.finish(0.0);
-  EXPECT_THROW(stream.plan(400, 0.0), DesignError);  // beyond the program
+  EXPECT_THROW(stream.plan(400), DesignError);  // beyond the program
   EXPECT_THROW(stream.push(p.segments[40], kFeed, 0.0, SegmentMode{}), DesignError);
-  EXPECT_EQ(stream.plan(30, 0.0)->more(), false);
+  EXPECT_EQ(stream.plan(30)->more(), false);
   // An entry speed above the first segment's is refused.
   EXPECT_THROW(Trajectory({p.segments[0]}, {kFeed}, machine(), kTs, {}, {},
                           PathContinuation{2.0 * kFeed, false}),
@@ -323,10 +326,10 @@ TEST(PathStream, RefusesBadUse) {
   for (std::size_t i = 0; i < q.segments.size(); ++i)
     s2.push(q.segments[i], q.feeds[i], q.dwells[i], q.modes[i]);
   s2.finish(0.0);
-  TrajectoryRunner r(s2.plan(0, 0.0));
+  TrajectoryRunner r(s2.plan(0));
   const auto w = r.wanted();
   ASSERT_TRUE(w);
-  const auto good = s2.plan(w->segment, w->speed);
+  const auto good = s2.plan(*w);
   EXPECT_FALSE(r.offer(good, w->segment + 1));
   const auto faster = std::make_shared<const Trajectory>(
       std::vector<Segment>{q.segments[w->segment]}, std::vector<double>{kFeed}, machine(), kTs,

@@ -255,9 +255,10 @@ TEST(SafetySupervisor, TravelLimitsFaultAndLetTheAxisBackIn) {
   fb[0].position = 0.1001;
   s.process(1, fb, no_ref, c);
   EXPECT_EQ(s.state(), BridgeState::kFaulted);
-  EXPECT_NE(std::string(s.reason()).find(
-                "axis x: position 0.1001 m outside its travel [-0.1000, 0.1000] m at cycle 1"),
-            std::string::npos)
+  EXPECT_NE(
+      std::string(s.reason())
+          .find("axis x: position 0.1001 m outside its travel [-0.1000, 0.1000] m at cycle 1"),
+      std::string::npos)
       << s.reason();
   std::string why;
   ASSERT_TRUE(s.recover("", &why));
@@ -304,8 +305,9 @@ TEST(SafetySupervisor, ACommandLimitedInTooManyCyclesFaults) {
   }
   EXPECT_EQ(s.state(), BridgeState::kFaulted);
   EXPECT_EQ(faulted_at, 100u) << "the 101st limited cycle";
-  EXPECT_NE(std::string(s.reason()).find("axis y: the command was limited (velocity or "
-                                         "acceleration) in 101 of the last 1000 cycles"),
+  EXPECT_NE(std::string(s.reason())
+                .find("axis y: the command was limited (velocity or "
+                      "acceleration) in 101 of the last 1000 cycles"),
             std::string::npos)
       << s.reason();
 }

@@ -32,11 +32,15 @@ class PathStream {
   std::size_t held() const { return held_.size(); }  // segments kept, for the memory bound
   // How many segments of the program must be pushed before plan(from, ...) can be made.
   std::size_t needs(std::size_t from) const;
-  // The plan of the program's segments from `from` on, entering at `speed` [m/s]: null while it
-  // needs more segments pushed (needs(from) > pushed()). Forgets the segments before `from`.
-  // Throws DesignError for a `from` already forgotten or beyond the finished program, and what
-  // Trajectory throws for a segment, feed, dwell or mode it refuses.
-  std::shared_ptr<const Trajectory> plan(std::size_t from, double speed);
+  // The plan of the program's segments from `start.segment` on, entering at `start.speed` [m/s]
+  // (trimmed as TrajectoryRunner::wanted() says): null while it needs more segments pushed
+  // (needs(from) > pushed()). Forgets the segments before it. Throws DesignError for a start
+  // already forgotten or beyond the finished program, and what Trajectory throws for a segment,
+  // feed, dwell or mode it refuses. plan(from): from rest at the segment's start.
+  std::shared_ptr<const Trajectory> plan(const TrajectoryRunner::NextPlan& start);
+  std::shared_ptr<const Trajectory> plan(std::size_t from) {
+    return plan(TrajectoryRunner::NextPlan{from, 0.0, 0.0, Eigen::Vector3d::Zero()});
+  }
 
  private:
   struct Entry {

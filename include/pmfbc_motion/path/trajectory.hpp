@@ -72,6 +72,10 @@ SegmentLimits segmentLimits(const Segment& segment, double feed, const PathLimit
 struct PathContinuation {
   double entry_speed = 0.0;  // [m/s] at the first segment's start (0: from rest)
   bool more = false;         // segments follow the last one: find the cut
+  // A blend before the first segment (a line) in the plan before: the line starts `trim` [m] in,
+  // at `resume`, where that blend ended.
+  double trim = 0.0;
+  Eigen::Vector3d resume = Eigen::Vector3d::Zero();
 };
 
 class Trajectory {
@@ -122,11 +126,14 @@ class Trajectory {
   double distance(const Eigen::Vector3d& p) const;
   double entrySpeed() const { return entry_speed_; }
   // A plan with more segments after it: the last joint up to which it is final, the move that
-  // starts there (the next plan starts with `segment` at `speed`). Empty for the program's last
-  // plan, and for a plan no joint of which is final (its window is within a stop of its end).
+  // starts there (the next plan starts with `segment` at `speed`, `trim` into it at `resume` where
+  // a blend before it ends). Empty for the program's last plan, and for a plan no joint of which is
+  // final (its window is within a stop of its end).
   struct Cut {
     std::size_t move, segment;
     double speed;
+    double trim;
+    Eigen::Vector3d resume;
   };
   const std::optional<Cut>& cut() const { return cut_; }
   bool more() const { return more_; }
@@ -179,6 +186,8 @@ class Trajectory {
   std::size_t cycles_ = 0;
   double entry_speed_ = 0.0;
   bool more_ = false;
+  double trim_ = 0.0;  // PathContinuation's
+  Eigen::Vector3d resume_ = Eigen::Vector3d::Zero();
   std::optional<Cut> cut_;
 };
 
@@ -223,12 +232,15 @@ class TrajectoryRunner {
   struct NextPlan {
     std::size_t segment;
     double speed;
+    double trim;  // Trajectory::Cut's: where in the segment it starts
+    Eigen::Vector3d resume;
   };
   std::optional<NextPlan> wanted() const;
   // Takes `next`, the plan of the program's segments from `first_segment` on, if it starts where
-  // wanted() says (that segment, that entry speed); false (and nothing changes) when it does not,
-  // e.g. a plan from the cut offered once the runner has gone past it. The plan in force is
-  // released when the runner leaves it: a caller that keeps its own reference frees it elsewhere.
+  // wanted() says (that segment, that entry speed and trim); false (and nothing changes) when it
+  // does not, e.g. a plan from the cut offered once the runner has gone past it. The plan in force
+  // is released when the runner leaves it: a caller that keeps its own reference frees it
+  // elsewhere.
   bool offer(std::shared_ptr<const Trajectory> next, std::size_t first_segment);
   // Times the runner went past a cut with no next plan, stopping at the present plan's end.
   std::size_t starved() const { return starved_; }

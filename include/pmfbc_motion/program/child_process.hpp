@@ -5,6 +5,8 @@
 // async-signal-safe calls until exec). Linux.
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -23,5 +25,37 @@ struct ChildResult {
 
 ChildResult runChild(const std::vector<std::string>& argv, const std::string& directory,
                      double timeout, std::size_t max_output);
+
+// The first n lines of a child's stderr, joined by " | " (for one line of error text).
+std::string firstLines(const std::string& text, std::size_t n);
+
+// A child read as a stream: its stdout line by line as the caller wants it (a full pipe holds the
+// child back meanwhile, so what is buffered stays small), its stderr kept (the first 64 KiB).
+// The destructor kills a child that is still running and reaps it.
+class ChildStream {
+ public:
+  ChildStream(const std::vector<std::string>& argv, const std::string& directory);
+  ~ChildStream();
+  ChildStream(const ChildStream&) = delete;
+  ChildStream& operator=(const ChildStream&) = delete;
+
+  const std::string& failure() const { return failure_; }  // why it did not start ("" = it ran)
+  // The next line of its stdout (without the newline) within `timeout` s: false at the end of its
+  // stdout, or on a timeout (timedOut()).
+  bool readLine(std::string& line, double timeout);
+  bool timedOut() const { return timed_out_; }
+  // Waits for it to end: its exit status or signal and its stderr (`out` stays empty).
+  ChildResult finish();
+
+ private:
+  std::string name_;
+  pid_t pid_ = -1;
+  int out_ = -1, err_ = -1;
+  std::string failure_;
+  std::string buffer_;  // of stdout, from start_
+  std::size_t start_ = 0;
+  std::string err_text_;
+  bool timed_out_ = false;
+};
 
 }  // namespace pmfbc_motion

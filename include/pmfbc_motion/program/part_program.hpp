@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <istream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -105,6 +106,26 @@ struct ProgramOptions {
 // have, a record that does not parse, or an arc the path cannot take.
 PartProgram readCanonical(std::istream& records, const ProgramOptions& options);
 
+// readCanonical one record at a time, for a program read as it runs (program_stream.hpp).
+class CanonicalReader {
+ public:
+  // Throws ProgramError for options it cannot take (readCanonical's).
+  explicit CanonicalReader(const ProgramOptions& options);
+  ~CanonicalReader();
+  CanonicalReader(const CanonicalReader&) = delete;
+  CanonicalReader& operator=(const CanonicalReader&) = delete;
+  // One record (an empty line is none); throws ProgramError as readCanonical does.
+  void record(const std::string& text);
+  // The moves and events read since the last take (an event's before_move counts from the
+  // program's first move), with every file name so far.
+  PartProgram take();
+  std::size_t moves() const;  // read in all
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 struct InterpreterOptions {
   std::string interpreter;  // the pmfbc_rs274 executable
   std::string tool_table;   // a LinuxCNC tool table ("" = none)
@@ -113,6 +134,10 @@ struct InterpreterOptions {
   double timeout = 30.0;    // [s] a program that runs longer is stopped and refused
   std::size_t max_output = std::size_t{1} << 29;  // [bytes] of records
 };
+
+// The helper's command line for the program file `file`, the axes at `start` [m].
+std::vector<std::string> interpreterCommand(const InterpreterOptions& interpreter,
+                                            const Eigen::Vector3d& start, const std::string& file);
 
 // Interprets `program` (the text of a program) through the helper. Throws ProgramError.
 PartProgram interpretProgram(const std::string& program, const ProgramOptions& options,
