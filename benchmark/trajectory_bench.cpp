@@ -3,25 +3,34 @@
 // each: the machining time of both and against the ideal (the path at its feed, no stop), the
 // reference's largest deviation from the programmed path and from the true curve it stands for,
 // the corner blends and merged runs, the peak axis acceleration and jerk vector of the samples;
-// then the planning rate of long programs and the monitor's cost per cycle on them.
+// then the planning rate of long programs and the monitor's cost per cycle on them, and long
+// program files read and planned as they run (program_stream.hpp): the time to the first plan,
+// the planning rate and the process's peak memory, each size in a process of its own.
 //
 //   trajectory_bench CONFIG
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <functional>
+#include <iomanip>
 #include <string>
 #include <vector>
 
 #include "pmfbc_motion/config/trajectory_config.hpp"
 #include "pmfbc_motion/metrics/contour_metrics.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
+#include "pmfbc_motion/program/program_stream.hpp"
 
 using namespace pmfbc_motion;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr std::size_t kWindow = 4000;  // segments per plan of a long program
 
 Eigen::Vector3d posted(const Eigen::Vector3d& p) {  // 4 decimals in mm
   return (p * 1e7).array().round() / 1e7;
@@ -51,6 +60,87 @@ struct Case {
   // The true curve's distance from a point, where the path stands for one (else none).
   std::function<double(const Eigen::Vector3d&)> truth;
 };
+
+// The process's peak resident memory [MiB] (VmHWM).
+double peakMemory() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0.0;
+      status >> kib;
+      return kib / 1024.0;
+    }
+    status.ignore(1 << 20, '\n');
+  }
+  return -1.0;
+}
+
+// The spiral of 0.1 mm chords as a program file of n lines under G64 P0.001.
+std::string spiralProgram(std::size_t n) {
+  const std::string path = "/tmp/pmfbc_trajectory_bench_" + std::to_string(n) + ".ngc";
+  std::ofstream out(path);
+  out << std::fixed << std::setprecision(4) << "G21 G90 G17 G64 P0.001\nG1 F5000 X30 Y0\n";
+  for (std::size_t i = 1; i <= n; ++i) {
+    const double a = 1e-4 * static_cast<double>(i) / 0.03;
+    const double r = 30.0 + 1e-4 * static_cast<double>(i);
+    out << 'X' << r * std::cos(a) << " Y" << r * std::sin(a) << '\n';
+  }
+  out << "M2\n";
+  return path;
+}
+
+// The spiral's point i (its chords are 0.1 mm), as posted.
+Eigen::Vector3d spiralPoint(std::size_t i) {
+  const double a = 1e-4 * static_cast<double>(i) / 0.03;
+  const double r = 0.03 + 1e-7 * static_cast<double>(i);
+  return posted(Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0));
+}
+
+// Runs `row` in a child process, so that the peak memory it reports is its own.
+void inChild(const std::function<void()>& row) {
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid != 0) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return;
+  }
+  row();
+  std::fflush(stdout);
+  _exit(0);
+}
+
+// Takes the plans as a runner would (from each plan's cut, or from its end at rest where it has
+// none) and prints the row: the time to the first plan and to the last, the rate, the plans, the
+// most segments held and the peak memory added.
+void chainRow(
+    const char* what, std::size_t n, const PathStream& path,
+    const std::function<std::shared_ptr<const Trajectory>(const TrajectoryRunner::NextPlan&)>&
+        plan_from) {
+  const double before = peakMemory();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::shared_ptr<const Trajectory> plan =
+      plan_from(TrajectoryRunner::NextPlan{0, 0.0, 0.0, Eigen::Vector3d::Zero()});
+  const double first = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::size_t base = 0, plans = 1, held = path.held();
+  std::size_t uncut = 0;  // plans that stop at their end (no joint final in the window)
+  while (plan->more()) {
+    const auto& cut = plan->cut();
+    uncut += cut ? 0 : 1;
+    const TrajectoryRunner::NextPlan next =
+        cut ? TrajectoryRunner::NextPlan{base + cut->segment, cut->speed, cut->trim, cut->resume}
+            : TrajectoryRunner::NextPlan{base + plan->segments().size(), 0.0, 0.0,
+                                         Eigen::Vector3d::Zero()};
+    base = next.segment;
+    plan = plan_from(next);
+    ++plans;
+    held = std::max(held, path.held());
+  }
+  const double all = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("| %s | %zu | %.3f | %.2f | %.0f | %zu (%zu stop) | %zu | %.1f |\n", what, n, first,
+              all, static_cast<double>(n) / all, plans, uncut, held, peakMemory() - before);
+}
 
 struct Figures {
   double time, deviation, truth, acceleration, jerk;
@@ -185,6 +275,50 @@ int main(int argc, char** argv) {
         tr.pieces().size(), path.size(), s, static_cast<double>(path.size()) / s,
         std::chrono::duration<double>(t2 - t1).count(),
         std::chrono::duration<double>(t3 - t2).count() / kCycles * 1e6);
+  }
+
+  std::printf(
+      "\n| long program, planned in windows of %zu segments as it runs | segments | first plan in "
+      "[s] | all planned in [s] | segments/s | plans | segments held (most) | peak memory added "
+      "[MiB] |\n"
+      "|---|---|---|---|---|---|---|---|\n",
+      kWindow);
+  for (const std::size_t n : {std::size_t{100000}, std::size_t{1000000}}) {
+    // The planner alone: the spiral's segments made as the plans need them.
+    inChild([&] {
+      PathStream path(cfg.limits, cfg.sample_time, kWindow);
+      const SegmentMode g64{PathMode::kContinuous, 1e-6, 1e-6};
+      std::size_t made = 0;
+      chainRow("spiral of 0.1 mm chords, G64 P0.001: planned (segments in memory)", n, path,
+               [&](const TrajectoryRunner::NextPlan& start) {
+                 for (;;) {
+                   if (auto t = path.plan(start)) return t;
+                   for (; made < n && path.pushed() < path.needs(start.segment); ++made)
+                     path.push(Segment::line(spiralPoint(made), spiralPoint(made + 1)), f5000, 0.0,
+                               g64);
+                   if (made == n && !path.finished()) path.finish(0.0);
+                 }
+               });
+    });
+    // The program file through the interpreter.
+    const std::string file = spiralProgram(n);
+    inChild([&] {
+      InterpreterOptions interpreter;
+      interpreter.interpreter = PMFBC_RS274;
+      ProgramOptions options;
+      options.start = Eigen::Vector3d(0.03, 0.0, 0.0);
+      PathStream path(cfg.limits, cfg.sample_time, kWindow);
+      std::unique_ptr<ProgramStream> program;
+      chainRow("the same as a program file: read and planned", n, path,
+               [&](const TrajectoryRunner::NextPlan& start) {
+                 if (!program)
+                   program = std::make_unique<ProgramStream>(file, options, interpreter, path);
+                 auto t = program->plan(start);
+                 program->take();  // the lines and events, as the generator takes them
+                 return t;
+               });
+    });
+    std::remove(file.c_str());
   }
   return 0;
 }

@@ -65,8 +65,10 @@ target_include_directories(wake_floor PRIVATE ${PMFBC_ROOT}/include)
 target_compile_options(wake_floor PRIVATE ${PMFBC_WARNINGS})
 # The planner's figures: look-ahead, naive CAM, corner blends (scripts/trajectory_bench).
 add_executable(trajectory_bench ${PMFBC_ROOT}/benchmark/trajectory_bench.cpp)
-target_link_libraries(trajectory_bench PRIVATE pmfbc_config)
+target_link_libraries(trajectory_bench PRIVATE pmfbc_config pmfbc_program)
 target_compile_options(trajectory_bench PRIVATE ${PMFBC_WARNINGS})
+target_compile_definitions(trajectory_bench PRIVATE PMFBC_RS274="$<TARGET_FILE:pmfbc_rs274>")
+add_dependencies(trajectory_bench pmfbc_rs274)
 
 # A part program from the request to a trajectory, by size (scripts/program_timing).
 add_executable(program_timing ${PMFBC_ROOT}/benchmark/program_timing.cpp)

@@ -342,7 +342,10 @@ void Trajectory::planMoves(const PathLimits& limits) {
   for (std::size_t p = 0; p + 1 < pieces; ++p)
     if (!spans_[p].stop_after)
       joint[p] = jointSpeed(pieces_[p].segment, pieces_[p + 1].segment, limits);
-  // Pieces under the same limits, joined where the joint does not slow them, are one move.
+  // Pieces under the same limits, joined where the joint does not slow them, are one move, up to
+  // twice the distance of a stop from its speed: a longer one goes on as the next move from that
+  // speed (the same motion where it cruises there), so that long programs have joints to be cut
+  // at (path_stream.hpp).
   const auto start_move = [&](std::size_t p) {
     Move m;
     m.first_piece = m.last_piece = p;
@@ -360,6 +363,7 @@ void Trajectory::planMoves(const PathLimits& limits) {
     Move& m = moves_.back();
     const SegmentLimits& next = lim[p + 1];
     if (joint[p] >= std::max(m.motion.velocity, next.motion.velocity) && m.feed == next.feed &&
+        m.length < 2.0 * changeDistance(0.0, m.motion.velocity, m.motion) &&
         same(m.motion.velocity, next.motion.velocity) &&
         same(m.motion.acceleration, next.motion.acceleration)) {
       m.last_piece = p + 1;
@@ -390,7 +394,7 @@ void Trajectory::planMoves(const PathLimits& limits) {
   if (more_) findCut(caps);
 }
 
-// The segments after this plan's last can change its last piece (a naive-CAM run may go on), the
+// The segments after this plan's last can change its last piece (a naive-CAM run may go on), a
 // blend before that piece and the piece that blend trims, and so the moves that hold them: the
 // exit speed of the move before those lies anywhere between 0 and its own cap. A joint whose
 // backward speed is the same from both ends of that range does not depend on what follows (the
@@ -399,7 +403,8 @@ void Trajectory::planMoves(const PathLimits& limits) {
 // cut.
 void Trajectory::findCut(const std::vector<double>& caps) {
   const std::size_t pieces = pieces_.size();
-  const std::size_t uncertain = pieces >= 3 ? pieces - 3 : 0;
+  std::size_t uncertain = pieces - 1;
+  if (pieces >= 3 && pieces_[pieces - 2].segment.isBlend()) uncertain = pieces - 3;
   std::size_t mu = 0;  // the first move that holds an uncertain piece
   while (mu < moves_.size() && moves_[mu].last_piece < uncertain) ++mu;
   if (mu < 2) return;

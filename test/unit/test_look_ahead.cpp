@@ -290,7 +290,8 @@ TEST(LookAhead, TangentJointsRunThroughAtTheirSpeedAndCornersStop) {
       Segment::line(Eigen::Vector3d(0.02, 0, 0), Eigen::Vector3d(0.02, 0, 0) + bend)};
   const Trajectory through(kink, {kFeed, kFeed}, machine(), kTs, {},
                            modes(2, PathMode::kExactPath));
-  EXPECT_EQ(through.moves(), 1u);
+  EXPECT_EQ(through.stops(), 1u);
+  for (const Trajectory::Joint& j : through.joints()) EXPECT_EQ(j.speed, kFeed);
   EXPECT_THROW(
       Trajectory(kink, {kFeed, kFeed}, machine(), kTs, {}, modes(2, PathMode::kContinuous, -1.0)),
       DesignError);

@@ -19,7 +19,7 @@ namespace pmfbc_motion {
 class PathStream {
  public:
   // Throws DesignError for a window of fewer than 2 segments or a max_window below it.
-  PathStream(const PathLimits& limits, double sample_time, std::size_t window = 2000,
+  PathStream(const PathLimits& limits, double sample_time, std::size_t window = 4000,
              std::size_t max_window = 65536);
 
   // The program's next segment: its feed [m/s], the dwell [s] at rest before it, how its end joins
