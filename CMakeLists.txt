@@ -149,6 +149,9 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   pmfbc_add_rostest_gtest(test_trajectory_generator test/rostest/trajectory_generator.test
     test/rostest/test_trajectory_generator.cpp ${PROJECT_NAME}_ros)
+  # The test plans a program whole through the same interpreter, to compare.
+  target_compile_definitions(test_trajectory_generator PRIVATE
+    PMFBC_RS274="$<TARGET_FILE:pmfbc_rs274>")
   pmfbc_add_rostest_gtest(test_monitor test/rostest/monitor.test test/rostest/test_monitor.cpp
     ${PROJECT_NAME}_ros)
   pmfbc_add_rostest_gtest(test_identify_cell test/rostest/identify.test

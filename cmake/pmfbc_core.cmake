@@ -99,6 +99,7 @@ add_library(pmfbc_program
   ${PMFBC_ROOT}/src/program/child_process.cpp
   ${PMFBC_ROOT}/src/program/part_program.cpp
   ${PMFBC_ROOT}/src/program/program_stream.cpp
+  ${PMFBC_ROOT}/src/program/scratch_file.cpp
 )
 target_link_libraries(pmfbc_program PUBLIC pmfbc_core)
 target_compile_options(pmfbc_program PRIVATE ${PMFBC_WARNINGS})

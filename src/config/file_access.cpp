@@ -30,10 +30,31 @@ std::string list(const std::vector<std::string>& dirs) {
   return out;
 }
 
+// Opens `path` (named `name` by the caller) without blocking: a regular file of at most max_bytes,
+// or FileAccessError; its size into `size`.
+int openRegular(const std::string& path, const std::string& name, std::size_t max_bytes,
+                const std::string& what, std::size_t* size) {
+  const int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0)
+    throw FileAccessError(what + " '" + name + "': cannot read it: " + std::strerror(errno));
+  struct stat st {};
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    close(fd);
+    throw FileAccessError(what + " '" + name + "' is not a regular file");
+  }
+  if (static_cast<std::size_t>(st.st_size) > max_bytes) {
+    close(fd);
+    throw FileAccessError(what + " '" + name + "' is " + std::to_string(st.st_size) +
+                          " bytes, more than the " + std::to_string(max_bytes) + " allowed");
+  }
+  if (size) *size = static_cast<std::size_t>(st.st_size);
+  return fd;
+}
+
 }  // namespace
 
-std::string readCallerFile(const std::string& name, const std::vector<std::string>& dirs,
-                           std::size_t max_bytes, const std::string& what, std::string* found) {
+std::string findCallerFile(const std::string& name, const std::vector<std::string>& dirs,
+                           std::size_t max_bytes, const std::string& what) {
   if (dirs.empty())
     throw FileAccessError(what + " '" + name + "': no directory is configured to read from");
   std::string path;
@@ -52,20 +73,17 @@ std::string readCallerFile(const std::string& name, const std::vector<std::strin
   if (!allowed)
     throw FileAccessError(what + " '" + name + "' is not in a directory " + what +
                           "s are read from (" + list(dirs) + ")");
-  const int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-  if (fd < 0)
-    throw FileAccessError(what + " '" + name + "': cannot read it: " + std::strerror(errno));
-  struct stat st {};
-  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    close(fd);
-    throw FileAccessError(what + " '" + name + "' is not a regular file");
-  }
-  if (static_cast<std::size_t>(st.st_size) > max_bytes) {
-    close(fd);
-    throw FileAccessError(what + " '" + name + "' is " + std::to_string(st.st_size) +
-                          " bytes, more than the " + std::to_string(max_bytes) + " allowed");
-  }
-  std::string content(static_cast<std::size_t>(st.st_size), '\0');
+  const int fd = openRegular(path, name, max_bytes, what, nullptr);
+  close(fd);
+  return path;
+}
+
+std::string readCallerFile(const std::string& name, const std::vector<std::string>& dirs,
+                           std::size_t max_bytes, const std::string& what, std::string* found) {
+  const std::string path = findCallerFile(name, dirs, max_bytes, what);
+  std::size_t size = 0;
+  const int fd = openRegular(path, name, max_bytes, what, &size);
+  std::string content(size, '\0');
   std::size_t got = 0;
   while (got < content.size()) {
     const ssize_t n = read(fd, &content[got], content.size() - got);

@@ -15,20 +15,54 @@ PathIndex indexOf(std::vector<Segment> path) {
 }
 }  // namespace
 
+namespace {
+void checkTolerances(const std::vector<double>& tolerance, std::size_t segments, double* widest) {
+  if (!tolerance.empty() && tolerance.size() != segments)
+    throw DesignError("contour metrics: one path tolerance per segment");
+  for (double t : tolerance) {
+    if (!(t >= 0.0) || !std::isfinite(t))
+      throw DesignError("contour metrics: a path tolerance must be finite and >= 0 m");
+    *widest = std::max(*widest, t);
+  }
+}
+}  // namespace
+
 ContourMetrics::ContourMetrics(std::vector<Segment> path, std::vector<double> tolerance)
     : index_(indexOf(std::move(path))), tolerance_(std::move(tolerance)) {
   const std::vector<Segment>& p = index_.segments();
-  if (!tolerance_.empty() && tolerance_.size() != p.size())
-    throw DesignError("contour metrics: one path tolerance per segment");
-  for (double t : tolerance_) {
-    if (!(t >= 0.0) || !std::isfinite(t))
-      throw DesignError("contour metrics: a path tolerance must be finite and >= 0 m");
-    widest_ = std::max(widest_, t);
-  }
+  checkTolerances(tolerance_, p.size(), &widest_);
   circle_ =
       p.size() == 1 && p[0].isArc() && p[0].sweep() >= 2.0 * M_PI - 1e-12 && p[0].rise() == 0.0;
   rmin_ = std::numeric_limits<double>::infinity();
   rmax_ = 0.0;
+}
+
+void ContourMetrics::extend(const std::vector<Segment>& more, const std::vector<double>& tolerance,
+                            std::size_t keep) {
+  if (more.empty()) return;
+  double widest = widest_;
+  checkTolerances(tolerance, more.size(), &widest);
+  std::vector<Segment> path = index_.segments();
+  std::vector<double> tol = tolerance_;
+  if (tol.empty() && !tolerance.empty()) tol.assign(path.size(), 0.0);
+  path.insert(path.end(), more.begin(), more.end());
+  if (!tol.empty()) {
+    if (tolerance.empty())
+      tol.resize(path.size(), 0.0);
+    else
+      tol.insert(tol.end(), tolerance.begin(), tolerance.end());
+  }
+  if (path.size() > keep) {
+    const auto drop = static_cast<std::ptrdiff_t>(path.size() - std::max<std::size_t>(keep, 1));
+    path.erase(path.begin(), path.begin() + drop);
+    if (!tol.empty()) tol.erase(tol.begin(), tol.begin() + drop);
+  }
+  index_ = PathIndex(std::move(path));
+  tolerance_ = std::move(tol);
+  widest_ = 0.0;
+  for (double t : tolerance_) widest_ = std::max(widest_, t);
+  circle_ = false;
+  plane_points_.clear();
 }
 
 double ContourMetrics::distance(const Eigen::Vector3d& p) const {

@@ -414,11 +414,14 @@ void Trajectory::findCut(const std::vector<double>& caps) {
     const MotionLimits& l = moves_[m + 1].motion;
     lo = std::min(caps[m], reachable(lo, moves_[m + 1].length, l));
     hi = std::min(caps[m], reachable(hi, moves_[m + 1].length, l));
+    const PathPiece& before = pieces_[moves_[m].last_piece];
     const PathPiece& after = pieces_[moves_[m + 1].first_piece];
     if (lo == hi && !after.segment.isBlend()) {
-      const Eigen::Vector3d corner = segments_[after.first].start();
-      cut_ = Cut{m + 1, after.first, moves_[m].exit_speed, (after.segment.start() - corner).norm(),
-                 after.segment.start()};
+      // After a blend the line starts where the blend ends; else at its programmed start.
+      const double trim = before.segment.isBlend()
+                              ? (after.segment.start() - segments_[after.first].start()).norm()
+                              : 0.0;
+      cut_ = Cut{m + 1, after.first, moves_[m].exit_speed, trim, after.segment.start()};
       return;
     }
   }

@@ -1,45 +1,12 @@
 #include "pmfbc_motion/program/part_program.hpp"
 
-#include <stdlib.h>
-#include <unistd.h>
-
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "pmfbc_motion/program/child_process.hpp"
+#include "pmfbc_motion/program/scratch_file.hpp"
 
 namespace pmfbc_motion {
-namespace {
-
-// A private directory for the program's text, removed when it goes.
-class ScratchFile {
- public:
-  explicit ScratchFile(const std::string& text) {
-    char dir[] = "/tmp/pmfbc_program.XXXXXX";
-    if (!mkdtemp(dir)) return;
-    dir_ = dir;
-    path_ = dir_ + "/program.ngc";
-    std::ofstream out(path_);
-    out << text;
-    if (!text.empty() && text.back() != '\n') out << '\n';
-    if (!out) path_.clear();
-  }
-  ~ScratchFile() {
-    if (dir_.empty()) return;
-    std::remove((dir_ + "/program.ngc").c_str());
-    rmdir(dir_.c_str());
-  }
-  ScratchFile(const ScratchFile&) = delete;
-  ScratchFile& operator=(const ScratchFile&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string dir_;
-  std::string path_;
-};
-
-}  // namespace
 
 std::vector<std::string> interpreterCommand(const InterpreterOptions& interpreter,
                                             const Eigen::Vector3d& start, const std::string& file) {

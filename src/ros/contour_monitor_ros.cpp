@@ -78,7 +78,7 @@ ContourMonitorRos::ContourMonitorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : 
         [this, i](const AxisFeedback::ConstPtr& m) { onFeedback(i, m); }, ros::VoidConstPtr(),
         hints));
   }
-  subs_.push_back(nh_.subscribe("path", 2, &ContourMonitorRos::onPath, this));
+  subs_.push_back(nh_.subscribe("path", 100, &ContourMonitorRos::onPath, this));  // parts
   subs_.push_back(nh_.subscribe("trajectory/events", 20, &ContourMonitorRos::onEvent, this));
   subs_.push_back(nh_.subscribe("design", 5, &ContourMonitorRos::onDesign, this));
   // A long outgoing queue: a subscriber over TCP must not lose cycles in lockstep bursts.
@@ -105,6 +105,10 @@ void ContourMonitorRos::onDesign(const CellDesignCoefficients::ConstPtr& m) {
 
 void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (m->first_segment > 0) {
+    onPathPart(*m);
+    return;
+  }
   if (run_ && run_->active) finish("aborted");  // a new contour before the last one was measured
   std::vector<Segment> segments;
   std::vector<double> tolerance;
@@ -118,6 +122,8 @@ void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
     for (const geometry_msgs::PoseStamped& p : displayPath(segments, frame_id_).poses)
       r.programmed.push_back(p.pose.position);
     r.path = *m;
+    r.path.segments.clear();  // held by the metrics
+    r.segments = segments.size();
     run_ = std::move(r);
   } catch (const DesignError& e) {
     ROS_ERROR("contour monitor: %s: contour %u rejected: %s",
@@ -137,6 +143,46 @@ void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
   }
   run_->next_cycle = m->start_cycle;
   catchUp();  // the cycles of the contour that ran before its path arrived
+}
+
+// A later part of a program's path: measured against with the parts before it (the last
+// kPathKept segments), its points added to the markers (the latest kMaxProgrammedPoints).
+void ContourMonitorRos::onPathPart(const ProgrammedPath& m) {
+  if (!run_ || !run_->active || run_->path.contour_id != m.contour_id ||
+      m.first_segment != run_->segments) {
+    ROS_ERROR(
+        "contour monitor: %s: part of contour %u from segment %u does not follow the path "
+        "measured (contour %u, %zu segments): ignored",
+        subs_[2 * axes_.size()].getTopic().c_str(), m.contour_id, m.first_segment,
+        run_ ? run_->path.contour_id : 0u, run_ ? run_->segments : 0u);
+    ++paths_rejected_;
+    return;
+  }
+  Run& r = *run_;
+  try {
+    std::vector<Segment> segments;
+    std::vector<double> tolerance;
+    for (const PathSegment& s : m.segments) {
+      segments.push_back(fromMsg(s));
+      tolerance.push_back(s.tolerance);
+    }
+    r.metrics->extend(segments, tolerance, kPathKept);
+    for (const geometry_msgs::PoseStamped& p : displayPath(segments, frame_id_).poses)
+      r.programmed.push_back(p.pose.position);
+    if (r.programmed.size() > kMaxProgrammedPoints)
+      r.programmed.erase(r.programmed.begin(), r.programmed.end() - static_cast<std::ptrdiff_t>(
+                                                                        kMaxProgrammedPoints / 2));
+    r.segments += segments.size();
+  } catch (const DesignError& e) {
+    ROS_ERROR("contour monitor: contour %u: part from segment %u rejected: %s", m.contour_id,
+              m.first_segment, e.what());
+    ++paths_rejected_;
+    return;
+  }
+  r.path.end_cycle = m.end_cycle;
+  r.path.more = m.more;
+  r.path.feed = std::max(r.path.feed, m.feed);
+  r.path.length += m.length;
 }
 
 void ContourMonitorRos::onEvent(const TrajectoryEvent::ConstPtr& m) {

@@ -59,7 +59,8 @@ class ContourMonitorRos {
   // How many cycles past a contour's planned end the monitor waits for its done event.
   static constexpr std::uint64_t kEventLag = kReferenceSlots - 24;
   struct Run {
-    ProgrammedPath path;
+    ProgrammedPath path;       // without its segments (the metrics hold them)
+    std::size_t segments = 0;  // of the program received, from its first part on
     std::unique_ptr<ContourMetrics> metrics;
     std::vector<geometry_msgs::Point> programmed;  // the path's polyline, for the markers
     std::string case_name;
@@ -74,6 +75,11 @@ class ContourMonitorRos {
   };
 
   void onPath(const ProgrammedPath::ConstPtr& msg);
+  void onPathPart(const ProgrammedPath& msg);  // mutex_ held
+  // A program planned as it runs: the segments measured against (the path's parts around the
+  // axes: the generator's plans are 4,000 segments), and the programmed points of the markers.
+  static constexpr std::size_t kPathKept = 16000;
+  static constexpr std::size_t kMaxProgrammedPoints = 200000;
   void onEvent(const TrajectoryEvent::ConstPtr& msg);
   void onDesign(const CellDesignCoefficients::ConstPtr& msg);
   void onReference(std::size_t axis, const AxisReference::ConstPtr& msg);

@@ -21,6 +21,7 @@
 #include "path_conversion.hpp"
 #include "pmfbc_motion/config/file_access.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/path/contours.hpp"
 #include "pmfbc_motion/path/travel.hpp"
 #include "typed_param.hpp"
@@ -68,7 +69,7 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
   }
   subs_.push_back(nh_.subscribe("bridge_status", 10, &TrajectoryGeneratorRos::onStatus, this));
   subs_.push_back(nh_.subscribe("feed_override", 10, &TrajectoryGeneratorRos::onOverride, this));
-  path_pub_ = nh_.advertise<ProgrammedPath>("path", 1, true);
+  path_pub_ = nh_.advertise<ProgrammedPath>("path", 100, true);  // a long program in parts
   display_pub_ = nh_.advertise<nav_msgs::Path>("path_display", 1, true);
   event_pub_ = nh_.advertise<TrajectoryEvent>("trajectory/events", 10, true);
   program_event_pub_ = nh_.advertise<PartProgramEvent>("trajectory/program_events", 100);
@@ -101,17 +102,137 @@ TrajectoryGeneratorRos::TrajectoryGeneratorRos(ros::NodeHandle nh, ros::NodeHand
   updater_.add("trajectory generator", this, &TrajectoryGeneratorRos::diagnose);
   diag_timer_ = nh_.createWallTimer(
       ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  planner_ = std::thread([this] { plannerLoop(); });
   ROS_INFO("trajectory generator: %zu axes, preview %zu cycles, a %.3g m/s^2, j %.3g m/s^3", n,
            max_preview_, config_.limits.acceleration, config_.limits.jerk);
 }
 
 TrajectoryGeneratorRos::~TrajectoryGeneratorRos() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;  // a callback waiting for a plan (lockstep) gives up
+  }
+  work_cv_.notify_all();
+  done_cv_.notify_all();
   service_queue_.stop();  // a request in progress ends first
   queue_.stop();          // before the publishers its callbacks use (own_callback_queue.hpp)
+  planner_.join();        // a plan being read ends within the interpreter's timeout
+}
+
+void TrajectoryGeneratorRos::plannerLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    work_cv_.wait(lock, [&] { return stopping_ || work_; });
+    if (stopping_) return;
+    const PlanWork w = std::move(*work_);
+    work_.reset();
+    lock.unlock();
+    PlanDone d{w.contour_id, w.start, nullptr, {}, ""};
+    try {
+      d.plan = w.feed->program->plan(w.start);
+      d.read = w.feed->program->take();
+      d.ended = w.feed->program->ended();
+    } catch (const std::exception& e) {
+      d.error = e.what();
+    }
+    lock.lock();
+    done_ = std::move(d);
+    done_cv_.notify_all();
+  }
+}
+
+void TrajectoryGeneratorRos::feedPlans(std::unique_lock<std::mutex>& lock) {
+  const std::uint32_t id = contour_->id;
+  for (;;) {
+    if (!contour_ || contour_->id != id) return;  // aborted while it waited
+    Contour& c = *contour_;
+    if (done_ && done_->contour_id != id) done_.reset();  // of a contour that has gone
+    if (done_) {
+      PlanDone d = std::move(*done_);
+      done_.reset();
+      c.requested.reset();
+      try {
+        if (!d.error.empty()) throw std::runtime_error(d.error);
+        takePlan(c, *d.plan, d.start.segment, d.read);
+        c.read_all = d.ended;
+        if (c.runner->offer(d.plan, d.start.segment)) {
+          ++plans_made_;
+          publishPath(c, *d.plan, d.start.segment);
+          for (const ProgramEvent& e : c.events)
+            if (pauses(e) && !(c.read_all && e.before_move >= c.moves_read))
+              c.runner->pauseBefore(e.before_move);
+        }
+      } catch (const std::exception& e) {
+        c.failed = e.what();
+        ROS_ERROR("trajectory generator: %s: %s: the axes stop at the end of what is planned",
+                  c.name.c_str(), c.failed.c_str());
+        return;
+      }
+    }
+    // The lines of the segments run.
+    while (c.lines.size() > 1 && c.first < c.runner->segment()) {
+      c.lines.pop_front();
+      c.files.pop_front();
+      c.tolerances.pop_front();
+      ++c.first;
+    }
+    if (!c.failed.empty()) return;
+    const std::optional<TrajectoryRunner::NextPlan> w = c.runner->wanted();
+    if (!w) return;
+    if (c.runner->starved() > c.starved) {
+      plans_late_ += c.runner->starved() - c.starved;
+      c.starved = c.runner->starved();
+      ROS_WARN("trajectory generator: %s: the next plan came late: the axes stop at segment %zu",
+               c.name.c_str(), w->segment);
+    }
+    if (!c.requested || c.requested->segment != w->segment || c.requested->speed != w->speed) {
+      if (work_) return;  // the planner is still at the last one: asked again at the next cycle
+      work_ = PlanWork{c.feed, id, *w};
+      c.requested = w;
+      work_cv_.notify_one();
+    }
+    // In lockstep the references wait for the plan (the samples stay those of the whole program);
+    // in realtime they go on, and a plan that comes after the cut stops the axes at the end of the
+    // one in force, from where the next one starts.
+    if (bridge_mode_ != "lockstep") return;
+    done_cv_.wait(lock, [&] { return stopping_ || done_.has_value(); });
+    if (stopping_) return;
+  }
+}
+
+void TrajectoryGeneratorRos::publishPath(Contour& c, const Trajectory& plan,
+                                         std::size_t first_segment) {
+  auto path = boost::make_shared<ProgrammedPath>();
+  path->contour_id = c.id;
+  path->name = c.name;
+  path->frame_id = frame_id_;
+  path->start_cycle = c.start_cycle;
+  // The end at 100 %: exact for a contour planned whole; for a program planned as it runs, an
+  // estimate that grows with every plan (more is set until the last).
+  const std::uint64_t now = next_reference_cycle_ ? *next_reference_cycle_ : c.start_cycle;
+  path->end_cycle = (first_segment == 0 ? c.start_cycle : now) + plan.cycles() - 1;
+  path->first_segment = static_cast<std::uint32_t>(c.published);
+  path->more = plan.more();
+  const std::vector<Segment>& segments = plan.segments();
+  for (std::size_t i = c.published - std::min(c.published, first_segment); i < segments.size();
+       ++i) {
+    const double feed = plan.limits()[i].feed;
+    const std::size_t at = first_segment + i;
+    const double tolerance =
+        at >= c.first && at - c.first < c.tolerances.size() ? c.tolerances[at - c.first] : 0.0;
+    path->segments.push_back(toMsg(segments[i], feed, tolerance));
+    path->feed = std::max(path->feed, feed);
+    path->length += segments[i].length();
+  }
+  c.published = first_segment + segments.size();
+  path_pub_.publish(path);
+  nav_msgs::Path display = displayPath(segments, frame_id_);
+  display.header.stamp = ros::Time::now();
+  display_pub_.publish(display);
 }
 
 void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::ConstPtr& m) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   if (!std::isfinite(m->position)) {
     ROS_ERROR_THROTTLE(1.0, "trajectory generator: %s: non-finite position at cycle %lu, ignored",
                        subs_[axis].getTopic().c_str(), static_cast<unsigned long>(m->cycle));
@@ -142,10 +263,11 @@ void TrajectoryGeneratorRos::onFeedback(std::size_t axis, const AxisFeedback::Co
   if (resync) resync_pending_ = true;
   for (std::size_t i = 0; i < feedback_cycle_.size(); ++i)
     if (!feedback_seen_[i] || feedback_cycle_[i] != m->cycle) return;
-  publishReferences(m->cycle);
+  publishReferences(m->cycle, lock);
 }
 
-void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
+void TrajectoryGeneratorRos::publishReferences(std::uint64_t k,
+                                               std::unique_lock<std::mutex>& lock) {
   if (last_cycle_ && ((k == 0 && *last_cycle_ > 0) || resync_pending_)) {
     // The cycle master restarted (a bridge loaded again), or the numbering taken was a far cycle's:
     // a new numbering from the axes' present position; a contour of the old one cannot go on.
@@ -194,12 +316,20 @@ void TrajectoryGeneratorRos::publishReferences(std::uint64_t k) {
   for (; *next_reference_cycle_ <= k + max_preview_ + lead_; ++*next_reference_cycle_) {
     const std::uint64_t cycle = *next_reference_cycle_;
     Eigen::Vector3d r = hold_;
+    if (contour_ && contour_->feed) feedPlans(lock);
     if (contour_) {
       r = contour_->runner->next();
       programEvents(cycle);
       if ((cycle - contour_->start_cycle) % 100 == 0 || contour_->runner->done())
         publishProgress(cycle);
-      if (contour_->runner->done()) {
+      if (!contour_->failed.empty() && contour_->runner->waiting()) {
+        hold_ = r;  // at rest at the end of what was planned
+        ++contours_aborted_;
+        publishEvent(TrajectoryEvent::ABORTED, cycle, contour_->failed);
+        ROS_ERROR("trajectory generator: contour %u %s aborted: %s", contour_->id,
+                  contour_->name.c_str(), contour_->failed.c_str());
+        contour_.reset();
+      } else if (contour_->runner->done()) {
         hold_ = r;
         ++contours_done_;
         std::ostringstream msg;
@@ -227,6 +357,7 @@ void TrajectoryGeneratorRos::onStatus(const BridgeStatus::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
   bridge_state_ = m->state;
   bridge_reason_ = m->reason;
+  bridge_mode_ = m->mode;
   if (m->state != "running" && contour_) {
     const std::string why = "bridge " + m->state + (m->reason.empty() ? "" : ": " + m->reason);
     ROS_WARN("trajectory generator: contour %u %s aborted: %s", contour_->id,
@@ -253,35 +384,97 @@ void TrajectoryGeneratorRos::onOverride(const std_msgs::Float64::ConstPtr& m) {
   ROS_INFO("trajectory generator: feed override %.0f %%", override_ * 100.0);
 }
 
-PartProgram TrajectoryGeneratorRos::interpret(const RunContour::Request& req,
-                                              const Eigen::Vector3d& here,
-                                              std::string& name) const {
-  std::string program = req.program;
+std::optional<TrajectoryGeneratorRos::PathProblem> TrajectoryGeneratorRos::pathProblem(
+    const std::vector<Segment>& segments, const Eigen::Vector3d& start) const {
+  // Every point the path can reach must lie in the machine's axes.
+  const std::size_t n = config_.axis_names.size();
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const Segment& s = segments[k];
+    for (Eigen::Index i = static_cast<Eigen::Index>(n); i < 3; ++i) {
+      const bool moves_axis = std::abs(s.start()[i]) > 1e-12 || std::abs(s.end()[i]) > 1e-12 ||
+                              (s.isArc() && (s.center()[i] != 0.0 || s.plane() != Plane::kXY));
+      if (moves_axis)
+        return PathProblem{k,
+                           std::string("moves axis ") + "XYZ"[i] + " but the machine has " +
+                               std::to_string(n) + " axes",
+                           false};
+    }
+  }
+  // The soft travel limits: no point of the path beyond them (an axis outside may come back in).
+  Eigen::Vector3d lo, hi;
+  travelBox(config_, &lo, &hi);
+  if (const auto out = leavesTravel(segments, start, lo, hi))
+    return PathProblem{out->segment, out->why, true};
+  return std::nullopt;
+}
+
+std::shared_ptr<TrajectoryGeneratorRos::ProgramFeed> TrajectoryGeneratorRos::startProgram(
+    const RunContour::Request& req, const Eigen::Vector3d& here, Contour& c) const {
+  auto feed = std::make_shared<ProgramFeed>(config_.limits, config_.sample_time);
   InterpreterOptions interpreter = interpreter_;
   if (!program_dirs_.empty()) interpreter.directory = program_dirs_.front();
   ProgramOptions options;
   options.label = "gcode";
-  if (program.empty()) {
+  std::string path;
+  if (!req.program.empty()) {
+    if (req.program.size() > kMaxProgramText)
+      throw ProgramError("gcode", 0,
+                         "the program text is " + std::to_string(req.program.size()) +
+                             " bytes, more than the " + std::to_string(kMaxProgramText) +
+                             " allowed (give a file)");
+    feed->text = std::make_unique<ScratchFile>(req.program);
+    path = feed->text->path();
+    if (path.empty())
+      throw ProgramError("gcode", 0, "cannot write the program to a private file in /tmp");
+  } else {
     if (req.file.empty()) throw ProgramError("gcode", 0, "give program or file");
-    std::string path;
     try {
-      program = readCallerFile(req.file, program_dirs_, kMaxProgramBytes, "program", &path);
+      path = findCallerFile(req.file, program_dirs_, kMaxProgramBytes, "program");
     } catch (const FileAccessError& e) {
       throw ProgramError("gcode", 0, e.what());
     }
     // Subroutine files (o<name> call) are looked for beside the program, as LinuxCNC does.
     interpreter.directory = path.substr(0, path.find_last_of('/'));
-    name = "gcode " + req.file;
-    options.label = name;
+    c.name = "gcode " + req.file;
+    options.label = c.name;
+  }
+  // The program's own lines, for the share done.
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f) {
+    char buf[65536];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0)
+      c.program_lines += static_cast<std::size_t>(std::count(buf, buf + n, '\n'));
+    std::fclose(f);
   }
   options.start = here;
   options.axes = config_.axis_names.size();
   options.ignore_axes = req.ignore_axes;
   options.rapid_feed = config_.rapid_feed;
   options.path_mode = config_.path_mode;
-  PartProgram p = interpretProgram(program, options, interpreter);
-  if (p.moves.empty()) throw ProgramError(options.label, 0, "the program has no moves");
-  return p;
+  feed->program = std::make_unique<ProgramStream>(path, options, interpreter, feed->path);
+  return feed;
+}
+
+void TrajectoryGeneratorRos::takePlan(Contour& c, const Trajectory& plan, std::size_t first_segment,
+                                      PartProgram& read) const {
+  for (const ProgramMove& m : read.moves) {
+    c.lines.push_back(m.line);
+    c.files.push_back(m.file);
+    // The program's own tolerance: also where the path stops for an event.
+    c.tolerances.push_back(m.mode == PathMode::kContinuous ? m.tolerance : 0.0);
+  }
+  c.moves_read += read.moves.size();
+  for (ProgramEvent& e : read.events) c.events.push_back(std::move(e));
+  if (!read.files.empty()) c.file_names = read.files;
+  const std::size_t at = first_segment - std::min(first_segment, c.first);
+  const auto where = [&](std::size_t segment) {
+    const std::size_t i = std::min(at + segment, c.lines.size() - 1);
+    return c.name + " " + c.where(c.lines[i], c.files[i]);
+  };
+  const std::vector<Segment>& segments = plan.segments();
+  if (const auto problem = pathProblem(segments, segments.front().start()))
+    throw std::runtime_error(where(problem->segment) + ": the path " + problem->why);
 }
 
 void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::Vector3d& here,
@@ -315,55 +508,28 @@ void TrajectoryGeneratorRos::build(const RunContour::Request& req, const Eigen::
     }
     feeds.push_back(req.feed);
   } else if (req.contour == "gcode") {
-    const PartProgram p = interpret(req, here, c.name);
-    ProgramPath path = programPath(p);
-    segments = std::move(path.segments);
-    feeds = std::move(path.feeds);
-    dwells = std::move(path.dwells);
-    for (const ProgramMove& m : p.moves) {
-      c.lines.push_back(m.line);
-      c.files.push_back(m.file);
-      // The program's own tolerance: also where the path stops for an event.
-      c.tolerances.push_back(m.mode == PathMode::kContinuous ? m.tolerance : 0.0);
-    }
-    modes = std::move(path.modes);
-    c.events = p.events;
-    c.file_names = p.files;
+    c.feed = startProgram(req, here, c);
+    c.trajectory = c.feed->program->plan(0);
+    PartProgram read = c.feed->program->take();
+    c.read_all = c.feed->program->ended();
+    takePlan(c, *c.trajectory, 0, read);
+    return;
   } else {
     throw std::runtime_error("contour: unknown '" + req.contour +
                              "' (expected circle, line or gcode)");
   }
-  // Every point the path can reach must lie in the machine's axes.
-  const std::size_t n = config_.axis_names.size();
-  for (const Segment& s : segments) {
-    for (Eigen::Index i = static_cast<Eigen::Index>(n); i < 3; ++i) {
-      const bool moves_axis = std::abs(s.start()[i]) > 1e-12 || std::abs(s.end()[i]) > 1e-12 ||
-                              (s.isArc() && (s.center()[i] != 0.0 || s.plane() != Plane::kXY));
-      if (moves_axis)
-        throw std::runtime_error(std::string("the path moves axis ") + "XYZ"[i] +
-                                 " but the machine has " + std::to_string(n) + " axes");
-    }
-  }
-  // The soft travel limits: no point of the path beyond them (an axis outside may come back in).
-  Eigen::Vector3d lo, hi;
-  travelBox(config_, &lo, &hi);
-  if (const auto out = leavesTravel(segments, here, lo, hi)) {
-    if (!c.lines.empty())
-      throw std::runtime_error(c.name + " " +
-                               c.where(c.lines[out->segment], c.files[out->segment]) +
-                               ": the path " + out->why);
-    throw std::runtime_error("the " + req.contour + " " + out->why);
-  }
-  c.trajectory = std::make_unique<Trajectory>(segments, feeds, config_.limits, config_.sample_time,
-                                              dwells, modes);
+  if (const auto problem = pathProblem(segments, here))
+    throw std::runtime_error((problem->travel ? "the " + req.contour + " " : "the path ") +
+                             problem->why);
+  c.trajectory = std::make_shared<const Trajectory>(segments, feeds, config_.limits,
+                                                    config_.sample_time, dwells, modes);
 }
 
 void TrajectoryGeneratorRos::programEvents(std::uint64_t cycle) {
   Contour& c = *contour_;
   const std::size_t at = c.runner->segment();
-  for (; c.next_event < c.events.size() && c.events[c.next_event].before_move <= at;
-       ++c.next_event) {
-    const ProgramEvent& e = c.events[c.next_event];
+  for (; !c.events.empty() && c.events.front().before_move <= at; c.events.pop_front()) {
+    const ProgramEvent& e = c.events.front();
     const std::string kind = pauses(e) ? ProgramEvent::kPause : e.kind;
     publishProgramEvent(e, kind, cycle);
     if (kind == ProgramEvent::kPause && c.runner->paused()) {
@@ -400,25 +566,44 @@ void TrajectoryGeneratorRos::publishProgramEvent(const ProgramEvent& e, const st
 }
 
 void TrajectoryGeneratorRos::publishProgress(std::uint64_t cycle) {
-  const Contour& c = *contour_;
+  Contour& c = *contour_;
   auto m = boost::make_shared<ProgramProgress>();
   m->contour_id = c.id;
   m->name = c.name;
-  const std::size_t segments = c.trajectory->segments().size();
+  const bool whole = !c.trajectory->more();
   m->segment = static_cast<std::uint32_t>(c.runner->segment());
-  m->segments = static_cast<std::uint32_t>(segments);
+  m->segments = static_cast<std::uint32_t>(whole ? c.trajectory->segments().size() : c.moves_read);
   if (!c.lines.empty()) {
     const std::size_t seg = c.programSegment();
     m->line = static_cast<std::uint32_t>(std::max(c.lines[seg], 0));
     m->file = c.file_names.at(c.files[seg]);
   }
-  const double s = c.runner->pathPosition();
-  m->done = c.runner->done() ? 1.0 : std::clamp(s / c.trajectory->length(), 0.0, 1.0);
+  m->done = doneShare(c);
   m->elapsed = static_cast<double>(cycle - c.start_cycle) * c.trajectory->sampleTime();
-  m->time_left = c.runner->done() ? 0.0 : c.trajectory->duration() - c.trajectory->plannedTimeAt(s);
+  if (c.runner->done())
+    m->time_left = 0.0;
+  else if (whole)
+    m->time_left = c.trajectory->duration() - c.trajectory->plannedTimeAt(c.runner->pathPosition());
+  else  // at the pace so far
+    m->time_left = m->done > 0.0 ? m->elapsed * (1.0 - m->done) / m->done : 0.0;
   m->paused = c.runner->paused();
   m->cycle = cycle;
   progress_pub_.publish(m);
+}
+
+double TrajectoryGeneratorRos::doneShare(Contour& c) const {
+  if (c.runner->done()) return 1.0;
+  if (!c.trajectory->more())
+    return std::clamp(c.runner->pathPosition() / c.trajectory->length(), 0.0, 1.0);
+  // A program planned as it runs: the line of its own file in execution over its lines.
+  if (!c.lines.empty() && c.program_lines > 0) {
+    const std::size_t seg = c.programSegment();
+    if (c.files[seg] == 0)
+      c.last_done = std::max(c.last_done, std::clamp(static_cast<double>(c.lines[seg]) /
+                                                         static_cast<double>(c.program_lines),
+                                                     0.0, 1.0));
+  }
+  return c.last_done;
 }
 
 bool TrajectoryGeneratorRos::onResume(std_srvs::Trigger::Request&,
@@ -475,45 +660,37 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   if (!failed.empty()) return refuse(failed);
   if (const std::string why = whyNotRunnable(); !why.empty()) return refuse(why);
   if ((hold_ - here).norm() > 1e-9) return refuse("the axes moved while it was planned: run again");
-  c.runner = std::make_unique<TrajectoryRunner>(*c.trajectory, config_.max_override);
+  c.runner = std::make_unique<TrajectoryRunner>(c.trajectory, config_.max_override);
   c.runner->setOverride(override_);
-  for (const ProgramEvent& e : c.events)
-    if (e.before_move < c.trajectory->segments().size() && pauses(e))
-      c.runner->pauseBefore(e.before_move);
+  try {
+    for (const ProgramEvent& e : c.events)
+      if (pauses(e) && !(c.read_all && e.before_move >= c.moves_read))
+        c.runner->pauseBefore(e.before_move);
+  } catch (const DesignError& e) {
+    return refuse(e.what());  // not where the path stops: a planner's fault, said as it is
+  }
   c.id = next_id_++;
   pnh_.setParam("last_contour_id", static_cast<int>(c.id));
   c.start_cycle = *next_reference_cycle_;
   const std::uint64_t end_cycle = c.start_cycle + c.trajectory->cycles() - 1;
+  publishPath(c, *c.trajectory, 0);
 
-  auto path = boost::make_shared<ProgrammedPath>();
-  path->contour_id = c.id;
-  path->name = c.name;
-  path->frame_id = frame_id_;
-  path->start_cycle = c.start_cycle;
-  path->end_cycle = end_cycle;
-  path->length = c.trajectory->length();
-  for (std::size_t i = 0; i < c.trajectory->segments().size(); ++i) {
-    const double feed = c.trajectory->limits()[i].feed;
-    path->segments.push_back(
-        toMsg(c.trajectory->segments()[i], feed, i < c.tolerances.size() ? c.tolerances[i] : 0.0));
-    path->feed = std::max(path->feed, feed);
-  }
-  path_pub_.publish(path);
-  nav_msgs::Path display = displayPath(c.trajectory->segments(), frame_id_);
-  display.header.stamp = ros::Time::now();
-  display_pub_.publish(display);
-
+  const Trajectory& t = *c.trajectory;
   res.success = true;
   res.contour_id = c.id;
   res.start_cycle = c.start_cycle;
   res.end_cycle = end_cycle;
-  res.duration = c.trajectory->duration();
+  res.duration = t.duration();
   std::ostringstream msg;
-  msg << c.name << ": " << c.trajectory->segments().size() << " segments, "
-      << c.trajectory->length() * 1e3 << " mm, " << c.trajectory->duration() << " s at 100 %, "
-      << c.trajectory->stops() << " moves from rest";
-  if (c.trajectory->pieces().size() != c.trajectory->segments().size())
-    msg << ", run as " << c.trajectory->pieces().size() << " pieces (G64 P Q)";
+  if (t.more()) {
+    msg << c.name << ": read and planned as it runs, " << t.segments().size()
+        << " segments in its first plan";
+  } else {
+    msg << c.name << ": " << t.segments().size() << " segments, " << t.length() * 1e3 << " mm, "
+        << t.duration() << " s at 100 %, " << t.stops() << " moves from rest";
+    if (t.pieces().size() != t.segments().size())
+      msg << ", run as " << t.pieces().size() << " pieces (G64 P Q)";
+  }
   res.message = msg.str();
   contour_ = std::move(c);
   publishEvent(TrajectoryEvent::STARTED, contour_->start_cycle, res.message);
@@ -556,11 +733,13 @@ void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrappe
   stat.add("cycle master restarts", restarts_);
   stat.add("feedback refused (cycle far off)", feedback_refused_);
   stat.add("last event", last_event_);
+  stat.add("program plans made", plans_made_);
+  stat.add("program plans late (stopped for)", plans_late_);
   if (contour_ && !contour_->lines.empty()) {
     const std::size_t seg = contour_->programSegment();
     stat.add("program line", contour_->where(contour_->lines[seg], contour_->files[seg]));
-    stat.add("program done [%]",
-             100.0 * contour_->runner->pathPosition() / contour_->trajectory->length());
+    stat.add("program done [%]", 100.0 * doneShare(*contour_));
+    stat.add("program segments read", contour_->moves_read);
     stat.add("paused", contour_->runner->paused()
                            ? "yes, at line " + std::to_string(contour_->paused_line)
                            : "no");

@@ -64,8 +64,10 @@ class MonitorHarness {
         }));
   }
 
-  // A line along X from the reference of `start`, planned to end at `end`.
-  void path(std::uint32_t id, std::uint64_t start, std::uint64_t end, double tolerance = 0.0) {
+  // A line along X from x0 to x1 of contour `id`, planned from `start` to end at `end`.
+  static boost::shared_ptr<ProgrammedPath> line(std::uint32_t id, std::uint64_t start,
+                                                std::uint64_t end, double x0, double x1,
+                                                double tolerance = 0.0) {
     auto p = boost::make_shared<ProgrammedPath>();
     p->contour_id = id;
     p->name = "line";
@@ -75,13 +77,18 @@ class MonitorHarness {
     p->feed = kStep / 1e-3;
     PathSegment s;
     s.type = PathSegment::LINE;
-    s.start.x = -1.0;  // the line extends past every reference of the test
-    s.end.x = 1.0;
+    s.start.x = x0;
+    s.end.x = x1;
     s.feed = p->feed;
     s.tolerance = tolerance;
     p->segments.push_back(s);
-    p->length = 2.0;
-    path_pub_.publish(p);
+    p->length = x1 - x0;
+    return p;
+  }
+
+  // The line extends past every reference of the test.
+  void path(std::uint32_t id, std::uint64_t start, std::uint64_t end, double tolerance = 0.0) {
+    path_pub_.publish(line(id, start, end, -1.0, 1.0, tolerance));
   }
 
   void event(const std::string& what, std::uint32_t id, std::uint64_t cycle) {
@@ -111,6 +118,14 @@ class MonitorHarness {
         feedback_pub_[i].publish(f);
       }
     }
+  }
+
+  // Part `first` of a program's path (one line along X from x0 to x1), `more` to follow.
+  void part(std::uint32_t id, std::uint32_t first, double x0, double x1, bool more) {
+    auto p = line(id, 8000, 8099, x0, x1);
+    p->first_segment = first;
+    p->more = more;
+    path_pub_.publish(p);
   }
 
   const ContourReport* report(std::uint32_t id, double timeout = 10.0) {
@@ -238,6 +253,26 @@ TEST(Monitor, HowFarBeyondTheSegmentsToleranceIsReported) {
   h.event(TrajectoryEvent::DONE, 7, 7099);
   EXPECT_EQ(h.diagnostic("paths rejected", "2"), "2");
   EXPECT_EQ(h.report(7, 1.0), nullptr) << "no report of a refused path";
+}
+
+// A long program's path comes in parts as it is planned: each part is measured against with the
+// ones before it; a part that does not follow the path measured is refused and counted.
+TEST(Monitor, APathInPartsIsMeasuredAgainstEveryPart) {
+  MonitorHarness& h = *harness;
+  h.part(8, 0, -1.0, kStep * 8030, true);
+  h.cycles(8000, 8019);
+  h.part(8, 1, kStep * 8030, kStep * 8060, true);
+  h.part(8, 5, 0.0, 1.0, true);  // not the next part: refused
+  h.cycles(8020, 8039);
+  h.part(8, 2, kStep * 8060, 1.0, false);
+  h.cycles(8040, 8099 + kSettle + 5);
+  h.event(TrajectoryEvent::DONE, 8, 8099);
+  const ContourReport* r = h.report(8);
+  ASSERT_NE(r, nullptr) << "no report";
+  EXPECT_EQ(r->status, "complete");
+  EXPECT_EQ(r->samples, 100u + kSettle);
+  EXPECT_NEAR(r->contour_max, kOffset, 1e-12) << "beside every part, not beyond the first's end";
+  EXPECT_EQ(h.diagnostic("paths rejected", "3"), "3");
 }
 
 }  // namespace

@@ -23,10 +23,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
+#include <sstream>
 
 #include "pmfbc_motion/config/trajectory_config.hpp"
 #include "pmfbc_motion/path/contours.hpp"
+#include "pmfbc_motion/path/trajectory.hpp"
 #include "pmfbc_motion/program/part_program.hpp"
 #include "run_contour.hpp"
 #include "spin_until.hpp"
@@ -62,8 +65,11 @@ class Cell {
     subs_.push_back(nh_.subscribe<TrajectoryEvent>(
         "/cell/trajectory/events", 100,
         [this](const TrajectoryEvent::ConstPtr& m) { events_.push_back(*m); }));
-    subs_.push_back(nh_.subscribe<ProgrammedPath>(
-        "/cell/path", 10, [this](const ProgrammedPath::ConstPtr& m) { path_ = *m; }));
+    subs_.push_back(nh_.subscribe<ProgrammedPath>("/cell/path", 1000,
+                                                  [this](const ProgrammedPath::ConstPtr& m) {
+                                                    path_ = *m;
+                                                    paths_.push_back(*m);
+                                                  }));
     subs_.push_back(nh_.subscribe<nav_msgs::Path>(
         "/cell/path_display", 10, [this](const nav_msgs::Path::ConstPtr& m) { display_ = *m; }));
     subs_.push_back(nh_.subscribe<BridgeStatus>(
@@ -154,6 +160,7 @@ class Cell {
   int conflicting_ = 0;
   std::vector<TrajectoryEvent> events_;
   ProgrammedPath path_;
+  std::vector<ProgrammedPath> paths_;  // every part
   nav_msgs::Path display_;
   BridgeStatus status_;
 };
@@ -488,6 +495,90 @@ TEST(TrajectoryGenerator, AHaltAbortsTheContourRefusesNewOnesAndRecoverRunsTheNe
   ASSERT_TRUE(next.response.success) << next.response.message;
   ASSERT_NE(c.waitFor(TrajectoryEvent::DONE, next.response.contour_id), nullptr);
   EXPECT_EQ(c.status_.state, "running") << c.status_.reason;
+}
+
+// A program of 9,000 chords (3 plans of 4,000 segments) read and planned as it runs: its path in
+// parts, its references in lockstep exactly those of the program planned whole; an error in a
+// later part of the program stops the axes at the end of what was planned and aborts the contour
+// with the line.
+std::string spiralChords(int n, int bad_line = 0) {
+  std::ostringstream p;
+  p << std::fixed << std::setprecision(4) << "G21 G90 G17 G64 P0.01 Q0.001\nG1 F5000 X0 Y0\n";
+  for (int i = 1; i <= n; ++i) {
+    const double a = 0.1 * i / 10.0;
+    const double r = 10.0 + 0.001 * i;
+    if (i + 2 == bad_line)
+      p << "G1 X1 Y1 Q\n";
+    else
+      p << "X" << r * std::cos(a) - 10.0 << " Y" << r * std::sin(a) << "\n";
+  }
+  p << "M2\n";
+  return p.str();
+}
+
+TEST(TrajectoryGenerator, ALongProgramIsReadAndPlannedAsItRuns) {
+  Cell& c = *cell;
+  const std::string program = spiralChords(9000);
+  const RunContour r = c.gcode(program);
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  EXPECT_NE(r.response.message.find("read and planned as it runs"), std::string::npos)
+      << r.response.message;
+  const std::uint32_t id = r.response.contour_id;
+  const TrajectoryEvent* done = c.waitFor(TrajectoryEvent::DONE, id, 120.0);
+  ASSERT_NE(done, nullptr);
+  ASSERT_TRUE(c.reach(done->cycle));
+
+  // The path in parts, one after the other, the last without more.
+  std::size_t segments = 0;
+  std::size_t parts = 0;
+  bool last_more = true;
+  for (const ProgrammedPath& p : c.paths_) {
+    if (p.contour_id != id) continue;
+    EXPECT_EQ(p.first_segment, segments) << "part " << parts;
+    segments += p.segments.size();
+    last_more = p.more;
+    ++parts;
+  }
+  EXPECT_GE(parts, 3u);
+  EXPECT_FALSE(last_more);
+
+  // The references: the program planned whole, from where it started.
+  ros::NodeHandle pnh("~");
+  std::string config;
+  ASSERT_TRUE(pnh.getParam("config", config));
+  const TrajectoryConfig cfg = loadTrajectoryConfig(config);
+  const std::uint64_t k0 = r.response.start_cycle;
+  ProgramOptions options;
+  options.start = Eigen::Vector3d(c.references_[0].at(k0), c.references_[1].at(k0), 0.0);
+  options.axes = 2;
+  options.path_mode = cfg.path_mode;
+  options.rapid_feed = cfg.rapid_feed;
+  InterpreterOptions interpreter;
+  interpreter.interpreter = PMFBC_RS274;
+  const PartProgram whole = interpretProgram(program, options, interpreter);
+  EXPECT_EQ(segments, whole.moves.size());
+  const ProgramPath wp = programPath(whole);
+  const Trajectory tr(wp.segments, wp.feeds, cfg.limits, cfg.sample_time, wp.dwells, wp.modes);
+  EXPECT_EQ(done->cycle - k0 + 1, tr.cycles());
+  double worst = 0.0;
+  for (std::uint64_t k = k0; k <= done->cycle; ++k) {
+    const Eigen::Vector3d at = tr.at(static_cast<std::int64_t>(k - k0));
+    for (std::size_t i = 0; i < 2; ++i)
+      worst = std::max(worst, std::abs(c.references_[i].at(k) - at[static_cast<Eigen::Index>(i)]));
+  }
+  EXPECT_LT(worst, 1e-9) << "against the program planned whole";
+
+  // An error at line 7000: the first plans run, then the axes stop and the contour is aborted.
+  const RunContour bad = c.gcode(spiralChords(9000, 7000));
+  ASSERT_TRUE(bad.response.success) << bad.response.message;
+  const TrajectoryEvent* aborted =
+      c.waitFor(TrajectoryEvent::ABORTED, bad.response.contour_id, 120.0);
+  ASSERT_NE(aborted, nullptr);
+  EXPECT_NE(aborted->message.find("line 7000"), std::string::npos) << aborted->message;
+  ASSERT_TRUE(c.reach(aborted->cycle + 50));
+  for (std::size_t i = 0; i < 2; ++i)
+    for (std::uint64_t k = aborted->cycle; k <= aborted->cycle + 50; ++k)
+      EXPECT_EQ(c.references_[i].at(k), c.references_[i].at(aborted->cycle)) << "at rest, " << k;
 }
 
 }  // namespace

@@ -75,6 +75,25 @@ TEST(ContourMetrics, BeyondTheToleranceIsTheDistanceOutsideEachSegmentsBand) {
   EXPECT_THROW(ContourMetrics(path, {1e-5, std::nan("")}), DesignError);
 }
 
+// A path in parts (a program planned as it runs): each part extends what is measured against, the
+// oldest segments beyond `keep` are dropped, and tolerances that do not fit are refused.
+TEST(ContourMetrics, APathInPartsKeepsItsLatestSegments) {
+  const auto line = [](double x0, double x1) {
+    return Segment::line(Eigen::Vector3d(x0, 0, 0), Eigen::Vector3d(x1, 0, 0));
+  };
+  ContourMetrics m({line(0.0, 1.0)}, {0.0});
+  const Eigen::Vector3d p(2.5, 1e-3, 0.0);
+  EXPECT_NEAR(m.distance(p), std::hypot(1.5, 1e-3), 1e-15);
+  m.extend({line(1.0, 2.0), line(2.0, 3.0)}, {0.0, 2e-3}, 2);
+  EXPECT_NEAR(m.distance(p), 1e-3, 1e-15) << "the part that came";
+  EXPECT_EQ(m.path().size(), 2u) << "the first segment dropped";
+  EXPECT_NEAR(m.distance(Eigen::Vector3d(-1.0, 0.0, 0.0)), 2.0, 1e-15);
+  EXPECT_NEAR(m.add(p, p), 1e-3, 1e-15);
+  EXPECT_EQ(m.figures().beyond_tolerance_max, 0.0) << "within the new segment's band";
+  EXPECT_THROW(m.extend({line(3.0, 4.0)}, {0.0, 0.0}, 2), DesignError);
+  EXPECT_THROW(m.extend({line(3.0, 4.0)}, {-1.0}, 2), DesignError);
+}
+
 TEST(ContourMetrics, RoundnessAndCircularDeviationOfKnownShapes) {
   const double r = 0.03;
   const int n = 3600;

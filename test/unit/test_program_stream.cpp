@@ -79,7 +79,8 @@ struct Ran {
   std::size_t plans = 0;
 };
 
-Ran runStreamed(ProgramStream& program, PathStream& path, std::size_t* most_read = nullptr) {
+Ran runStreamed(ProgramStream& program, PathStream& path, std::size_t* most_read = nullptr,
+                std::size_t held = 200) {
   Ran out;
   TrajectoryRunner r(program.plan(0));
   out.plans = 1;
@@ -89,7 +90,7 @@ Ran runStreamed(ProgramStream& program, PathStream& path, std::size_t* most_read
       ++out.plans;
     }
     if (most_read) *most_read = std::max(*most_read, program.moves() - r.segment());
-    EXPECT_LE(path.held(), 200u + 2u);  // the window, the move after it, one read ahead
+    EXPECT_LE(path.held(), held + 2u);  // the window, the move after it, one read ahead
     out.p.push_back(r.next());
     out.segment.push_back(r.segment());
   }
@@ -130,6 +131,33 @@ TEST(ProgramStream, RunsAsTheProgramPlannedWhole) {
     EXPECT_EQ(got.events[i].kind, whole.events[i].kind);
     EXPECT_EQ(got.events[i].line, whole.events[i].line);
   }
+}
+
+// A spiral of 9,000 chords merged into arcs (G64 Q) in the default windows: the cuts fall between
+// merged arcs, which the next plan must not take for lines.
+TEST(ProgramStream, MergedArcsRunAsThePlanWhole) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(4) << "G21 G90 G17 G64 P0.01 Q0.001\nG1 F5000 X0 Y0\n";
+  for (int i = 1; i <= 9000; ++i) {
+    const double a = 0.01 * i;
+    const double r = 10.0 + 0.001 * i;
+    text << "X" << r * std::cos(a) - 10.0 << " Y" << r * std::sin(a) << "\n";
+  }
+  text << "M2\n";
+  const ProgramFile file(text.str());
+  const PartProgram whole = interpretProgram(text.str(), options(), helper());
+  const ProgramPath wp = programPath(whole);
+  const Trajectory all(wp.segments, wp.feeds, machine(), kTs, wp.dwells, wp.modes);
+  ASSERT_LT(all.pieces().size(), 200u) << "merged";
+  PathStream path(machine(), kTs);
+  ProgramStream stream(file.path(), options(), helper(), path);
+  const Ran ran = runStreamed(stream, path, nullptr, 4000);
+  EXPECT_GE(ran.plans, 3u);
+  ASSERT_EQ(ran.p.size(), all.cycles());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < ran.p.size(); ++k)
+    worst = std::max(worst, (ran.p[k] - all.at(static_cast<std::int64_t>(k))).norm());
+  EXPECT_LT(worst, 1e-12);
 }
 
 TEST(ProgramStream, AnErrorLaterInTheProgramComesWithItsLine) {

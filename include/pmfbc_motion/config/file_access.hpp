@@ -26,6 +26,11 @@ std::string readCallerFile(const std::string& name, const std::vector<std::strin
                            std::size_t max_bytes, const std::string& what,
                            std::string* path = nullptr);
 
+// Where `name` is (every link resolved), checked as readCallerFile checks it, without reading it:
+// for a file another process reads (the interpreter a program). Throws FileAccessError.
+std::string findCallerFile(const std::string& name, const std::vector<std::string>& dirs,
+                           std::size_t max_bytes, const std::string& what);
+
 // Where to write `name` (a bare name, or a path in `dir`): the path in `dir`, made if missing. A
 // name that resolves elsewhere, or is a symbolic link, is refused. Throws FileAccessError.
 std::string callerWritePath(const std::string& name, const std::string& dir,

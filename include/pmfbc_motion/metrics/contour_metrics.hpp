@@ -39,6 +39,12 @@ class ContourMetrics {
   // empty path or tolerances that do not fit it.
   explicit ContourMetrics(std::vector<Segment> path, std::vector<double> tolerance = {});
 
+  // The next part of a path that comes in parts (a program planned as it runs): its segments and
+  // their tolerances (as the constructor's) after the ones held, of which only the last `keep` are
+  // kept: the contour error is then measured against them (the part of the path around the axes).
+  // Throws DesignError for tolerances that do not fit.
+  void extend(const std::vector<Segment>& more, const std::vector<double>& tolerance,
+              std::size_t keep);
   // The contour error of a(k), and accumulates the sample.
   double add(const Eigen::Vector3d& reference, const Eigen::Vector3d& actual);
   // Shortest distance from p to the path; the nearest point of the path.

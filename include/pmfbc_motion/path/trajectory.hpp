@@ -244,6 +244,8 @@ class TrajectoryRunner {
   bool offer(std::shared_ptr<const Trajectory> next, std::size_t first_segment);
   // Times the runner went past a cut with no next plan, stopping at the present plan's end.
   std::size_t starved() const { return starved_; }
+  // At rest on the end of a plan that more of the program follows, with no next plan yet.
+  bool waiting() const { return move_ >= plan_->moves_.size() && plan_->more() && !next_; }
 
  private:
   void replan(double t) noexcept;
