@@ -17,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,21 @@ Eigen::Vector3d spiralPoint(std::size_t i) {
   const double a = 1e-4 * static_cast<double>(i) / 0.03;
   const double r = 0.03 + 1e-7 * static_cast<double>(i);
   return posted(Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0));
+}
+
+// Plans of the spiral's n chords under G64 P0.001, its segments made as the plans need them.
+std::function<std::shared_ptr<const Trajectory>(const TrajectoryRunner::NextPlan&)> spiralPlans(
+    PathStream& path, std::size_t n, double feed) {
+  auto made = std::make_shared<std::size_t>(0);
+  return [&path, n, feed, made](const TrajectoryRunner::NextPlan& start) {
+    const SegmentMode g64{PathMode::kContinuous, 1e-6, 1e-6};
+    for (;;) {
+      if (auto t = path.plan(start)) return t;
+      for (; *made < n && path.pushed() < path.needs(start.segment); ++*made)
+        path.push(Segment::line(spiralPoint(*made), spiralPoint(*made + 1)), feed, 0.0, g64);
+      if (*made == n && !path.finished()) path.finish(0.0);
+    }
+  };
 }
 
 // Runs `row` in a child process, so that the peak memory it reports is its own.
@@ -284,20 +300,35 @@ int main(int argc, char** argv) {
       "|---|---|---|---|---|---|---|---|\n",
       kWindow);
   for (const std::size_t n : {std::size_t{100000}, std::size_t{1000000}}) {
-    // The planner alone: the spiral's segments made as the plans need them.
+    // The planner alone.
     inChild([&] {
       PathStream path(cfg.limits, cfg.sample_time, kWindow);
-      const SegmentMode g64{PathMode::kContinuous, 1e-6, 1e-6};
-      std::size_t made = 0;
       chainRow("spiral of 0.1 mm chords, G64 P0.001: planned (segments in memory)", n, path,
+               spiralPlans(path, n, f5000));
+    });
+    // The same with the monitor's path, in parts as the generator sends it (one per plan, the
+    // latest 16,000 segments kept), and a contour error per planned segment.
+    inChild([&] {
+      PathStream path(cfg.limits, cfg.sample_time, kWindow);
+      const auto plans = spiralPlans(path, n, f5000);
+      std::size_t sent = 0;
+      std::unique_ptr<ContourMetrics> monitor;
+      chainRow("the same, and the monitor's path in parts", n, path,
                [&](const TrajectoryRunner::NextPlan& start) {
-                 for (;;) {
-                   if (auto t = path.plan(start)) return t;
-                   for (; made < n && path.pushed() < path.needs(start.segment); ++made)
-                     path.push(Segment::line(spiralPoint(made), spiralPoint(made + 1)), f5000, 0.0,
-                               g64);
-                   if (made == n && !path.finished()) path.finish(0.0);
+                 auto t = plans(start);
+                 const std::vector<Segment>& s = t->segments();
+                 const std::vector<Segment> part(
+                     s.begin() + static_cast<std::ptrdiff_t>(sent - start.segment), s.end());
+                 if (!monitor)
+                   monitor = std::make_unique<ContourMetrics>(part);
+                 else
+                   monitor->extend(part, {}, 16000);
+                 sent = start.segment + s.size();
+                 for (const Segment& seg : part) {
+                   const Eigen::Vector3d p = seg.point(0.5 * seg.length());
+                   monitor->add(p, p + Eigen::Vector3d(1e-6, -1e-6, 0.0));
                  }
+                 return t;
                });
     });
     // The program file through the interpreter.

@@ -207,7 +207,11 @@ class CellRun {
     }
     if (!report) return true;
     const double feed = c.name == "gcode" ? rep.feed : c.feed;  // a program's: the report's
-    if (c.name == "gcode")
+    if (c.name == "gcode" && r.response.streamed)
+      std::printf("case %-3s gcode  %s: read and planned as it runs, reported cycles %lu-%lu\n",
+                  case_name.c_str(), c.file.c_str(), static_cast<unsigned long>(rep.start_cycle),
+                  static_cast<unsigned long>(rep.end_cycle));
+    else if (c.name == "gcode")
       std::printf("case %-3s gcode  %s: %.2f s at 100 %%, %lu cycles\n", case_name.c_str(),
                   c.file.c_str(), r.response.duration,
                   static_cast<unsigned long>(r.response.end_cycle - r.response.start_cycle + 1));

@@ -7,11 +7,15 @@
 #include <pmfbc_motion/ProgrammedPath.h>
 #include <pmfbc_motion/TrajectoryEvent.h>
 
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -120,6 +124,11 @@ TrajectoryGeneratorRos::~TrajectoryGeneratorRos() {
 }
 
 void TrajectoryGeneratorRos::plannerLoop() {
+  // Below the node's other threads (nice 10): its bursts of reading and planning must not hold up
+  // the threads the cycle hands messages to.
+  if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10) != 0)
+    ROS_WARN("trajectory generator: the planner thread keeps its priority (setpriority: %s)",
+             std::strerror(errno));
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     work_cv_.wait(lock, [&] { return stopping_ || work_; });
@@ -186,8 +195,7 @@ void TrajectoryGeneratorRos::feedPlans(std::unique_lock<std::mutex>& lock) {
                c.name.c_str(), w->segment);
     }
     if (!c.requested || c.requested->segment != w->segment || c.requested->speed != w->speed) {
-      if (work_) return;  // the planner is still at the last one: asked again at the next cycle
-      work_ = PlanWork{c.feed, id, *w};
+      work_ = PlanWork{c.feed, id, *w};  // instead of one not yet taken: this is the one wanted
       c.requested = w;
       work_cv_.notify_one();
     }
@@ -681,6 +689,7 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   res.start_cycle = c.start_cycle;
   res.end_cycle = end_cycle;
   res.duration = t.duration();
+  res.streamed = t.more();
   std::ostringstream msg;
   if (t.more()) {
     msg << c.name << ": read and planned as it runs, " << t.segments().size()

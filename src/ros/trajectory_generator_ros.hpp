@@ -37,7 +37,8 @@
 //               node at every contour, so that a generator loaded again goes on with new ids),
 //               ~interpreter (string, the built pmfbc_rs274), ~tool_table (string, "": a LinuxCNC
 //               tool table), ~parameter_file (string, "": a LinuxCNC .var file to start from),
-//               ~interpreter_timeout (double, 30 s), ~optional_stop (bool, true: M1 pauses)
+//               ~interpreter_timeout (double, 30 s: the longest wait for the interpreter's next
+//               record), ~optional_stop (bool, true: M1 pauses)
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>

@@ -440,6 +440,7 @@ TEST(TrajectoryGenerator, AProgramFileRunsByItsName) {
   ASSERT_TRUE(ros::service::call("/cell/trajectory/run", r));
   ASSERT_TRUE(r.response.success) << r.response.message;
   EXPECT_NE(r.response.message.find("188.496 mm"), std::string::npos) << r.response.message;
+  EXPECT_FALSE(r.response.streamed) << "one plan";
   EXPECT_NE(c.waitFor(TrajectoryEvent::DONE, r.response.contour_id), nullptr);
 }
 
@@ -521,8 +522,7 @@ TEST(TrajectoryGenerator, ALongProgramIsReadAndPlannedAsItRuns) {
   const std::string program = spiralChords(9000);
   const RunContour r = c.gcode(program);
   ASSERT_TRUE(r.response.success) << r.response.message;
-  EXPECT_NE(r.response.message.find("read and planned as it runs"), std::string::npos)
-      << r.response.message;
+  EXPECT_TRUE(r.response.streamed) << r.response.message;
   const std::uint32_t id = r.response.contour_id;
   const TrajectoryEvent* done = c.waitFor(TrajectoryEvent::DONE, id, 120.0);
   ASSERT_NE(done, nullptr);
