@@ -29,7 +29,9 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <optional>
 
 #include "spin_until.hpp"
 
@@ -230,13 +232,18 @@ class Observer {
   std::map<std::string, std::map<std::string, std::string>> diagnostics_;  // status -> key -> value
 };
 
-// The counter `key` of the diagnostics status whose name ends with `task` (e.g. "zpetc x").
-long counter(Observer& o, const std::string& task, const std::string& key) {
+// The counter `key` of the diagnostics status whose name ends with `task` (e.g. "zpetc x"); empty
+// when there is none (no comparison with a number then holds, but != and <).
+std::optional<long> counter(Observer& o, const std::string& task, const std::string& key) {
   for (const auto& [name, values] : o.diagnostics_)
     if (name.size() >= task.size() &&
         name.compare(name.size() - task.size(), task.size(), task) == 0 && values.count(key))
       return std::stol(values.at(key));
-  return -1;
+  return std::nullopt;
+}
+
+std::string shown(const std::optional<long>& count) {
+  return count ? std::to_string(*count) : "none";
 }
 
 // Zero applied commands after the fault cycle (the cycle the fault was detected in, or the last one
@@ -287,11 +294,14 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
           return values.at(key);
       return std::string();
     };
+    // A figure that is missing fails the check that reads it (NaN fails every comparison).
     const auto figure = [&](const std::string& key) {
       const std::string t = text(key);
-      return t.empty() ? -1.0 : std::stod(t);
+      EXPECT_FALSE(t.empty()) << "the drive bridge's diagnostics have no '" << key << "'";
+      return t.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(t);
     };
-    ASSERT_TRUE(o.spinUntil([&] { return figure("cycle") >= 10000; }, 5.0))
+    ASSERT_TRUE(o.spinUntil(
+        [&] { return !text("cycle").empty() && std::stod(text("cycle")) >= 10000; }, 5.0))
         << "no drive bridge diagnostics of cycle 10000 or later";
     EXPECT_GT(figure("latency p50 [us]"), 0.0);
     EXPECT_GE(figure("latency p99.9 [us]"), figure("latency p50 [us]"));
@@ -315,7 +325,9 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
         const std::string task = block + " " + axis;
         ASSERT_TRUE(o.spinUntil([&] { return counter(o, task, "cycles done") >= 5000; }, 5.0))
             << "no diagnostics of " << task << " with 5000 cycles done";
-        EXPECT_LE(counter(o, task, "late"), counter(o, task, "cycles done") / 100) << task;
+        const std::optional<long> late = counter(o, task, "late");
+        ASSERT_TRUE(late.has_value()) << task << ": no 'late' in its diagnostics";
+        EXPECT_LE(*late, *counter(o, task, "cycles done") / 100) << task;
       }
     }
     // Granted where SCHED_FIFO is (root, as in make test): the bridge's default request of 0 us.
@@ -384,8 +396,8 @@ TEST(BridgeFaults, FaultHaltsTheAxesAndRecoversOnlyWithoutTheCause) {
     const bool all_counted = o.spinUntil(counted, 10.0);
     std::string counts;  // as they were at the end of the wait
     for (const std::string& block : o.blocks_)
-      counts += block + " x invalid " + std::to_string(counter(o, block + " x", "invalid")) +
-                " stale " + std::to_string(counter(o, block + " x", "stale")) + "; ";
+      counts += block + " x invalid " + shown(counter(o, block + " x", "invalid")) + " stale " +
+                shown(counter(o, block + " x", "stale")) + "; ";
     EXPECT_TRUE(all_counted) << counts;
     // The design for x alone, from this node: refused by every block (not the cell designer's),
     // so the one in force stays everywhere.
