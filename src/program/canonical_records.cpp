@@ -203,7 +203,12 @@ class Reader {
     const Eigen::Vector3d p = target(to);
     here_ = to;
     at_ = p;
-    if ((p - from).norm() > 1e-12) add(Segment::line(from, p), f);
+    if (!((p - from).norm() > 1e-12)) return;  // (a move too long for a double: below)
+    try {
+      add(Segment::line(from, p), f);
+    } catch (const DesignError& e) {
+      fail(e.what());
+    }
   }
 
   void arc(const Feed& f, const std::string& plane_name, int turns, const Pose9& to,

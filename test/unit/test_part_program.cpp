@@ -456,6 +456,9 @@ TEST(PartProgram, RecordsThatDoNotParseAreRefusedWithTheLine) {
   bad("line 7 feed 1 inf 0 0 0 0 0 0 0 0\n", "line 7: a move record without its nine");
   bad("bogus 8\n", "line 8: an unknown record 'bogus'");
   bad("error 9 something the interpreter said\n", "line 9: something the interpreter said");
+  // A move whose length overflows (each end finite): refused as a program error, not a crash.
+  bad("line 1 rapid 0 1e308 0 0 0 0 0 0 0 0\nline 2 rapid 0 -1e308 0 0 0 0 0 0 0 0\n",
+      "line 2: line: non-finite point");
 }
 
 // A program with lines and arcs, sampled at 1 kHz: limits on every sample, at rest on the
