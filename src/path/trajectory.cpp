@@ -460,7 +460,7 @@ SCurve Trajectory::plan(std::size_t m, double v_in, double feed_override) const 
 }
 
 double Trajectory::programmed(double run_s) const {
-  if (run_s <= 0.0) return 0.0;
+  if (run_s <= 0.0) return spans_.front().from;  // a plan that starts trimmed: past its start
   if (run_s >= piece_ends_.back()) return length();
   const std::size_t p =
       static_cast<std::size_t>(std::upper_bound(piece_ends_.begin(), piece_ends_.end(), run_s) -
@@ -497,7 +497,7 @@ std::optional<std::size_t> Trajectory::restBefore(std::size_t segment) const {
       [&](const Move& move, std::size_t s) { return pieces_[move.first_piece].first < s; });
   if (it == moves_.end() || pieces_[it->first_piece].first != segment) return std::nullopt;
   const auto m = static_cast<std::size_t>(it - moves_.begin());
-  if (m > 0 && moves_[m - 1].exit_speed != 0.0) return std::nullopt;
+  if ((m > 0 ? moves_[m - 1].exit_speed : entry_speed_) != 0.0) return std::nullopt;
   return m;
 }
 
@@ -632,6 +632,8 @@ void TrajectoryRunner::adopt(double t, double v_in) noexcept {
   plan_ = own_.get();
   move_ = 0;
   piece_ = 0;
+  segment_ = 0;  // until its first sample: at its start
+  path_position_ = plan_->programmed(0.0);
   past_cut_ = false;
   end_reached_ = false;
   pauses_ = pausesOf(*plan_, segment_base_);

@@ -166,7 +166,11 @@ Streamed streamed(const Program& p, std::size_t window, std::size_t max_window =
         wait = late;
       }
       if (wait-- <= 0) {
+        const bool waiting = r.waiting();
         EXPECT_TRUE(r.offer(next, next_from));
+        if (waiting) {  // taken up at once, at rest on its start
+          EXPECT_EQ(r.segment(), next_from);
+        }
         out.cuts += next->cut() ? 1 : 0;
         ++out.plans;
         next.reset();
@@ -320,6 +324,11 @@ TEST(PathStream, RefusesBadUse) {
   EXPECT_THROW(Trajectory({p.segments[0]}, {kFeed}, machine(), kTs, {0.1, 0.0}, {},
                           PathContinuation{0.5 * kFeed, false}),
                DesignError);
+  // A plan entered at speed does not start at rest: no pause before its first segment.
+  const Trajectory moving({p.segments[0]}, {kFeed}, machine(), kTs, {}, {},
+                          PathContinuation{0.5 * kFeed, false});
+  EXPECT_FALSE(moving.startsAtRest(0));
+  EXPECT_THROW(TrajectoryRunner(moving).pauseBefore(0), DesignError);
   // A plan that does not start where the runner wants it is not taken.
   const Program q = mixed(1);
   PathStream s2(machine(), kTs, 130);
