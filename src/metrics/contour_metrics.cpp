@@ -9,28 +9,31 @@
 namespace pmfbc_motion {
 
 namespace {
+
 PathIndex indexOf(std::vector<Segment> path) {
   if (path.empty()) throw DesignError("contour metrics: empty path");
   return PathIndex(std::move(path));
 }
-}  // namespace
 
-namespace {
-void checkTolerances(const std::vector<double>& tolerance, std::size_t segments, double* widest) {
+// The widest of the tolerances (none, or one per segment, finite and >= 0: else DesignError).
+double widestOf(const std::vector<double>& tolerance, std::size_t segments) {
   if (!tolerance.empty() && tolerance.size() != segments)
     throw DesignError("contour metrics: one path tolerance per segment");
+  double widest = 0.0;
   for (double t : tolerance) {
     if (!(t >= 0.0) || !std::isfinite(t))
       throw DesignError("contour metrics: a path tolerance must be finite and >= 0 m");
-    *widest = std::max(*widest, t);
+    widest = std::max(widest, t);
   }
+  return widest;
 }
+
 }  // namespace
 
 ContourMetrics::ContourMetrics(std::vector<Segment> path, std::vector<double> tolerance)
     : index_(indexOf(std::move(path))), tolerance_(std::move(tolerance)) {
   const std::vector<Segment>& p = index_.segments();
-  checkTolerances(tolerance_, p.size(), &widest_);
+  widest_ = widestOf(tolerance_, p.size());
   circle_ =
       p.size() == 1 && p[0].isArc() && p[0].sweep() >= 2.0 * M_PI - 1e-12 && p[0].rise() == 0.0;
   rmin_ = std::numeric_limits<double>::infinity();
@@ -40,18 +43,15 @@ ContourMetrics::ContourMetrics(std::vector<Segment> path, std::vector<double> to
 void ContourMetrics::extend(const std::vector<Segment>& more, const std::vector<double>& tolerance,
                             std::size_t keep) {
   if (more.empty()) return;
-  double widest = widest_;
-  checkTolerances(tolerance, more.size(), &widest);
+  widestOf(tolerance, more.size());
   std::vector<Segment> path = index_.segments();
   std::vector<double> tol = tolerance_;
-  if (tol.empty() && !tolerance.empty()) tol.assign(path.size(), 0.0);
-  path.insert(path.end(), more.begin(), more.end());
-  if (!tol.empty()) {
-    if (tolerance.empty())
-      tol.resize(path.size(), 0.0);
-    else
-      tol.insert(tol.end(), tolerance.begin(), tolerance.end());
+  if (!tol.empty() || !tolerance.empty()) {  // a segment without one: 0
+    tol.resize(path.size(), 0.0);
+    tol.insert(tol.end(), tolerance.begin(), tolerance.end());
+    tol.resize(path.size() + more.size(), 0.0);
   }
+  path.insert(path.end(), more.begin(), more.end());
   if (path.size() > keep) {
     const auto drop = static_cast<std::ptrdiff_t>(path.size() - std::max<std::size_t>(keep, 1));
     path.erase(path.begin(), path.begin() + drop);
@@ -59,8 +59,7 @@ void ContourMetrics::extend(const std::vector<Segment>& more, const std::vector<
   }
   index_ = PathIndex(std::move(path));
   tolerance_ = std::move(tol);
-  widest_ = 0.0;
-  for (double t : tolerance_) widest_ = std::max(widest_, t);
+  widest_ = widestOf(tolerance_, index_.segments().size());
   circle_ = false;
   plane_points_.clear();
 }

@@ -103,6 +103,19 @@ void ContourMonitorRos::onDesign(const CellDesignCoefficients::ConstPtr& m) {
   designs_.emplace_back(m->switch_cycle, m->case_name);
 }
 
+namespace {
+
+// A path message's segments and their tolerances; throws DesignError for a segment it refuses.
+void segmentsOf(const ProgrammedPath& m, std::vector<Segment>* segments,
+                std::vector<double>* tolerance) {
+  for (const PathSegment& s : m.segments) {
+    segments->push_back(fromMsg(s));
+    tolerance->push_back(s.tolerance);
+  }
+}
+
+}  // namespace
+
 void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (m->first_segment > 0) {
@@ -113,10 +126,7 @@ void ContourMonitorRos::onPath(const ProgrammedPath::ConstPtr& m) {
   std::vector<Segment> segments;
   std::vector<double> tolerance;
   try {
-    for (const PathSegment& s : m->segments) {
-      segments.push_back(fromMsg(s));
-      tolerance.push_back(s.tolerance);
-    }
+    segmentsOf(*m, &segments, &tolerance);
     Run r;
     r.metrics = std::make_unique<ContourMetrics>(segments, tolerance);
     for (const geometry_msgs::PoseStamped& p : displayPath(segments, frame_id_).poses)
@@ -162,10 +172,7 @@ void ContourMonitorRos::onPathPart(const ProgrammedPath& m) {
   try {
     std::vector<Segment> segments;
     std::vector<double> tolerance;
-    for (const PathSegment& s : m.segments) {
-      segments.push_back(fromMsg(s));
-      tolerance.push_back(s.tolerance);
-    }
+    segmentsOf(m, &segments, &tolerance);
     r.metrics->extend(segments, tolerance, kPathKept);
     for (const geometry_msgs::PoseStamped& p : displayPath(segments, frame_id_).poses)
       r.programmed.push_back(p.pose.position);

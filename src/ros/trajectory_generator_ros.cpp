@@ -167,9 +167,7 @@ void TrajectoryGeneratorRos::feedPlans(std::unique_lock<std::mutex>& lock) {
         if (c.runner->offer(d.plan, d.start.segment)) {
           ++plans_made_;
           publishPath(c, *d.plan, d.start.segment);
-          for (const ProgramEvent& e : c.events)
-            if (pauses(e) && !(c.read_all && e.before_move >= c.moves_read))
-              c.runner->pauseBefore(e.before_move);
+          holdAtPauses(c);
         }
       } catch (const std::exception& e) {
         c.failed = e.what();
@@ -178,11 +176,9 @@ void TrajectoryGeneratorRos::feedPlans(std::unique_lock<std::mutex>& lock) {
         return;
       }
     }
-    // The lines of the segments run.
-    while (c.lines.size() > 1 && c.first < c.runner->segment()) {
-      c.lines.pop_front();
-      c.files.pop_front();
-      c.tolerances.pop_front();
+    // The sources of the segments run.
+    while (c.sources.size() > 1 && c.first < c.runner->segment()) {
+      c.sources.pop_front();
       ++c.first;
     }
     if (!c.failed.empty()) return;
@@ -227,7 +223,7 @@ void TrajectoryGeneratorRos::publishPath(Contour& c, const Trajectory& plan,
     const double feed = plan.limits()[i].feed;
     const std::size_t at = first_segment + i;
     const double tolerance =
-        at >= c.first && at - c.first < c.tolerances.size() ? c.tolerances[at - c.first] : 0.0;
+        at >= c.first && at - c.first < c.sources.size() ? c.sources[at - c.first].tolerance : 0.0;
     path->segments.push_back(toMsg(segments[i], feed, tolerance));
     path->feed = std::max(path->feed, feed);
     path->length += segments[i].length();
@@ -466,19 +462,16 @@ std::shared_ptr<TrajectoryGeneratorRos::ProgramFeed> TrajectoryGeneratorRos::sta
 
 void TrajectoryGeneratorRos::takePlan(Contour& c, const Trajectory& plan, std::size_t first_segment,
                                       PartProgram& read) const {
-  for (const ProgramMove& m : read.moves) {
-    c.lines.push_back(m.line);
-    c.files.push_back(m.file);
-    // The program's own tolerance: also where the path stops for an event.
-    c.tolerances.push_back(m.mode == PathMode::kContinuous ? m.tolerance : 0.0);
-  }
+  // The program's own tolerance: also where the path stops for an event.
+  for (const ProgramMove& m : read.moves)
+    c.sources.push_back(
+        Contour::Source{m.line, m.file, m.mode == PathMode::kContinuous ? m.tolerance : 0.0});
   c.moves_read += read.moves.size();
   for (ProgramEvent& e : read.events) c.events.push_back(std::move(e));
   if (!read.files.empty()) c.file_names = read.files;
   const std::size_t at = first_segment - std::min(first_segment, c.first);
   const auto where = [&](std::size_t segment) {
-    const std::size_t i = std::min(at + segment, c.lines.size() - 1);
-    return c.name + " " + c.where(c.lines[i], c.files[i]);
+    return c.name + " " + c.where(c.sources[std::min(at + segment, c.sources.size() - 1)]);
   };
   const std::vector<Segment>& segments = plan.segments();
   if (const auto problem = pathProblem(segments, segments.front().start()))
@@ -555,6 +548,13 @@ void TrajectoryGeneratorRos::programEvents(std::uint64_t cycle) {
   }
 }
 
+void TrajectoryGeneratorRos::holdAtPauses(Contour& c) const {
+  // Again at every plan: one read for a plan the runner did not take is held at with the next.
+  for (const ProgramEvent& e : c.events)
+    if (pauses(e) && !(c.read_all && e.before_move >= c.moves_read))
+      c.runner->pauseBefore(e.before_move);
+}
+
 bool TrajectoryGeneratorRos::pauses(const ProgramEvent& e) const {
   return e.kind == ProgramEvent::kPause ||
          (e.kind == ProgramEvent::kOptionalPause && optional_stop_);
@@ -581,10 +581,10 @@ void TrajectoryGeneratorRos::publishProgress(std::uint64_t cycle) {
   const bool whole = !c.trajectory->more();
   m->segment = static_cast<std::uint32_t>(c.runner->segment());
   m->segments = static_cast<std::uint32_t>(whole ? c.trajectory->segments().size() : c.moves_read);
-  if (!c.lines.empty()) {
-    const std::size_t seg = c.programSegment();
-    m->line = static_cast<std::uint32_t>(std::max(c.lines[seg], 0));
-    m->file = c.file_names.at(c.files[seg]);
+  if (!c.sources.empty()) {
+    const Contour::Source& s = c.source();
+    m->line = static_cast<std::uint32_t>(std::max(s.line, 0));
+    m->file = c.file_names.at(s.file);
   }
   m->done = doneShare(c);
   m->elapsed = static_cast<double>(cycle - c.start_cycle) * c.trajectory->sampleTime();
@@ -604,13 +604,10 @@ double TrajectoryGeneratorRos::doneShare(Contour& c) const {
   if (!c.trajectory->more())
     return std::clamp(c.runner->pathPosition() / c.trajectory->length(), 0.0, 1.0);
   // A program planned as it runs: the line of its own file in execution over its lines.
-  if (!c.lines.empty() && c.program_lines > 0) {
-    const std::size_t seg = c.programSegment();
-    if (c.files[seg] == 0)
-      c.last_done = std::max(c.last_done, std::clamp(static_cast<double>(c.lines[seg]) /
-                                                         static_cast<double>(c.program_lines),
-                                                     0.0, 1.0));
-  }
+  if (!c.sources.empty() && c.program_lines > 0 && c.source().file == 0)
+    c.last_done = std::max(c.last_done, std::clamp(static_cast<double>(c.source().line) /
+                                                       static_cast<double>(c.program_lines),
+                                                   0.0, 1.0));
   return c.last_done;
 }
 
@@ -671,9 +668,7 @@ bool TrajectoryGeneratorRos::onRun(RunContour::Request& req, RunContour::Respons
   c.runner = std::make_unique<TrajectoryRunner>(c.trajectory, config_.max_override);
   c.runner->setOverride(override_);
   try {
-    for (const ProgramEvent& e : c.events)
-      if (pauses(e) && !(c.read_all && e.before_move >= c.moves_read))
-        c.runner->pauseBefore(e.before_move);
+    holdAtPauses(c);
   } catch (const DesignError& e) {
     return refuse(e.what());  // not where the path stops: a planner's fault, said as it is
   }
@@ -744,9 +739,8 @@ void TrajectoryGeneratorRos::diagnose(diagnostic_updater::DiagnosticStatusWrappe
   stat.add("last event", last_event_);
   stat.add("program plans made", plans_made_);
   stat.add("program plans late (stopped for)", plans_late_);
-  if (contour_ && !contour_->lines.empty()) {
-    const std::size_t seg = contour_->programSegment();
-    stat.add("program line", contour_->where(contour_->lines[seg], contour_->files[seg]));
+  if (contour_ && !contour_->sources.empty()) {
+    stat.add("program line", contour_->where(contour_->source()));
     stat.add("program done [%]", 100.0 * doneShare(*contour_));
     stat.add("program segments read", contour_->moves_read);
     stat.add("paused", contour_->runner->paused()

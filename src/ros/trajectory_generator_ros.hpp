@@ -94,11 +94,14 @@ class TrajectoryGeneratorRos {
     std::uint32_t id = 0;
     std::uint64_t start_cycle = 0;
     std::shared_ptr<ProgramFeed> feed;  // a program's
-    // A program's lines, files and G64 P [m] (0: none, or not G64) per segment, from segment
-    // `first`: of the plans made and not yet run.
-    std::deque<int> lines;
-    std::deque<std::uint32_t> files;
-    std::deque<double> tolerances;
+    // Where a program's segment comes from: its line, in which of file_names, its G64 P [m] (0:
+    // none, or not G64). One per segment from segment `first`: of the plans made and not yet run.
+    struct Source {
+      int line;
+      std::uint32_t file;
+      double tolerance;
+    };
+    std::deque<Source> sources;
     std::size_t first = 0;
     std::vector<std::string> file_names = {""};  // "": the program's; a subroutine's
     std::size_t moves_read = 0;                  // a program's segments read so far
@@ -109,11 +112,12 @@ class TrajectoryGeneratorRos {
     std::optional<TrajectoryRunner::NextPlan> requested;  // the plan asked of the planner
     std::string failed;       // the planner's error: the contour stops at the end of its plans
     std::size_t starved = 0;  // the runner's count of plans that came late, seen
-    // A program's segment in execution (the last known once all have run), for its line and file.
-    std::size_t programSegment() const {
-      return std::clamp(runner->segment(), first, first + lines.size() - 1) - first;
+    // The source of a program's segment in execution (the last known once all have run).
+    const Source& source() const {
+      return sources[std::clamp(runner->segment(), first, first + sources.size() - 1) - first];
     }
     // "line 3", or "line 3 of square.ngc" for a subroutine's file.
+    std::string where(const Source& s) const { return where(s.line, s.file); }
     std::string where(int line, std::uint32_t file) const {
       const std::string& f = file < file_names.size() ? file_names[file] : file_names.at(0);
       return "line " + std::to_string(line) + (f.empty() ? "" : " of " + f);
@@ -161,6 +165,9 @@ class TrajectoryGeneratorRos {
   // the machine's axes or travel.
   void takePlan(Contour& c, const Trajectory& plan, std::size_t first_segment,
                 PartProgram& read) const;
+  // The runner holds at the program's pauses read so far (M0, M1 while ~optional_stop); throws
+  // DesignError for one where the path does not stop.
+  void holdAtPauses(Contour& c) const;
   // Offers the planner's next plan to the runner and asks for the one after; in lockstep waits for
   // it (mutex_ held in `lock`, released while it waits).
   void feedPlans(std::unique_lock<std::mutex>& lock);
