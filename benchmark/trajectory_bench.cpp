@@ -19,6 +19,7 @@
 #include <iomanip>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "pmfbc_motion/config/trajectory_config.hpp"
@@ -136,8 +137,7 @@ void chainRow(
         plan_from) {
   const double before = peakMemory();
   const auto t0 = std::chrono::steady_clock::now();
-  std::shared_ptr<const Trajectory> plan =
-      plan_from(TrajectoryRunner::NextPlan{0, 0.0, 0.0, Eigen::Vector3d::Zero()});
+  std::shared_ptr<const Trajectory> plan = plan_from(TrajectoryRunner::NextPlan{0, 0.0, 0.0});
   const double first = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::size_t base = 0, plans = 1, held = path.held();
   std::size_t uncut = 0;  // plans that stop at their end (no joint final in the window)
@@ -145,9 +145,8 @@ void chainRow(
     const auto& cut = plan->cut();
     uncut += cut ? 0 : 1;
     const TrajectoryRunner::NextPlan next =
-        cut ? TrajectoryRunner::NextPlan{base + cut->segment, cut->speed, cut->trim, cut->resume}
-            : TrajectoryRunner::NextPlan{base + plan->segments().size(), 0.0, 0.0,
-                                         Eigen::Vector3d::Zero()};
+        cut ? TrajectoryRunner::NextPlan{base + cut->segment, cut->speed, cut->trim}
+            : TrajectoryRunner::NextPlan{base + plan->segments().size(), 0.0, 0.0};
     base = next.segment;
     plan = plan_from(next);
     ++plans;
@@ -156,6 +155,34 @@ void chainRow(
   const double all = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("| %s | %zu | %.3f | %.2f | %.0f | %zu (%zu stop) | %zu | %.1f |\n", what, n, first,
               all, static_cast<double>(n) / all, plans, uncut, held, peakMemory() - before);
+}
+
+// As CAM posts a contour: lines meeting arcs at corners of 6 deg, arcs meeting arcs at corners
+// of 5 deg and in S-bends (tangent, the curvature reverses), six times round.
+std::vector<Segment> arcsAndCorners() {
+  std::vector<Segment> path;
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  double h = 0.0;
+  const auto arc = [&](double turn, double r, double sweep, bool ccw) {
+    const double d = h + turn;
+    const Eigen::Vector3d left(-std::sin(d), std::cos(d), 0.0);
+    path.push_back(Segment::arc(at, at + (ccw ? r : -r) * left, sweep, ccw, Plane::kXY));
+  };
+  for (int i = 0; i < 6; ++i) {
+    path.push_back(
+        Segment::line(at, at + 0.004 * Eigen::Vector3d(std::cos(h + 0.1), std::sin(h + 0.1), 0)));
+    for (const auto& [turn, r, sweep, ccw] :
+         {std::tuple{0.1, 0.008, 0.5, true}, {0.0, 0.004, 0.4, false}, {-0.08, 0.006, 0.6, true}}) {
+      at = path.back().end();
+      const Eigen::Vector3d t = path.back().tangent(path.back().length());
+      h = std::atan2(t.y(), t.x());
+      arc(turn, r, sweep, ccw);
+    }
+    at = path.back().end();
+    const Eigen::Vector3d t = path.back().tangent(path.back().length());
+    h = std::atan2(t.y(), t.x());
+  }
+  return path;
 }
 
 struct Figures {
@@ -228,6 +255,8 @@ int main(int argc, char** argv) {
                    0.05,
                    1e-5,
                    {}});
+  cases.push_back(
+      {"lines and arcs at 5-6 deg corners and S-bends, F5000", arcsAndCorners(), f5000, 1e-5, {}});
 
   std::printf(
       "| path | segments | G64 P [mm] | ideal [s] | G61.1 [s] | G64 [s] | G64 / ideal | pieces "

@@ -5,6 +5,7 @@
 
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/path/golden_section.hpp"
+#include "pmfbc_motion/path/segment.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -27,6 +28,31 @@ CornerBlend::CornerBlend(const Eigen::Vector3d& corner, const Eigen::Vector3d& i
     throw DesignError("corner blend: the lines must turn by more than 0 and less than pi");
   p_ = {corner - reach * in,        corner - 0.6 * reach * in,  corner - 0.2 * reach * in,
         corner + 0.2 * reach * out, corner + 0.6 * reach * out, corner + reach * out};
+  tabulate();
+}
+
+// A quintic Bezier curve B(u) with B'(0) = d t0 and B''(0) = d^2 k0 (d = 2 reach) has its
+// curvature vector k0 at u = 0: P1 = P0 + d t0 / 5, P2 = P0 + 2 d t0 / 5 + d^2 k0 / 20; the same
+// backwards from P5.
+CornerBlend::CornerBlend(const BlendEnd& from, const BlendEnd& to, double reach) {
+  for (const BlendEnd* e : {&from, &to})
+    if (!e->point.allFinite() || !e->tangent.allFinite() || !e->curvature.allFinite())
+      throw DesignError("corner blend: a non-finite end point, tangent or curvature");
+  if (!(reach > 0.0) || !std::isfinite(reach))
+    throw DesignError("corner blend: the reach must be finite and > 0");
+  if (!(from.tangent.dot(to.tangent) > -1.0 + 1e-12))
+    throw DesignError("corner blend: the path must not reverse");
+  const double d = 2.0 * reach;
+  p_ = {from.point,
+        from.point + 0.2 * d * from.tangent,
+        from.point + 0.4 * d * from.tangent + 0.05 * d * d * from.curvature,
+        to.point - 0.4 * d * to.tangent + 0.05 * d * d * to.curvature,
+        to.point - 0.2 * d * to.tangent,
+        to.point};
+  tabulate();
+}
+
+void CornerBlend::tabulate() {
   table_[0] = 0.0;
   for (int i = 0; i < kIntervals; ++i) {
     const double a = static_cast<double>(i) / kIntervals;
@@ -126,6 +152,25 @@ Eigen::Vector3d CornerBlend::closest(const Eigen::Vector3d& p) const {
   for (double u : {lo, hi, 0.5 * (lo + hi)})
     if (f(u) < (out - p).squaredNorm()) out = at(u);
   return out;
+}
+
+double CornerBlend::deviation(const Segment& before, const Segment& after) const {
+  const auto away = [&](double u) {
+    const Eigen::Vector3d q = at(u);
+    return std::min(before.distance(q), after.distance(q));
+  };
+  constexpr int kSamples = 64;
+  int far = 0;
+  double most = away(0.0);
+  for (int i = 1; i <= kSamples; ++i) {
+    const double d = away(static_cast<double>(i) / kSamples);
+    if (d > most) most = d, far = i;
+  }
+  const auto [lo, hi] =
+      goldenSection([&](double u) { return -away(u); }, std::max(0.0, (far - 1.0) / kSamples),
+                    std::min(1.0, (far + 1.0) / kSamples));
+  for (double u : {lo, hi, 0.5 * (lo + hi)}) most = std::max(most, away(u));
+  return most;
 }
 
 void CornerBlend::bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {

@@ -53,9 +53,9 @@ std::shared_ptr<const Trajectory> PathStream::plan(const TrajectoryRunner::NextP
       modes.push_back(held_[i].mode);
     }
     dwells.push_back(more ? held_[n].dwell : dwell_after_);
-    auto plan = std::make_shared<const Trajectory>(
-        std::move(segments), std::move(feeds), limits_, ts_, std::move(dwells), std::move(modes),
-        PathContinuation{start.speed, more, start.trim, start.resume});
+    auto plan = std::make_shared<const Trajectory>(std::move(segments), std::move(feeds), limits_,
+                                                   ts_, std::move(dwells), std::move(modes),
+                                                   PathContinuation{start.speed, more, start.trim});
     if (!more || plan->cut() || windowFor(from) >= max_window_) return plan;
     grown_ = std::min(2 * windowFor(from), max_window_);  // no joint final: look further ahead
     grown_from_ = from;

@@ -54,6 +54,7 @@ Segment Segment::arc(const Eigen::Vector3d& start, const Eigen::Vector3d& center
   s.arc_ = true;
   s.origin_ = center;
   s.center_ = center;
+  s.start_ = start;
   s.radius_ = radius;
   s.sweep_ = sweep;
   s.ccw_ = ccw;
@@ -84,12 +85,25 @@ Segment Segment::blend(const CornerBlend& blend) {
   return s;
 }
 
+Segment Segment::part(double from, double to) const {
+  if (blend_) throw DesignError("segment: a part of a blend");
+  if (!(from >= 0.0) || !(to > from) || !(to <= length_))
+    throw DesignError("segment: a part must lie within the segment and be longer than 0");
+  if (!arc_) return line(point(from), point(to));
+  const double a = angleAt(from);
+  const double b = to >= length_ ? sweep_ : angleAt(to);
+  const Eigen::Vector3d center =
+      rise_ == 0.0 ? center_ : Eigen::Vector3d(center_ + (a / sweep_) * rise_ * n_);
+  return arc(point(from), center, b - a, ccw_, plane_, point(to), rise_ * (b - a) / sweep_);
+}
+
 double Segment::angleAt(double s) const {
   return rise_ == 0.0 ? s / radius_ : s / length_ * sweep_;
 }
 
 Eigen::Vector3d Segment::point(double s) const {
   if (s >= length_) return end_;
+  if (arc_ && s <= 0.0) return start_;
   if (blend_) return blend_->point(s);
   s = std::clamp(s, 0.0, length_);
   if (!arc_) return origin_ + s * u_;

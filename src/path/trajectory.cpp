@@ -134,8 +134,7 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
       ts_(sample_time),
       entry_speed_(continuation.entry_speed),
       more_(continuation.more),
-      trim_(continuation.trim),
-      resume_(continuation.resume) {
+      trim_(continuation.trim) {
   if (segments_.empty()) throw DesignError("trajectory: no segments");
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw DesignError("trajectory: sample_time must be > 0");
@@ -156,9 +155,6 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
   if (!(entry_speed_ >= 0.0) || !std::isfinite(entry_speed_) ||
       (entry_speed_ > 0.0 && dwells_.front() > 0.0))
     throw DesignError("trajectory: the entry speed must be finite, >= 0, and 0 before a dwell");
-  if (!(trim_ >= 0.0) || !(trim_ < segments_.front().length()) || !resume_.allFinite() ||
-      (trim_ > 0.0 && segments_.front().isArc()))
-    throw DesignError("trajectory: a trim must be finite, >= 0, within a first segment (a line)");
   ends_.push_back(0.0);
   for (std::size_t i = 0; i < n; ++i) {
     ends_.push_back(ends_.back() + segments_[i].length());
@@ -170,6 +166,8 @@ Trajectory::Trajectory(std::vector<Segment> segments, std::vector<double> feeds,
     if (modes[i].path == PathMode::kContinuous && feeds[i] == feeds[i + 1] && dwells_[i + 1] == 0.0)
       merge[i] = modes[i].naivecam_tolerance;
   pieces_ = mergeNaiveCam(segments_, merge);
+  if (!(trim_ >= 0.0) || !(trim_ < pieces_.front().segment.length()))
+    throw DesignError("trajectory: a trim must be finite, >= 0 and within the first piece");
   for (const PathPiece& p : pieces_)
     spans_.push_back(Span{ends_[p.first], ends_[p.last + 1], dwells_[p.first], feeds[p.first],
                           modes[p.last].path == PathMode::kExactStop || dwells_[p.last + 1] > 0.0});
@@ -265,16 +263,67 @@ double Trajectory::jointSpeed(const Segment& a, const Segment& b, const PathLimi
   return v < least * ts_ * ts_ ? 0.0 : v;
 }
 
-// G64 P: a corner between two lines that would slow the feed gets a blend within P (reaching at
-// most all that is left of the line before it and half of the line after it) where the blend
-// saves time: the ramps down to its speed and back lose less than the ramps to the corner's speed
-// by more than the blend's length costs at its speed. A sharp corner at a small P is faster
-// stopped (the blend is short but slow), a shallow one blended.
+namespace {
+
+// The most a blend may take of a segment besides what is left of it: a quarter turn of an arc
+// (further the quintic cannot follow it within any useful tolerance).
+double arcReach(const Segment& s) {
+  return s.isArc() ? 0.5 * M_PI * s.length() / s.sweep() : std::numeric_limits<double>::infinity();
+}
+
+BlendEnd blendEnd(const Segment& s, double at) {
+  return BlendEnd{s.point(at), s.tangent(at), s.curvature(at)};
+}
+
+CornerBlend blendAt(const Segment& a, const Segment& b, double reach) {
+  return CornerBlend(blendEnd(a, a.length() - reach), blendEnd(b, reach), reach);
+}
+
+// The blend of the corner between a and b that takes at most `most` of either and stays within
+// `tolerance` of them, and its reach. Between lines the reach follows from the turn; with an arc
+// the deviation is measured: the largest reach found to keep it (halving from `most` until one
+// does, then bisecting in ratio to 1 %). Empty when none longer than 1 nm does.
+struct Blend {
+  CornerBlend curve;
+  double reach;
+};
+std::optional<Blend> blendWithin(const Segment& a, const Segment& b, double most, double tolerance,
+                                 double turn) {
+  if (!a.isArc() && !b.isArc()) {
+    const double reach = std::min(CornerBlend::reachFor(tolerance, turn), most);
+    if (!(reach > 1e-9)) return std::nullopt;
+    return Blend{blendAt(a, b, reach), reach};
+  }
+  const auto fits = [&](double reach) { return blendAt(a, b, reach).deviation(a, b) <= tolerance; };
+  double hi = most;
+  if (fits(hi)) return Blend{blendAt(a, b, hi), hi};
+  double lo = turn > 0.0 ? std::min(CornerBlend::reachFor(tolerance, turn), 0.5 * hi) : 0.5 * hi;
+  while (!fits(lo)) {
+    hi = lo;
+    lo *= 0.5;
+    if (lo < 1e-9) return std::nullopt;
+  }
+  while (hi > 1.01 * lo) {
+    const double mid = std::sqrt(lo * hi);
+    (fits(mid) ? lo : hi) = mid;
+  }
+  return Blend{blendAt(a, b, lo), lo};
+}
+
+}  // namespace
+
+// G64 P: a corner that would slow the feed gets a blend within P (reaching at most all that is
+// left of the segment before it and half of the one after it, a quarter turn of an arc) where the
+// blend saves time: the ramps down to its speed and back lose less than the ramps to the corner's
+// speed by more than the blend's length costs at its speed, and it runs at least 10 % faster than
+// the corner (the estimate leaves out the moves around it), both bounded by a stop at the end of
+// the piece after it. A sharp corner at a small P is faster stopped (the blend is short but slow),
+// a shallow one blended. The pieces it joins are cut back to where it leaves and joins them
+// (Segment::part: the same points exactly).
 void Trajectory::blendCorners(const PathLimits& limits, const std::vector<SegmentMode>& modes) {
   std::vector<PathPiece> pieces;
   std::vector<Span> spans;
-  double trim = trim_;               // of the present piece's start, by the blend before it
-  Eigen::Vector3d resume = resume_;  // where that blend ends
+  double trim = trim_;  // of the present piece's start, by the blend before it
   for (std::size_t p = 0; p < pieces_.size(); ++p) {
     const PathPiece& piece = pieces_[p];
     const Span& span = spans_[p];
@@ -283,35 +332,45 @@ void Trajectory::blendCorners(const PathLimits& limits, const std::vector<Segmen
     double reach = 0.0;
     const SegmentMode& mode = modes[piece.last];
     if (p + 1 < pieces_.size() && !span.stop_after && mode.path == PathMode::kContinuous &&
-        mode.tolerance > 0.0 && !a.isArc() && !pieces_[p + 1].segment.isArc()) {
+        mode.tolerance > 0.0) {
       const Segment& b = pieces_[p + 1].segment;
-      const Eigen::Vector3d in = a.tangent(0.0);
+      const Eigen::Vector3d in = a.tangent(a.length());
       const Eigen::Vector3d out = b.tangent(0.0);
       const double turn = std::atan2(in.cross(out).norm(), in.dot(out));
       const double feed = std::min(span.feed, spans_[p + 1].feed);
       const double corner = jointSpeed(a, b, limits);
-      const MotionLimits line = segmentLimits(a, feed, limits).motion;
-      const double cap = std::min(line.velocity, segmentLimits(b, feed, limits).motion.velocity);
-      reach = std::min(
-          {CornerBlend::reachFor(mode.tolerance, turn), a.length() - trim, 0.5 * b.length()});
-      if (corner < cap && turn < M_PI - 1e-6 && reach > 1e-9) {
-        Segment candidate = Segment::blend(CornerBlend(a.end(), in, out, reach));
-        const double through = segmentLimits(candidate, feed, limits).motion.velocity;
-        if (through > corner &&
-            rampLoss(cap, corner, line) >
-                rampLoss(cap, through, line) + candidate.length() * (1.0 / through - 1.0 / cap))
-          blend = candidate;
-      }
+      const MotionLimits before = segmentLimits(a, feed, limits).motion;
+      const double cap = std::min(before.velocity, segmentLimits(b, feed, limits).motion.velocity);
+      const double most = std::min({a.length() - trim, 0.5 * b.length(), arcReach(a), arcReach(b)});
+      if (corner < cap && turn < M_PI - 1e-6 && most > 1e-9)
+        if (const std::optional<Blend> c = blendWithin(a, b, most, mode.tolerance, turn)) {
+          Segment candidate = Segment::blend(c->curve);
+          // A piece after it that ends at rest bounds the speed at the corner (and the blend's):
+          // a stop programmed there or the program's end (a plan's last piece is uncertain when
+          // more follow, path_stream.hpp: left as it is).
+          const MotionLimits after = segmentLimits(b, feed, limits).motion;
+          const bool rest_after = (p + 2 == pieces_.size() && !more_) || spans_[p + 1].stop_after;
+          const auto bound = [&](double v, double cut) {
+            return rest_after ? std::min(v, reachable(0.0, b.length() - cut, after)) : v;
+          };
+          const double at_corner = bound(corner, 0.0);
+          const double through =
+              bound(segmentLimits(candidate, feed, limits).motion.velocity, c->reach);
+          if (through > 1.1 * at_corner &&
+              rampLoss(cap, at_corner, before) >
+                  rampLoss(cap, through, before) +
+                      candidate.length() * (1.0 / through - 1.0 / cap)) {
+            blend = candidate;
+            reach = c->reach;
+          }
+        }
     }
-    if (!blend) reach = 0.0;
     const double scale = (span.to - span.from) / a.length();  // programmed per run length
     if (trim == 0.0 && reach == 0.0) {
       pieces.push_back(piece);
       spans.push_back(span);
     } else if (a.length() - trim - reach > 1e-12) {
-      const Eigen::Vector3d end = blend ? blend->start() : a.end();
-      pieces.push_back(
-          PathPiece{Segment::line(trim > 0.0 ? resume : a.start(), end), piece.first, piece.last});
+      pieces.push_back(PathPiece{a.part(trim, a.length() - reach), piece.first, piece.last, trim});
       Span s = span;
       s.from += trim * scale;
       s.to -= reach * scale;
@@ -325,7 +384,6 @@ void Trajectory::blendCorners(const PathLimits& limits, const std::vector<Segmen
       spans.push_back(Span{span.to - reach * scale, span.to + reach * next_scale, 0.0,
                            std::min(span.feed, next.feed), false});
       trim = reach;
-      resume = blend->end();
     }
   }
   pieces_ = std::move(pieces);
@@ -399,7 +457,7 @@ void Trajectory::planMoves(const PathLimits& limits) {
 // exit speed of the move before those lies anywhere between 0 and its own cap. A joint whose
 // backward speed is the same from both ends of that range does not depend on what follows (the
 // backward pass is monotone, the forward pass does not look ahead); the last such joint before a
-// piece that is not a blend (a segment's start, or a line's where a blend before it ends) is the
+// piece that is not a blend (a segment's start, or a piece's where a blend before it ends) is the
 // cut.
 void Trajectory::findCut(const std::vector<double>& caps) {
   const std::size_t pieces = pieces_.size();
@@ -414,14 +472,10 @@ void Trajectory::findCut(const std::vector<double>& caps) {
     const MotionLimits& l = moves_[m + 1].motion;
     lo = std::min(caps[m], reachable(lo, moves_[m + 1].length, l));
     hi = std::min(caps[m], reachable(hi, moves_[m + 1].length, l));
-    const PathPiece& before = pieces_[moves_[m].last_piece];
     const PathPiece& after = pieces_[moves_[m + 1].first_piece];
     if (lo == hi && !after.segment.isBlend()) {
       // After a blend the line starts where the blend ends; else at its programmed start.
-      const double trim = before.segment.isBlend()
-                              ? (after.segment.start() - segments_[after.first].start()).norm()
-                              : 0.0;
-      cut_ = Cut{m + 1, after.first, moves_[m].exit_speed, trim, after.segment.start()};
+      cut_ = Cut{m + 1, after.first, moves_[m].exit_speed, after.trim};
       return;
     }
   }
@@ -604,9 +658,8 @@ void TrajectoryRunner::pauseBefore(std::size_t segment) {
 std::optional<TrajectoryRunner::NextPlan> TrajectoryRunner::wanted() const {
   if (next_ || !plan_->more()) return std::nullopt;
   const std::optional<Trajectory::Cut>& cut = plan_->cut();
-  if (cut && !past_cut_)
-    return NextPlan{segment_base_ + cut->segment, cut->speed, cut->trim, cut->resume};
-  return NextPlan{segment_base_ + plan_->segments_.size(), 0.0, 0.0, Eigen::Vector3d::Zero()};
+  if (cut && !past_cut_) return NextPlan{segment_base_ + cut->segment, cut->speed, cut->trim};
+  return NextPlan{segment_base_ + plan_->segments_.size(), 0.0, 0.0};
 }
 
 bool TrajectoryRunner::offer(std::shared_ptr<const Trajectory> next, std::size_t first_segment) {

@@ -363,6 +363,105 @@ TEST(LookAhead, APolygonsCornersAreBlendedWithinP) {
   EXPECT_GT(path.duration(), 0.99 * exact.duration());
 }
 
+// An arc from `start` along heading `h` [rad] in XY, turning left (ccw) or right.
+Segment arcAlong(const Eigen::Vector3d& start, double h, double r, double sweep, bool ccw) {
+  const Eigen::Vector3d left(-std::sin(h), std::cos(h), 0.0);
+  return Segment::arc(start, start + (ccw ? r : -r) * left, sweep, ccw, Plane::kXY);
+}
+
+double headingAtEnd(const Segment& s) {
+  const Eigen::Vector3d t = s.tangent(s.length());
+  return std::atan2(t.y(), t.x());
+}
+
+// At a corner with an arc the blend leaves and joins each segment with its tangent and curvature
+// vector (G2), and its deviation is the farthest any point of it lies from the nearer of the two.
+TEST(LookAhead, ABlendAtAnArcGoesOnFromItsCurvatureWithinItsDeviation) {
+  const Segment arc = arcAlong(Eigen::Vector3d(0.01, 0.0, 0.0), 0.4, 0.005, 1.0, true);
+  const std::vector<std::pair<Segment, Segment>> corners = {
+      {arc, Segment::line(arc.end(),
+                          arc.end() + 0.005 * Eigen::Vector3d(std::cos(1.7), std::sin(1.7), 0.0))},
+      {arc, arcAlong(arc.end(), headingAtEnd(arc), 0.003, 1.0, false)},  // S-bend, tangent
+      {Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.01, 0.0, 0.0)), arc}};
+  for (const auto& [a, b] : corners) {
+    const double reach = 3e-4;
+    const double back = a.length() - reach;
+    const CornerBlend c({a.point(back), a.tangent(back), a.curvature(back)},
+                        {b.point(reach), b.tangent(reach), b.curvature(reach)}, reach);
+    EXPECT_EQ(c.start(), a.point(back));
+    EXPECT_EQ(c.end(), b.point(reach));
+    EXPECT_LT((c.tangent(0.0) - a.tangent(back)).norm(), 1e-12);
+    EXPECT_LT((c.tangent(c.length()) - b.tangent(reach)).norm(), 1e-12);
+    EXPECT_LT((c.curvature(0.0) - a.curvature(back)).norm(), 1e-6) << "of 200 or 333 1/m";
+    EXPECT_LT((c.curvature(c.length()) - b.curvature(reach)).norm(), 1e-6);
+    // Against 20,000 samples: where the nearer segment changes the distance has a kink, which the
+    // samples miss by up to their spacing (the distance changes by at most 1 per m along it).
+    double brute = 0.0;
+    for (int k = 0; k <= 20000; ++k) {
+      const Eigen::Vector3d q = c.point(c.length() * k / 2e4);
+      brute = std::max(brute, std::min(a.distance(q), b.distance(q)));
+    }
+    EXPECT_GE(c.deviation(a, b), brute - 1e-15);
+    EXPECT_LE(c.deviation(a, b), brute + c.length() / 2e4);
+    EXPECT_GT(brute, 1e-7);
+  }
+  const BlendEnd e{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero()};
+  BlendEnd back = e;
+  back.tangent = -e.tangent;
+  back.point = Eigen::Vector3d(0.001, 0.0, 0.0);
+  EXPECT_THROW(CornerBlend(e, back, 1e-4), DesignError) << "a reversal";
+  back.tangent = Eigen::Vector3d::UnitY();
+  EXPECT_THROW(CornerBlend(e, back, 0.0), DesignError);
+  back.curvature = Eigen::Vector3d(std::nan(""), 0.0, 0.0);
+  EXPECT_THROW(CornerBlend(e, back, 1e-4), DesignError);
+}
+
+// A contour as CAM posts it: lines meeting arcs at corners, arcs meeting arcs at corners and in
+// S-bends (tangent, the curvature reverses), six times round. Under G64 P every such joint is
+// blended within P (the deviation from the programmed path on every sample), faster than G61, the
+// tangential jerk, the axis limits and a jerk per axis on every sample, exactly on the end.
+TEST(LookAhead, CornersWithArcsAreBlendedWithinP) {
+  std::vector<Segment> path;
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  double h = 0.0;
+  const auto add = [&](const Segment& s) {
+    path.push_back(s);
+    at = s.end();
+    h = headingAtEnd(s);
+  };
+  for (int i = 0; i < 6; ++i) {
+    add(Segment::line(at, at + 0.004 * Eigen::Vector3d(std::cos(h + 0.1), std::sin(h + 0.1), 0)));
+    add(arcAlong(at, h + 0.1, 0.008, 0.5, true));   // a corner into an arc
+    add(arcAlong(at, h, 0.004, 0.4, false));        // an S-bend
+    add(arcAlong(at, h - 0.08, 0.006, 0.6, true));  // an arc-arc corner
+  }
+  const std::vector<double> feeds(path.size(), kFeed);
+  const double p = 1e-5;
+  PathLimits l = machine();
+  l.axis_jerk = Eigen::Vector3d::Constant(100.0);
+  const Trajectory blended(path, feeds, l, kTs, {}, modes(path.size(), PathMode::kContinuous, p));
+  const Trajectory exact_path(path, feeds, l, kTs, {}, modes(path.size(), PathMode::kExactPath));
+  std::size_t blends = 0;
+  for (const PathPiece& piece : blended.pieces()) blends += piece.segment.isBlend() ? 1 : 0;
+  EXPECT_EQ(blends, path.size() - 1) << "every joint but the path's end";
+  EXPECT_EQ(blended.stops(), 1u);
+  EXPECT_LT(blended.duration(), 0.9 * exact_path.duration());
+  const Samples x = run(blended, {}, true);
+  double deviation = 0.0;
+  for (const Eigen::Vector3d& q : x.p) deviation = std::max(deviation, distanceToPath(path, q));
+  EXPECT_LE(deviation, p * (1.0 + 1e-6));
+  EXPECT_GT(deviation, 0.5 * p) << "the blends use their tolerance";
+  const Peaks peak = peaks(x.p);
+  EXPECT_LE(peak.jerk, 20.0 * 1.01);
+  expectAxisLimits(peak, l);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(peak.axis_jerk[i], 100.0 * (1.0 + 1e-6)) << "axis " << i;
+  EXPECT_EQ(x.p.back(), path.back().end());
+  for (std::size_t k = 1; k < x.s.size(); ++k) {
+    ASSERT_GE(x.s[k], x.s[k - 1]) << "cycle " << k;
+    ASSERT_GE(x.segment[k], x.segment[k - 1]) << "cycle " << k;
+  }
+}
+
 TEST(LookAhead, OverridesAndAFeedHoldOnAContinuousPathKeepTheLimitsAndEndOnTheEnd) {
   const std::vector<Segment> chords = chordedCircle();
   for (const Trajectory& tr :
@@ -405,8 +504,8 @@ TEST(LookAhead, PausesOnlyWhereThePathStops) {
 }
 
 // Random chains of lines and arcs, tangent or turning by up to 3 degrees, under random modes and
-// overrides (every other one with a jerk per axis): every sample within the axis limits, progress
-// monotone, exactly on the end.
+// overrides (every other one with a jerk per axis): every sample within the axis limits and within
+// P and Q of the programmed path, progress monotone, exactly on the end.
 TEST(LookAhead, RandomPathsKeepTheAxisLimitsAndEndOnTheEnd) {
   std::mt19937 rng(26);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -455,6 +554,9 @@ TEST(LookAhead, RandomPathsKeepTheAxisLimitsAndEndOnTheEnd) {
         if (k == when) r.setOverride(scale);
     });
     EXPECT_EQ(x.p.back(), segs.back().end());
+    double deviation = 0.0;
+    for (const Eigen::Vector3d& q : x.p) deviation = std::max(deviation, distanceToPath(segs, q));
+    EXPECT_LE(deviation, (1e-5 + 1e-6) * (1.0 + 1e-6)) << "within P and Q of the program";
     const Peaks p = peaks(x.p);
     expectAxisLimits(p, l);
     if (trial % 2 == 1) {

@@ -143,6 +143,37 @@ TEST(Path, HelixPointsTangentBoundsAndDistance) {
                DesignError);
 }
 
+// A part of a line, an arc or a helix runs over the same points as the segment between its ends
+// (to rounding), starts and ends on them exactly, and keeps the programmed end point.
+TEST(Path, APartOfASegmentIsTheSegmentBetweenItsEnds) {
+  const Eigen::Vector3d s0(0.01, 0.002, 0.0);
+  const std::vector<Segment> whole = {
+      Segment::line(s0, Eigen::Vector3d(0.03, -0.01, 0.004)),
+      Segment::arc(s0, Eigen::Vector3d(0.0, 0.002, 0.0), 1.2, true, Plane::kXY),
+      Segment::arc(s0, Eigen::Vector3d(0.0, 0.002, 0.0), 2.0 * M_PI, false, Plane::kXY),
+      Segment::arc(Eigen::Vector3d(0.01, 0.0, 0.0), Eigen::Vector3d::Zero(), 4.0, false, Plane::kZX,
+                   std::nullopt, -0.003)};
+  for (const Segment& w : whole) {
+    SCOPED_TRACE(w.isArc() ? "arc" : "line");
+    for (const auto& [from, to] : {std::pair{0.0, 0.3}, {0.25, 0.75}, {0.6, 1.0}}) {
+      const Segment p = w.part(from * w.length(), to * w.length());
+      EXPECT_EQ(p.isArc(), w.isArc());
+      EXPECT_EQ(p.start(), w.point(from * w.length()));
+      EXPECT_EQ(p.end(), to == 1.0 ? w.end() : w.point(to * w.length()));
+      EXPECT_NEAR(p.length(), (to - from) * w.length(), 1e-15);
+      for (int i = 0; i <= 50; ++i) {
+        const double s = p.length() * i / 50.0;
+        EXPECT_LT((p.point(s) - w.point(from * w.length() + s)).norm(), 1e-15);
+        EXPECT_LT((p.tangent(s) - w.tangent(from * w.length() + s)).norm(), 1e-12);
+        EXPECT_LT((p.curvature(s) - w.curvature(from * w.length() + s)).norm(), 1e-9);
+      }
+    }
+    EXPECT_THROW(w.part(0.5 * w.length(), 0.5 * w.length()), DesignError);
+    EXPECT_THROW(w.part(0.0, 1.5 * w.length()), DesignError);
+    EXPECT_THROW(w.part(-1e-3, 0.5 * w.length()), DesignError);
+  }
+}
+
 // An arc's box includes its extremes between the end points; a path leaving the travel is found
 // with its segment, and an axis that starts outside may come back in but not go further out.
 TEST(Path, BoundsAndTheTravel) {

@@ -44,8 +44,24 @@ struct Program {
   }
 };
 
+// Heading `turn` [rad] away from the path's end direction, in XY.
+Eigen::Vector3d headingOff(const Program& p, double turn) {
+  const Segment& s = p.segments.back();
+  const Eigen::Vector3d t = s.tangent(s.length());
+  const double h = std::atan2(t.y(), t.x()) + turn;
+  return Eigen::Vector3d(std::cos(h), std::sin(h), 0.0);
+}
+
+// From the path's end along `t`, an arc of radius r to the left (ccw) or right.
+Segment arcFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& t, double r, double sweep,
+                bool ccw) {
+  const Eigen::Vector3d left(-t.y(), t.x(), 0.0);
+  return Segment::arc(start, start + (ccw ? r : -r) * left, sweep, ccw, Plane::kXY);
+}
+
 // What a CAM post writes: chorded arcs (merged within Q), polygon corners (blended within P),
-// short zig-zags, a true arc, an exact stop with a dwell and a stretch under G61.
+// arcs joined to lines at corners and to each other in an S-bend (blended within P), short
+// zig-zags, a true arc, an exact stop with a dwell and a stretch under G61.
 Program mixed(int repeats) {
   const SegmentMode g64{PathMode::kContinuous, 1e-5, 1e-6};
   const SegmentMode g61{PathMode::kExactPath, 0.0, 0.0};
@@ -69,6 +85,10 @@ Program mixed(int repeats) {
       p.add(Segment::line(p.end(), p.end() + 1e-3 * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0)),
             kFeed, g64);
     }
+    // A corner into an arc, an S-bend (tangent, the curvature reverses), a corner out of it.
+    p.add(arcFrom(p.end(), headingOff(p, 0.25), 0.003, 0.6, true), kFeed, g64);
+    p.add(arcFrom(p.end(), headingOff(p, 0.0), 0.002, 0.8, false), kFeed, g64);
+    p.add(Segment::line(p.end(), p.end() + 1e-3 * headingOff(p, -0.35)), kFeed, g64);
     // Random short moves under G61, one of them in Z.
     for (int i = 0; i < 20; ++i)
       p.add(Segment::line(p.end(),
@@ -117,6 +137,7 @@ struct Streamed {
   std::vector<std::size_t> segment;
   std::size_t plans = 1, cuts = 0, starved = 0;
   std::size_t max_held = 0;
+  std::size_t arc_trims = 0;  // plans that start into an arc a blend before them trimmed
 };
 
 // A planner reading a program: it pushes only what the next plan needs.
@@ -146,7 +167,7 @@ Streamed streamed(const Program& p, std::size_t window, std::size_t max_window =
   Feeder feed(p, window, max_window);
   PathStream& stream = feed.stream;
   const auto plan = [&](const TrajectoryRunner::NextPlan& start) { return feed.plan(start); };
-  const TrajectoryRunner::NextPlan start{0, 0.0, 0.0, Eigen::Vector3d::Zero()};
+  const TrajectoryRunner::NextPlan start{0, 0.0, 0.0};
   Streamed out;
   auto first = plan(start);
   out.cuts += first->cut() ? 1 : 0;
@@ -172,6 +193,7 @@ Streamed streamed(const Program& p, std::size_t window, std::size_t max_window =
           EXPECT_EQ(r.segment(), next_from);
         }
         out.cuts += next->cut() ? 1 : 0;
+        out.arc_trims += w->trim > 0.0 && next->pieces().front().segment.isArc() ? 1 : 0;
         ++out.plans;
         next.reset();
       }
@@ -191,7 +213,7 @@ Streamed streamed(const Program& p, std::size_t window, std::size_t max_window =
 }
 
 TEST(PathStream, RunsAsTheWholeProgram) {
-  const Program p = mixed(6);  // 954 segments
+  const Program p = mixed(6);  // 972 segments
   const auto all = whole(p);
   TrajectoryRunner r(*all);
   std::vector<Eigen::Vector3d> ref;
@@ -217,6 +239,35 @@ TEST(PathStream, RunsAsTheWholeProgram) {
     EXPECT_LT(dp, 1e-12) << "window " << window;
     EXPECT_LT(ds, 1e-12) << "window " << window;
     EXPECT_LE(run.max_held, 4 * window + 1);  // 40 segments of 0.1 mm are within a stop: grown
+  }
+}
+
+// Scallops: arcs meeting at corners, each blended within P into the next, so that every cut is
+// into an arc the blend before it trimmed: the samples are the whole program's.
+TEST(PathStream, ArcsTrimmedByBlendsRunAsTheWholeProgram) {
+  const SegmentMode g64{PathMode::kContinuous, 1e-5, 0.0};
+  Program p;
+  p.add(Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(1e-3, 0.0, 0.0)), kFeed, g64);
+  for (int i = 0; i < 120; ++i)
+    p.add(arcFrom(p.end(), headingOff(p, i % 2 == 0 ? 0.1 : -0.1), 0.01, 0.3, i % 2 == 0), kFeed,
+          g64);
+  p.dwells.push_back(0.0);
+  const auto all = whole(p);
+  std::size_t blends = 0;
+  for (const PathPiece& piece : all->pieces()) blends += piece.segment.isBlend() ? 1 : 0;
+  EXPECT_EQ(blends, 120u) << "every corner";
+  TrajectoryRunner r(*all);
+  std::vector<Eigen::Vector3d> ref;
+  while (!r.done()) ref.push_back(r.next());
+  for (const std::size_t window : {10u, 25u}) {
+    const Streamed run = streamed(p, window);
+    ASSERT_EQ(run.segment.size(), ref.size()) << "window " << window;
+    EXPECT_EQ(run.cuts + 1, run.plans);
+    EXPECT_GT(run.arc_trims, 2u) << "window " << window;
+    double dp = 0.0;
+    for (std::size_t k = 0; k < ref.size(); ++k)
+      dp = std::max(dp, (run.x.p[k + 3] - ref[k]).norm());
+    EXPECT_LT(dp, 1e-12) << "window " << window;
   }
 }
 
@@ -270,7 +321,7 @@ TEST(PathStream, PausesInALaterPlan) {
   ASSERT_GT(held, 60u);
   Feeder feed(p, 60);
   const auto plan = [&](const TrajectoryRunner::NextPlan& start) { return feed.plan(start); };
-  const TrajectoryRunner::NextPlan start{0, 0.0, 0.0, Eigen::Vector3d::Zero()};
+  const TrajectoryRunner::NextPlan start{0, 0.0, 0.0};
   TrajectoryRunner r(plan(start));
   r.pauseBefore(held);
   EXPECT_THROW(r.pauseBefore(1), DesignError);  // the first plan runs through segment 1

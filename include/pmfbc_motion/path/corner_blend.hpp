@@ -1,10 +1,12 @@
-// A corner blend for G64 P: a quintic Bezier curve from the incoming line to the outgoing one,
-// its first three control points on the incoming line and its last three on the outgoing one, so
-// that position, direction and curvature (zero at both ends) go on smoothly from either line (G2):
-// the axes' acceleration has no step where the blend starts or ends. The control points lie at
-// L, 0.6 L and 0.2 L from the corner on either side (`reach` L); the middle of the blend passes
-// 0.375 sin(theta / 2) L from the corner for a turn by theta. Parametrised by arc length (a table
-// of Gauss-Legendre integrals, Newton's method within an interval), positions in m.
+// A corner blend for G64 P: a quintic Bezier curve from a point on the segment before the corner
+// to a point on the segment after it that matches each segment's position, direction and
+// curvature vector where it leaves or joins it (G2 Hermite): the axes' acceleration has no step
+// where the blend starts or ends. Its parametric speed at both ends is 2 L (`reach` L); between
+// lines the control points lie at L, 0.6 L and 0.2 L from the corner on either side, and the
+// middle of the blend passes 0.375 sin(theta / 2) L from the corner for a turn by theta; at a
+// corner with an arc the distance from the path is measured (deviation()). Parametrised by arc
+// length (a table of Gauss-Legendre integrals, Newton's method within an interval), positions in
+// m.
 #pragma once
 
 #include <Eigen/Dense>
@@ -12,14 +14,27 @@
 
 namespace pmfbc_motion {
 
+class Segment;
+
+// Where a blend leaves a segment or joins one.
+struct BlendEnd {
+  Eigen::Vector3d point;
+  Eigen::Vector3d tangent;    // unit, in the direction of travel
+  Eigen::Vector3d curvature;  // [1/m], perpendicular to the tangent (zero on a line)
+};
+
 class CornerBlend {
  public:
-  // `in` and `out` are the unit directions of the lines before and after the corner; they must
-  // turn by more than 0 and less than pi. Throws DesignError otherwise or for a reach that is not
+  // Between two lines through `corner`: `in` and `out` are their unit directions; they must turn
+  // by more than 0 and less than pi. Throws DesignError otherwise or for a reach that is not
   // finite and > 0.
   CornerBlend(const Eigen::Vector3d& corner, const Eigen::Vector3d& in, const Eigen::Vector3d& out,
               double reach);
-  // The reach whose blend passes `tolerance` from the corner at a turn by `turn` [rad].
+  // From `from` to `to`; the two tangents must not be opposite. Throws DesignError for that, a
+  // non-finite end or a reach that is not finite and > 0.
+  CornerBlend(const BlendEnd& from, const BlendEnd& to, double reach);
+  // The reach whose blend between lines passes `tolerance` from the corner at a turn by `turn`
+  // [rad].
   static double reachFor(double tolerance, double turn);
 
   double length() const { return table_.back(); }
@@ -31,9 +46,13 @@ class CornerBlend {
   Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
   // The box of the control points: the curve lies inside it (the convex hull's box).
   void bounds(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const;
+  // The largest distance of the curve from the nearer of two segments (the path it replaces):
+  // 64 samples, the farthest refined by golden-section search in its bracket.
+  double deviation(const Segment& before, const Segment& after) const;
 
  private:
   static constexpr int kIntervals = 32;
+  void tabulate();
   Eigen::Vector3d at(double u) const;
   Eigen::Vector3d first(double u) const;   // dB/du
   Eigen::Vector3d second(double u) const;  // d2B/du2

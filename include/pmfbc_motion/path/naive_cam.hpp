@@ -16,6 +16,7 @@ namespace pmfbc_motion {
 struct PathPiece {
   Segment segment;
   std::size_t first, last;  // the programmed segments it stands for
+  double trim = 0.0;        // [m] of the run the blend before it took (the planner's)
 };
 
 // `tolerance[i]` > 0: line i may be merged with segment i + 1 within that distance [m] (the

@@ -39,7 +39,7 @@ class PathStream {
   // feed, dwell or mode it refuses. plan(from): from rest at the segment's start.
   std::shared_ptr<const Trajectory> plan(const TrajectoryRunner::NextPlan& start);
   std::shared_ptr<const Trajectory> plan(std::size_t from) {
-    return plan(TrajectoryRunner::NextPlan{from, 0.0, 0.0, Eigen::Vector3d::Zero()});
+    return plan(TrajectoryRunner::NextPlan{from, 0.0, 0.0});
   }
 
  private:

@@ -31,6 +31,11 @@ class Segment {
                      const std::optional<Eigen::Vector3d>& end = std::nullopt, double rise = 0.0);
 
   static Segment blend(const CornerBlend& blend);
+  // The part between arc lengths from < to (0 <= from, to <= length()): a line, or an arc of the
+  // same circle (a helix: its share of the rise). It starts at point(from) and ends at point(to)
+  // exactly, so parts of one segment, and a blend that leaves or joins it there, meet without a
+  // gap. Throws DesignError on a blend or for an empty part.
+  Segment part(double from, double to) const;
 
   bool isArc() const { return arc_; }
   bool isBlend() const { return blend_ != nullptr; }
@@ -73,8 +78,9 @@ class Segment {
   bool ccw_ = true;
   Plane plane_ = Plane::kXY;
   double length_ = 0.0;
-  Eigen::Vector3d end_ = Eigen::Vector3d::Zero();  // exact: the programmed end point
-  std::shared_ptr<const CornerBlend> blend_;       // a blend: the curve
+  Eigen::Vector3d start_ = Eigen::Vector3d::Zero();  // arc, exact: the programmed start point
+  Eigen::Vector3d end_ = Eigen::Vector3d::Zero();    // exact: the programmed end point
+  std::shared_ptr<const CornerBlend> blend_;         // a blend: the curve
 };
 
 // Over a path of segments: the shortest distance from p, and the nearest point (exact).

@@ -6,9 +6,9 @@
 //
 // Each segment's end is run under its path mode (path_mode.hpp): exact stop ends at rest; exact
 // path and continuous go on through a joint at the speed the joint allows; continuous first
-// merges runs of short lines within Q (naive_cam.hpp) and blends corners between lines within P
-// where that saves time (corner_blend.hpp: G2, its speed capped by its curvature and the rate of
-// change of its curvature). A joint where the path turns by an angle
+// merges runs of short lines within Q (naive_cam.hpp) and blends corners within P where that
+// saves time (corner_blend.hpp: G2, between lines and arcs alike, its speed capped by its
+// curvature and the rate of change of its curvature). A joint where the path turns by an angle
 // theta, or its curvature changes by dk, allows at most the speed that changes the velocity by
 // jerk * Ts^2 and the acceleration by jerk * Ts within a cycle (the tangential jerk): the speed
 // v <= jerk Ts^2 / theta and v^2 <= jerk Ts / dk; below jerk Ts^2 (a turn of more than a radian)
@@ -22,8 +22,6 @@
 // segment as if the program ended there, and says up to which joint it is final (cut()): where no
 // segment after the window could change a speed, a merge or a blend. The runner goes on into the
 // next plan at that joint, so a program run in parts gives the samples of the whole.
-//
-// Not here: blends at corners with an arc.
 #pragma once
 
 #include <limits>
@@ -72,10 +70,9 @@ SegmentLimits segmentLimits(const Segment& segment, double feed, const PathLimit
 struct PathContinuation {
   double entry_speed = 0.0;  // [m/s] at the first segment's start (0: from rest)
   bool more = false;         // segments follow the last one: find the cut
-  // A blend before the first segment (a line) in the plan before: the line starts `trim` [m] in,
-  // at `resume`, where that blend ended.
+  // A blend before the first segment in the plan before: the first piece (the segment, or the
+  // naive-CAM run it starts) starts `trim` [m] in, where that blend ended.
   double trim = 0.0;
-  Eigen::Vector3d resume = Eigen::Vector3d::Zero();
 };
 
 class Trajectory {
@@ -126,14 +123,13 @@ class Trajectory {
   double distance(const Eigen::Vector3d& p) const;
   double entrySpeed() const { return entry_speed_; }
   // A plan with more segments after it: the last joint up to which it is final, the move that
-  // starts there (the next plan starts with `segment` at `speed`, `trim` into it at `resume` where
-  // a blend before it ends). Empty for the program's last plan, and for a plan no joint of which is
+  // starts there (the next plan starts with `segment` at `speed`, `trim` into it where a blend
+  // before it ends). Empty for the program's last plan, and for a plan no joint of which is
   // final (its window is within a stop of its end).
   struct Cut {
     std::size_t move, segment;
     double speed;
     double trim;
-    Eigen::Vector3d resume;
   };
   const std::optional<Cut>& cut() const { return cut_; }
   bool more() const { return more_; }
@@ -187,7 +183,6 @@ class Trajectory {
   double entry_speed_ = 0.0;
   bool more_ = false;
   double trim_ = 0.0;  // PathContinuation's
-  Eigen::Vector3d resume_ = Eigen::Vector3d::Zero();
   std::optional<Cut> cut_;
 };
 
@@ -233,7 +228,6 @@ class TrajectoryRunner {
     std::size_t segment;
     double speed;
     double trim;  // Trajectory::Cut's: where in the segment it starts
-    Eigen::Vector3d resume;
   };
   std::optional<NextPlan> wanted() const;
   // Takes `next`, the plan of the program's segments from `first_segment` on, if it starts where

@@ -31,7 +31,7 @@ class ProgramStream {
   // planner refuses.
   std::shared_ptr<const Trajectory> plan(const TrajectoryRunner::NextPlan& start);
   std::shared_ptr<const Trajectory> plan(std::size_t from) {
-    return plan(TrajectoryRunner::NextPlan{from, 0.0, 0.0, Eigen::Vector3d::Zero()});
+    return plan(TrajectoryRunner::NextPlan{from, 0.0, 0.0});
   }
   // The moves and events read since the last take (an event's before_move counts from the
   // program's first move), with every file name so far: for the caller's lines and events.
