@@ -49,6 +49,8 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/ddob_designer.cpp
   ${PMFBC_ROOT}/src/design/frequency_response.cpp
   ${PMFBC_ROOT}/src/design/minimal_realization.cpp
+  ${PMFBC_ROOT}/src/design/pid_ff.cpp
+  ${PMFBC_ROOT}/src/design/pid_ff_tuner.cpp
   ${PMFBC_ROOT}/src/design/pmfbc_designer.cpp
   ${PMFBC_ROOT}/src/design/polynomial.cpp
   ${PMFBC_ROOT}/src/design/stability_margins.cpp
@@ -71,6 +73,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/path/segment.cpp
   ${PMFBC_ROOT}/src/path/trajectory.cpp
   ${PMFBC_ROOT}/src/path/travel.cpp
+  ${PMFBC_ROOT}/src/plant/axis_trial.cpp
   ${PMFBC_ROOT}/src/plant/linear_axis.cpp
   ${PMFBC_ROOT}/src/plant/simulated_axis.cpp
 )
@@ -147,6 +150,7 @@ set(PMFBC_UNIT_TESTS
   test_simulated_axis
   test_cpu_latency_request
   test_paper_designs
+  test_pid_ff
   test_part_program
   test_program_stream
   test_identify

@@ -61,6 +61,14 @@ cases:
     alpha: [2.2e-5]
     ddob: {order: 5, cutoff: 500.0}
     zpetc: {terms: 1, band: 500.0}   # optimal ZPETC: one symmetric term fitted over [0, 500] rad/s
+  # The conventional baseline to compare with (not in the paper): pmfbc_design --config config/dyna1007.yaml --tune-pid --max-sensitivity 2
+  pid_ff:
+    description: LinuxCNC pid with velocity and acceleration feedforward, tuned for the fast circle at Ms <= 2
+    feedback: pid_ff
+    model: plant
+    pid:
+      x: {p: 146.807, i: 2601.37, ff1: 1.15586, ff2: 0.0104054}  # Ms 2.000, RMS tracking 1.521 um simulated
+      y: {p: 121.175, i: 3854.95, ff1: 1.13961, ff2: 0.00850216}  # Ms 2.000, RMS tracking 2.202 um simulated
 
 # The simulated machine (drive bridge, simulated backend). Velocities in m/s, positions in m.
 simulation:

@@ -56,6 +56,7 @@ void writeDesignYaml(std::ostream& out, const CellDesign& design, const std::str
     out << "  " << a.name << ":\n";
     out << "    feedback: " << tfYaml(a.feedback) << "\n";
     out << "    closed_loop: " << tfYaml(a.closed_loop) << "\n";
+    if (!a.feedforward.num().isZero()) out << "    feedforward: " << tfYaml(a.feedforward) << "\n";
     if (a.ddob) {
       out << "    ddob: {q_num: " << formatList(a.ddob->q.num().coefficients())
           << ", q_den: " << formatList(a.ddob->q.den().coefficients())

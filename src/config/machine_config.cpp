@@ -37,8 +37,8 @@ double readSampleTime(const Field& top) {
 }
 
 CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& machine) {
-  f.requireMap({"feedback", "model", "gains", "reference_axis", "reference_gain", "alpha", "ddob",
-                "zpetc", "description"});
+  f.requireMap({"feedback", "model", "gains", "reference_axis", "reference_gain", "alpha", "pid",
+                "ddob", "zpetc", "description"});
   CaseSpec spec;
   spec.name = name;
   const Field feedback = f["feedback"];
@@ -49,9 +49,11 @@ CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& m
     spec.feedback = FeedbackKind::kMatchedDcGain;
   } else if (kind == "pmfbc") {
     spec.feedback = FeedbackKind::kPmfbc;
+  } else if (kind == "pid_ff") {
+    spec.feedback = FeedbackKind::kPidFf;
   } else {
     feedback.fail("unknown feedback '" + kind +
-                  "' (expected proportional, matched_dc_gain, pmfbc)");
+                  "' (expected proportional, matched_dc_gain, pmfbc, pid_ff)");
   }
   spec.model = DesignModel::kNominal;
   if (f.has("model")) {
@@ -78,6 +80,37 @@ CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& m
     const Field ref = f["reference_axis"];
     spec.reference_axis = axis_index(ref, ref.text());
     spec.reference_gain = f["reference_gain"].positive();
+  }
+  if (spec.feedback == FeedbackKind::kPidFf) {
+    // LinuxCNC's pid gains per axis, in its units (design/pid_ff.hpp); a gain not given is 0.
+    const Field pid = f["pid"];
+    std::set<std::string> names(machine.axis_names.begin(), machine.axis_names.end());
+    pid.requireMap(names);
+    for (const std::string& axis : machine.axis_names) {
+      const Field a = pid[axis];
+      a.requireMap({"p", "i", "d", "ff0", "ff1", "ff2"});
+      const auto gain = [&a](const char* name) {
+        if (!a.has(name)) return 0.0;
+        const Field g = a[name];
+        const double v = g.number();
+        if (v < 0.0) {
+          std::ostringstream msg;
+          msg << "must be >= 0, got " << v;
+          g.fail(msg.str());
+        }
+        return v;
+      };
+      PidFfGains g;
+      g.p = a["p"].positive();
+      g.i = gain("i");
+      g.d = gain("d");
+      g.ff0 = gain("ff0");
+      g.ff1 = gain("ff1");
+      g.ff2 = gain("ff2");
+      spec.pid.push_back(g);
+    }
+    if (f.has("ddob")) f["ddob"].fail("pid_ff is the conventional baseline: no DDOB with it");
+    if (f.has("zpetc")) f["zpetc"].fail("pid_ff is the conventional baseline: no ZPETC with it");
   }
   if (spec.feedback == FeedbackKind::kPmfbc) {
     const Field alpha = f["alpha"];

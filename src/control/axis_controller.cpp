@@ -15,11 +15,28 @@ void requireStable(const TransferFunction& tf, const char* what) {
   }
 }
 
+// K may integrate (pid_ff's Igain): one pole at z = 1, every other inside the unit circle.
+void requireStableOrIntegrating(const TransferFunction& tf, const char* what) {
+  double radius = 0.0;
+  int at_one = 0;
+  for (const Complex& p : tf.poles()) {
+    if (std::abs(p - 1.0) < 1e-9 && at_one++ == 0) continue;
+    radius = std::max(radius, std::abs(p));
+  }
+  if (!(radius < 1.0)) {
+    std::ostringstream msg;
+    msg << what << " is not stable (max pole radius " << radius
+        << (at_one > 0 ? " besides an integrator's at z = 1)" : ")");
+    throw DesignError(msg.str());
+  }
+}
+
 }  // namespace
 
 AxisRuntimeDesign runtimeDesign(const AxisDesign& design) {
   AxisRuntimeDesign r;
   r.feedback = design.feedback;
+  r.feedforward = design.feedforward;
   if (design.ddob) {
     r.ddob = true;
     r.q = design.ddob->q;
@@ -35,13 +52,14 @@ AxisRuntimeDesign runtimeDesign(const AxisDesign& design) {
 }
 
 AxisBlocks makeAxisBlocks(const AxisRuntimeDesign& design, std::size_t max_preview) {
-  requireStable(design.feedback, "the feedback controller K");
+  requireStableOrIntegrating(design.feedback, "the feedback controller K");
+  requireStable(design.feedforward, "the feedforward F");
   if (design.ddob) requireStable(design.q, "the DDOB filter Q");
   if (design.zpetc) requireStable(design.causal, "the ZPETC causal part");
   return AxisBlocks{design.zpetc
                         ? ZpetcBlock(max_preview, design.preview, design.fir, design.causal)
                         : ZpetcBlock(max_preview),
-                    FeedbackBlock(design.feedback),
+                    FeedbackBlock(design.feedback, design.feedforward),
                     design.ddob ? DdobBlock(design.q, design.nominal) : DdobBlock()};
 }
 

@@ -45,6 +45,7 @@ CellDesign designCell(const MachineModel& given, const CaseSpec& spec) {
   cell.case_name = spec.name;
   cell.sample_time = machine.sample_time;
   std::vector<TransferFunction> feedback;
+  std::vector<TransferFunction> feedforward;
   std::vector<TransferFunction> closed;
   try {
     switch (spec.feedback) {
@@ -67,6 +68,25 @@ CellDesign designCell(const MachineModel& given, const CaseSpec& spec) {
         cell.matched = true;
         break;
       }
+      case FeedbackKind::kPidFf: {
+        if (spec.pid.size() != n) throw DesignError("pid: need one set of gains per axis");
+        if (spec.ddob || spec.zpetc)
+          throw DesignError("pid_ff is the conventional baseline: no DDOB or ZPETC with it");
+        for (std::size_t i = 0; i < n; ++i) {
+          const PidFfController c = pidFfController(spec.pid[i], machine.sample_time);
+          feedback.push_back(c.feedback);
+          feedforward.push_back(c.feedforward);
+          // T = (K + F) P / (1 + K P) = (Kn + F Kd) Vn / (Kd Vd (1 - z^-1) + Kn Vn), F an FIR.
+          const Polynomial& kn = c.feedback.num();
+          const Polynomial& kd = c.feedback.den();
+          const TransferFunction& v = design_plants[i];
+          const Polynomial ch = kd * v.den() * Polynomial({1.0, -1.0}) + kn * v.num();
+          closed.emplace_back((kn + c.feedforward.num() * kd) * v.num(), ch, machine.sample_time);
+          if (!closed.back().isStable())
+            throw DesignError("axis " + machine.axis_names[i] + ": the closed loop is unstable");
+        }
+        break;
+      }
     }
   } catch (const DesignError& e) {
     fail(spec, "feedback", e.what());
@@ -74,7 +94,14 @@ CellDesign designCell(const MachineModel& given, const CaseSpec& spec) {
 
   for (std::size_t i = 0; i < n; ++i) {
     const std::string& axis = machine.axis_names[i];
-    AxisDesign a{axis, feedback[i], closed[i], std::nullopt, std::nullopt, std::nullopt};
+    AxisDesign a{
+        axis,
+        feedback[i],
+        closed[i],
+        feedforward.empty() ? TransferFunction({0.0}, {1.0}, machine.sample_time) : feedforward[i],
+        std::nullopt,
+        std::nullopt,
+        std::nullopt};
     try {
       if (spec.ddob) {
         a.ddob = designDdob(design_plants[i], *spec.ddob);

@@ -54,6 +54,10 @@ CellDesignCoefficients toMessage(const CellDesign& design, std::uint32_t design_
     c.feedback_den = coefficients(a.feedback, false);
     c.closed_loop_num = coefficients(a.closed_loop, true);
     c.closed_loop_den = coefficients(a.closed_loop, false);
+    if (!a.feedforward.num().isZero()) {
+      c.feedforward_num = coefficients(a.feedforward, true);
+      c.feedforward_den = coefficients(a.feedforward, false);
+    }
     c.ddob = a.ddob.has_value();
     if (a.ddob) {
       c.q_num = coefficients(a.ddob->q, true);
@@ -77,6 +81,10 @@ AxisRuntimeDesign fromMessage(const AxisCoefficients& c, double ts) {
   if (!(ts > 0.0) || !std::isfinite(ts)) throw DesignError("sample_time must be > 0");
   AxisRuntimeDesign d;
   d.feedback = transferFunction(c.axis, "feedback", c.feedback_num, c.feedback_den, ts);
+  d.feedforward = TransferFunction({0.0}, {1.0}, ts);
+  if (!c.feedforward_num.empty() || !c.feedforward_den.empty())
+    d.feedforward =
+        transferFunction(c.axis, "feedforward", c.feedforward_num, c.feedforward_den, ts);
   d.ddob = c.ddob;
   if (c.ddob) {
     d.q = transferFunction(c.axis, "q", c.q_num, c.q_den, ts);

@@ -26,7 +26,7 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh,
 }
 
 FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) const {
-  FeedbackBlock next(design.feedback);
+  FeedbackBlock next(design.feedback, design.feedforward);
   return next;
 }
 

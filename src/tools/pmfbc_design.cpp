@@ -3,6 +3,7 @@
 // binary.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -14,8 +15,14 @@
 
 #include "pmfbc_motion/config/design_report.hpp"
 #include "pmfbc_motion/config/machine_config.hpp"
+#include "pmfbc_motion/config/simulation_config.hpp"
+#include "pmfbc_motion/config/trajectory_config.hpp"
 #include "pmfbc_motion/design/balanced_truncation.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/design/pid_ff_tuner.hpp"
+#include "pmfbc_motion/path/contours.hpp"
+#include "pmfbc_motion/path/trajectory.hpp"
+#include "pmfbc_motion/plant/axis_trial.hpp"
 
 namespace {
 
@@ -24,6 +31,7 @@ using namespace pmfbc_motion;
 constexpr const char* kUsage = R"(usage:
   pmfbc_design --config FILE [--case NAME|all] [--bode FILE.csv [--w-max W]]
   pmfbc_design --config FILE --reduction-report [--w-max W]
+  pmfbc_design --config FILE --tune-pid [--max-sensitivity MS]
   pmfbc_design --plants FILE --alpha A[,A1,...] [--reduce ORDER [--match-dc]]
                [--ddob-order N] [--ddob-cutoff W] [--zpetc-band W] [--zpetc-terms M]
                [--radius R] [--bode FILE.csv [--w-max W]]
@@ -45,6 +53,11 @@ constexpr const char* kUsage = R"(usage:
   --reduction-report   compare the config's nominal models with the balanced truncation of its
                        plants, plain and DC-matched
   --print-plants       print the (reduced) plants as a plants file
+  --tune-pid           tune the pid_ff baseline (LinuxCNC's pid with FF1, FF2) on the config's
+                       true plants: per axis the least tracking error on the fast circle (30 mm
+                       at 5 m/min under the config's limits; axes after y: its x part) on the
+                       simulated axis (friction, encoder), with a stable loop of peak
+                       sensitivity <= MS (default 2); prints the case for the config's cases
 Every axis's design comes with its stability margins on the plants (the config's true plants, or
 the --plants models): gain and phase margins, their frequencies, and min |1 + L|.
 Exit status: 0 ok, 1 bad config or design, 2 bad command line.
@@ -87,10 +100,11 @@ struct Options {
 
 Options parseArgs(int argc, char** argv) {
   static const std::vector<std::string> with_value = {
-      "--config",      "--case",       "--plants",      "--alpha",  "--reduce", "--ddob-order",
-      "--ddob-cutoff", "--zpetc-band", "--zpetc-terms", "--radius", "--bode",   "--w-max"};
+      "--config",     "--case",        "--plants",         "--alpha",       "--reduce",
+      "--ddob-order", "--ddob-cutoff", "--zpetc-band",     "--zpetc-terms", "--radius",
+      "--bode",       "--w-max",       "--max-sensitivity"};
   static const std::vector<std::string> flags = {"--reduction-report", "--print-plants",
-                                                 "--match-dc", "--help"};
+                                                 "--match-dc", "--tune-pid", "--help"};
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -126,8 +140,51 @@ void writeBode(const Options& o, const CellDesign& d, const MachineModel& m) {
   writeBodeCsv(f, d, m, w_max);
 }
 
+// The pid_ff case tuned on the config's true plants, as YAML for its cases.
+int tunePid(const Options& o, const MachineConfig& cfg) {
+  const double ms = o.has("--max-sensitivity")
+                        ? parseNumber("--max-sensitivity", o.get("--max-sensitivity"))
+                        : 2.0;
+  if (!(ms > 1.0)) throw UsageError("--max-sensitivity: must be > 1");
+  const TrajectoryConfig traj = loadTrajectoryConfig(o.get("--config"));
+  const CellSimulationConfig sim = loadSimulationConfig(o.get("--config"));
+  const Trajectory circle({circleFrom(Eigen::Vector3d(0.03, 0.0, 0.0), 0.03, 0.0, true)},
+                          std::vector<double>{5.0 / 60.0}, traj.limits, cfg.machine.sample_time);
+  std::cout << "# pmfbc_design --config " << o.get("--config") << " --tune-pid --max-sensitivity "
+            << formatNumber(ms) << "\n"
+            << "pid_ff:\n"
+            << "  description: LinuxCNC pid with velocity and acceleration feedforward, tuned for "
+               "the fast circle at Ms <= "
+            << formatNumber(ms) << "\n"
+            << "  feedback: pid_ff\n  model: plant\n  pid:\n";
+  for (std::size_t a = 0; a < cfg.machine.axis_names.size(); ++a) {
+    std::vector<double> r;
+    for (std::int64_t k = 0; k < static_cast<std::int64_t>(circle.cycles()) + 300; ++k)
+      r.push_back(circle.at(k)[a == 1 ? 1 : 0]);
+    // Scored on the simulated axis: the config's friction and encoder.
+    const PidFfScore score = [&](const PidFfGains& gains) {
+      const PidFfController c = pidFfController(gains, cfg.machine.sample_time);
+      return trialTrackingError(sim.axes[a], FeedbackBlock(c.feedback, c.feedforward), r);
+    };
+    const PidFfTuning t = tunePidFf(loopPlant(cfg.machine, a), r, ms, score);
+    const auto g = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.6g", v);
+      return std::string(buf);
+    };
+    char note[96];
+    std::snprintf(note, sizeof note, "  # Ms %.3f, RMS tracking %.3f um simulated",
+                  t.peak_sensitivity, t.rms_error * 1e6);
+    std::cout << "    " << cfg.machine.axis_names[a] << ": {p: " << g(t.gains.p)
+              << ", i: " << g(t.gains.i) << ", ff1: " << g(t.gains.ff1)
+              << ", ff2: " << g(t.gains.ff2) << "}" << note << "\n";
+  }
+  return 0;
+}
+
 int runConfig(const Options& o) {
   const MachineConfig cfg = loadMachineConfig(o.get("--config"));
+  if (o.has("--tune-pid")) return tunePid(o, cfg);
   if (o.has("--reduction-report")) {
     const double w_max = o.has("--w-max") ? parseNumber("--w-max", o.get("--w-max")) : 1000.0;
     for (const bool match_dc : {false, true}) {

@@ -1,7 +1,8 @@
 // rostest: the whole cell on the paper's 5 m/min circle through ROS, in lockstep. Selects cases
-// (i), (v) and (vi) on the running cell (/cell/designer/select_case), runs the circle for each
-// (/cell/trajectory/run) and checks the monitor's reports against the paper's orderings: case (vi)
-// tracks below 1/100 of case (i)'s RMS error, case (v) contours below 1/3 of case (i)'s; every
+// (i), (v), (vi) and the pid_ff baseline on the running cell (/cell/designer/select_case), runs
+// the circle for each (/cell/trajectory/run) and checks the monitor's reports against the paper's
+// orderings: case (vi) tracks below 1/100 of case (i)'s RMS error, case (v) contours below 1/3 of
+// case (i)'s, the baseline within its expected figures and above case (vi); every
 // report is complete and finite with one sample per cycle; the per-cycle errors and the rviz
 // markers are published with finite values in the machine frame.
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -156,18 +157,38 @@ TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
   EXPECT_LT(v.contour_rms, i.contour_rms / 3.0) << "DDOB: contour error below a third of (i)'s";
   EXPECT_LT(vi.tracking_rms, i.tracking_rms / 100.0) << "ZPETC: tracking below 1/100 of (i)'s";
   EXPECT_LT(vi.contour_rms, v.contour_rms);
-  std::printf("cell: case i %.4f/%.4f mm, v %.4f/%.4f mm, vi %.4f/%.4f mm (contour/tracking RMS)\n",
-              i.contour_rms * 1e3, i.tracking_rms * 1e3, v.contour_rms * 1e3, v.tracking_rms * 1e3,
-              vi.contour_rms * 1e3, vi.tracking_rms * 1e3);
+  // The conventional baseline, LinuxCNC's pid with feedforward tuned at Ms <= 2 (pid_ff), through
+  // the same blocks: its design carries the feedforward; about 2.4 um RMS contour and 2.7 um RMS
+  // tracking (pmfbc_design --tune-pid's simulation: 1.5 and 2.2 um RMS tracking on x and y);
+  // case (vi), less robust (Ms 2.5-2.7), contours and tracks below it.
+  c.select("pid_ff");
+  const std::uint32_t pid_design = c.designs_.rbegin()->first;
+  ASSERT_EQ(c.designs_[pid_design].case_name, "pid_ff");
+  for (const AxisCoefficients& a : c.designs_[pid_design].axes) {
+    EXPECT_EQ(a.feedforward_num.size(), 3u) << a.axis << ": FF1 and FF2 as an FIR";
+    EXPECT_EQ(a.feedback_den.size(), 2u) << a.axis << ": the integral";
+  }
+  const ContourReport pid = c.circle(&n);
+  expectComplete(pid, "pid_ff", n);
+  EXPECT_NEAR(pid.contour_rms, 2.4e-6, 0.6e-6);
+  EXPECT_NEAR(pid.tracking_rms, 2.7e-6, 0.6e-6);
+  EXPECT_LT(vi.contour_rms, pid.contour_rms);
+  EXPECT_LT(vi.tracking_rms, pid.tracking_rms);
+  std::printf(
+      "cell: case i %.4f/%.4f mm, v %.4f/%.4f mm, vi %.4f/%.4f mm, pid_ff %.4f/%.4f mm "
+      "(contour/tracking RMS)\n",
+      i.contour_rms * 1e3, i.tracking_rms * 1e3, v.contour_rms * 1e3, v.tracking_rms * 1e3,
+      vi.contour_rms * 1e3, vi.tracking_rms * 1e3, pid.contour_rms * 1e3, pid.tracking_rms * 1e3);
   // Every measured cycle on contour_error (the first contour's first messages may go out before
   // this node's subscription has connected). The report comes on a connection of its own, so the
   // last contour's last errors may still be on their way when it is in: wait for them first.
   c.spinUntil(
       [&] {
-        return c.errors_[v.contour_id] >= v.samples && c.errors_[vi.contour_id] >= vi.samples;
+        return c.errors_[v.contour_id] >= v.samples && c.errors_[vi.contour_id] >= vi.samples &&
+               c.errors_[pid.contour_id] >= pid.samples;
       },
       10.0);
-  for (const ContourReport* r : {&v, &vi})
+  for (const ContourReport* r : {&v, &vi, &pid})
     EXPECT_EQ(c.errors_[r->contour_id], r->samples) << "contour_error of contour " << r->contour_id;
   EXPECT_EQ(c.bad_errors_, 0u);
 }

@@ -55,10 +55,34 @@ TEST(DesignTool, AllCasesAreSeparateDocuments) {
   const ToolRun r = runTool("--config " + test::sourcePath("config/dyna1007.yaml"));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::vector<YAML::Node> docs = YAML::LoadAll(r.output);
-  ASSERT_EQ(docs.size(), 6u);
+  ASSERT_EQ(docs.size(), 7u);
   EXPECT_EQ(docs[0]["case"].as<std::string>(), "i");
   EXPECT_FALSE(docs[3]["axes"]["x"]["ddob"]);
   EXPECT_TRUE(docs[4]["axes"]["x"]["ddob"]);
+  EXPECT_EQ(docs[6]["case"].as<std::string>(), "pid_ff");
+  EXPECT_TRUE(docs[6]["axes"]["x"]["feedforward"]) << "the baseline's FF1 and FF2";
+}
+
+// --tune-pid prints the pid_ff case the config ships (the same gains, to their printed digits).
+TEST(DesignTool, TunePidPrintsTheShippedBaseline) {
+  const ToolRun r = runTool("--config " + test::sourcePath("config/dyna1007.yaml") +
+                            " --tune-pid --max-sensitivity 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const YAML::Node y = YAML::Load(r.output);
+  const CaseSpec& shipped = test::paperConfig().caseSpec("pid_ff");
+  const char* axes[] = {"x", "y"};
+  for (std::size_t a = 0; a < 2; ++a) {
+    const YAML::Node g = y["pid_ff"]["pid"][axes[a]];
+    EXPECT_EQ(g["p"].as<double>(), shipped.pid[a].p) << axes[a];
+    EXPECT_EQ(g["i"].as<double>(), shipped.pid[a].i) << axes[a];
+    EXPECT_EQ(g["ff1"].as<double>(), shipped.pid[a].ff1) << axes[a];
+    EXPECT_EQ(g["ff2"].as<double>(), shipped.pid[a].ff2) << axes[a];
+  }
+  EXPECT_NE(r.output.find("Ms 2.000"), std::string::npos) << r.output;
+  const ToolRun bad = runTool("--config " + test::sourcePath("config/dyna1007.yaml") +
+                              " --tune-pid --max-sensitivity 1.001");
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("Ms <= 1.001"), std::string::npos) << bad.output;
 }
 
 TEST(DesignTool, DesignsAnyPlantsFile) {

@@ -44,7 +44,8 @@ TEST(MachineConfig, LoadsThePaperMachine) {
   const MachineConfig& cfg = test::paperConfig();
   EXPECT_DOUBLE_EQ(cfg.machine.sample_time, 1e-3);
   EXPECT_EQ(cfg.machine.axis_names, (std::vector<std::string>{"x", "y"}));
-  EXPECT_EQ(cfg.case_names, (std::vector<std::string>{"i", "ii", "iii", "iv", "v", "vi"}));
+  EXPECT_EQ(cfg.case_names,
+            (std::vector<std::string>{"i", "ii", "iii", "iv", "v", "vi", "pid_ff"}));
   EXPECT_DOUBLE_EQ(cfg.machine.plants[0].num()[1], -0.0056);
   EXPECT_DOUBLE_EQ(cfg.machine.nominal[1].den()[3], 0.03239339);
   EXPECT_TRUE(cfg.caseSpec("vi").ddob.has_value());
@@ -106,6 +107,17 @@ TEST(MachineConfig, HalVariantDesignsOnTheDelayedLoops) {
   EXPECT_EQ(designCell(hal.machine, hal.caseSpec("vi")).axes[0].zpetc->preview,
             test::paperCase("vi").axes[0].zpetc->preview + 1)
       << "the ZPETC previews one sample more";
+}
+
+// The pid_ff baseline's gains by name (LinuxCNC's), each >= 0 and p > 0; no DDOB or ZPETC with it.
+TEST(MachineConfig, APidFfCaseRefusesBadGainsByName) {
+  const std::string x = "x: \\{p: [0-9.]+, i: [0-9.]+";
+  expectRejected(x, "x: {p: 150, i: -3", {"broken.yaml:70", "pid.x.i", "must be >= 0, got -3"});
+  expectRejected(x, "x: {p: 0, i: 2000", {"pid.x.p", "must be > 0"});
+  expectRejected(x, "x: {p: 150, kp: 3", {"pid.x", "kp"});
+  expectRejected(
+      "pid:\n      x:", "ddob: {order: 5, cutoff: 500.0}\n    pid:\n      x:", {"ddob", "no DDOB"});
+  expectRejected("feedback: pid_ff", "feedback: pid", {"unknown feedback 'pid'", "pid_ff"});
 }
 
 TEST(MachineConfig, BaseErrorsNameTheFile) {

@@ -1,6 +1,8 @@
 // One axis's whole controller, ZPETC -> feedback -> DDOB, in one object: the reference the nodelets
 // must reproduce sample for sample, and what a single-threaded deployment would run.
-//   r_f(k) = ZPETC(r(k + max_preview)),  u(k) = K·(r_f(k) - a(k)),  e(k) = DDOB(u(k), v(k))
+//   r_f(k) = ZPETC(r(k + max_preview)),  u(k) = K·(r_f(k) - a(k)) + F·r_f(k),
+//   e(k) = DDOB(u(k), v(k))
+// (F: the pid_ff baseline's feedforward, zero for the paper's cases)
 // Positions in m; v, u, e per sample [m] (DESIGN.md). Non-realtime: construction and
 // makeAxisBlocks(); realtime: step() and adopt().
 #pragma once
@@ -16,7 +18,8 @@ namespace pmfbc_motion {
 // What the per-cycle blocks of one axis take from a design: the form a design travels in (the
 // /cell/design message carries exactly these coefficients).
 struct AxisRuntimeDesign {
-  TransferFunction feedback{{0.0}, {1.0}, 1.0};  // K
+  TransferFunction feedback{{0.0}, {1.0}, 1.0};     // K
+  TransferFunction feedforward{{0.0}, {1.0}, 1.0};  // F
   bool ddob = false;
   TransferFunction q{{1.0}, {1.0}, 1.0};             // DDOB Q
   TransferFunction nominal{{0.0, 1.0}, {1.0}, 1.0};  // DDOB N_n / D_n

@@ -1,7 +1,8 @@
 // The cell-level design: one call that designs every axis of a machine for one of the paper's
-// controller cases (i)-(vi), or any combination of feedback, DDOB and ZPETC. PMFBC needs all axes'
-// plants at once, so this is the only place designs are made; the ROS designer node and the
-// pmfbc_design tool both call it.
+// controller cases (i)-(vi), any combination of feedback, DDOB and ZPETC, or the conventional
+// baseline pid_ff (LinuxCNC's pid with feedforward, pid_ff.hpp; no DDOB or ZPETC with it). PMFBC
+// needs all axes' plants at once, so this is the only place designs are made; the ROS designer node
+// and the pmfbc_design tool both call it.
 #pragma once
 
 #include <optional>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "pmfbc_motion/design/ddob_designer.hpp"
+#include "pmfbc_motion/design/pid_ff.hpp"
 #include "pmfbc_motion/design/pmfbc_designer.hpp"
 #include "pmfbc_motion/design/transfer_function.hpp"
 #include "pmfbc_motion/design/zpetc_designer.hpp"
@@ -33,7 +35,7 @@ struct MachineModel {
 TransferFunction loopPlant(const MachineModel& machine, std::size_t axis);
 TransferFunction loopNominal(const MachineModel& machine, std::size_t axis);
 
-enum class FeedbackKind { kProportional, kMatchedDcGain, kPmfbc };
+enum class FeedbackKind { kProportional, kMatchedDcGain, kPmfbc, kPidFf };
 enum class DesignModel { kPlant, kNominal };  // which models a case designs on
 
 struct CaseSpec {
@@ -44,6 +46,7 @@ struct CaseSpec {
   std::size_t reference_axis = 0;  // matched DC gain
   double reference_gain = 0.07;    // matched DC gain
   Polynomial alpha{2.2e-5};        // PMFBC
+  std::vector<PidFfGains> pid;     // pid_ff: one per axis
   std::optional<DdobOptions> ddob;
   std::optional<ZpetcOptions> zpetc;
 };
@@ -51,7 +54,9 @@ struct CaseSpec {
 struct AxisDesign {
   std::string name;
   TransferFunction feedback;     // K_pi
-  TransferFunction closed_loop;  // T_i designed (on the design model)
+  TransferFunction closed_loop;  // T_i designed (on the design model), reference to position
+  // pid_ff: F, added to K's output from the reference (u = K (r_f - a) + F r_f); else zero.
+  TransferFunction feedforward{{0.0}, {1.0}, 0.001};
   std::optional<DdobDesign> ddob;
   std::optional<Lemma31Result> lemma31;  // checked against the true plant
   std::optional<ZpetcDesign> zpetc;
