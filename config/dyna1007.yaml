@@ -78,7 +78,9 @@ simulation:
   encoder_resolution: 1.0e-6   # [m]
   noise: 0.0                   # [m] standard deviation of the position measurement
   seed: 1
-  # Per axis: friction, encoder_resolution, noise, seed, initial_position, load_steps
+  plant_gain: 1.0              # the true loops' gain in the simulation only (robustness trials:
+                               # the designs and their checks keep the plants above)
+  # Per axis: friction, encoder_resolution, noise, seed, plant_gain, initial_position, load_steps
   # ([{cycle, value [m/s]}]), freeze_encoder_at and drive_fault_at (cycles), for tests.
   axes: {}
 

@@ -21,7 +21,7 @@ void readFriction(const Field& f, FrictionParams& p) {
 
 void readAxis(const Field& f, SimulatedAxisParams& p) {
   f.requireMap({"friction", "encoder_resolution", "noise", "seed", "initial_position", "load_steps",
-                "freeze_encoder_at", "drive_fault_at"});
+                "freeze_encoder_at", "drive_fault_at", "plant_gain"});
   if (f.has("friction")) readFriction(f["friction"], p.friction);
   if (f.has("encoder_resolution")) {
     p.encoder_resolution = f["encoder_resolution"].number();
@@ -71,8 +71,7 @@ void readLimits(const Field& f, AxisLimits& l) {
   if (l.min_ferror > l.ferror) f.fail("min_ferror must not exceed ferror");
   if (f.has("min_position")) l.min_position = f["min_position"].number();
   if (f.has("max_position")) l.max_position = f["max_position"].number();
-  if (!(l.min_position < l.max_position))
-    f.fail("the travel needs min_position < max_position");
+  if (!(l.min_position < l.max_position)) f.fail("the travel needs min_position < max_position");
   if (f.has("limited_window"))
     l.limited_window = static_cast<std::uint32_t>(f["limited_window"].count(1, 100000));
   if (f.has("max_limited"))
@@ -91,9 +90,11 @@ CellSimulationConfig parseSimulationConfig(const std::string& yaml_text,
   c.sample_time = machine.machine.sample_time;
   SimulatedAxisParams defaults;
   AxisLimits limit_defaults;
+  double plant_gain = 1.0;  // the true velocity loops scaled in the simulation only
   if (top.has("simulation")) {
     const Field sim = top["simulation"];
-    sim.requireMap({"friction", "encoder_resolution", "noise", "seed", "axes"});
+    sim.requireMap({"friction", "encoder_resolution", "noise", "seed", "plant_gain", "axes"});
+    if (sim.has("plant_gain")) plant_gain = bounded(sim["plant_gain"], 10.0, "(a factor)");
     if (sim.has("friction")) readFriction(sim["friction"], defaults.friction);
     if (sim.has("encoder_resolution")) {
       defaults.encoder_resolution = sim["encoder_resolution"].number();
@@ -118,12 +119,20 @@ CellSimulationConfig parseSimulationConfig(const std::string& yaml_text,
     SimulatedAxisParams p = defaults;
     p.velocity_loop = machine.machine.plants[i];
     p.seed = defaults.seed + static_cast<std::uint32_t>(i);  // independent noise per axis
+    double gain = plant_gain;
     if (top.has("simulation") && top["simulation"].has("axes")) {
       const Field axes = top["simulation"]["axes"];
       std::set<std::string> names(c.axis_names.begin(), c.axis_names.end());
       axes.requireMap(names);
-      if (axes.has(name)) readAxis(axes[name], p);
+      if (axes.has(name)) {
+        readAxis(axes[name], p);
+        if (axes[name].has("plant_gain"))
+          gain = bounded(axes[name]["plant_gain"], 10.0, "(a factor)");
+      }
     }
+    if (gain != 1.0)
+      p.velocity_loop =
+          TransferFunction(p.velocity_loop.num() * gain, p.velocity_loop.den(), c.sample_time);
     AxisLimits l = limit_defaults;
     if (top.has("limits") && top["limits"].has(name)) readLimits(top["limits"][name], l);
     c.axes.push_back(p);

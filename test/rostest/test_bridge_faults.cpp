@@ -193,9 +193,14 @@ class Observer {
   }
 
   // Until the feedback and the applied commands of cycle k are in (separate topics: no order).
+  // Cycle k's applied commands and feedback of both axes are in (each on a topic of its own).
   bool reachCycle(std::uint64_t k, double timeout = 30.0) {
     return spinUntil(
-        [&] { return last_cycle_ >= k && applied_[0].count(k) && applied_[1].count(k); }, timeout);
+        [&] {
+          return last_cycle_ >= k && applied_[0].count(k) && applied_[1].count(k) &&
+                 velocities_[0].count(k) && velocities_[1].count(k);
+        },
+        timeout);
   }
 
   std::string trigger(const std::string& service, bool* success) {
@@ -261,6 +266,8 @@ void expectSafe(Observer& o, std::uint64_t within) {
       ASSERT_EQ(o.applied_[i].at(k), 0.0)
           << "axis " << i << " cycle " << k << ": a command while halted";
     }
+    ASSERT_TRUE(o.velocities_[i].count(f + 399))
+        << "axis " << i << ": no feedback of cycle " << f + 399;
     EXPECT_LT(std::abs(o.velocities_[i].at(f + 399)), 1e-9)
         << "axis " << i << " has not come to rest";
   }

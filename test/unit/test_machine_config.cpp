@@ -252,6 +252,33 @@ TEST(MachineConfig, ReadsTheDesignLimitsAndTheTravel) {
   EXPECT_EQ(hi.z(), std::numeric_limits<double>::infinity());
 }
 
+// simulation.plant_gain scales the simulated axes' true loops (and only them: the designs keep the
+// config's plants); per axis over the default; out of (0, 10] refused by name.
+TEST(MachineConfig, APlantGainChangesOnlyTheSimulatedMachine) {
+  std::string text = shippedConfig();
+  const std::string one = "plant_gain: 1.0";
+  ASSERT_NE(text.find(one), std::string::npos);
+  text.replace(text.find(one), one.size(), "plant_gain: 0.8");
+  const std::string axes = "  axes: {}";
+  text.replace(text.find(axes), axes.size(), "  axes: {y: {plant_gain: 1.2}}");
+  const CellSimulationConfig sim = parseSimulationConfig(text, "gain.yaml");
+  const MachineConfig& nominal = test::paperConfig();
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double g = i == 0 ? 0.8 : 1.2;
+    for (std::size_t k = 0; k < nominal.machine.plants[i].num().coefficients().size(); ++k)
+      EXPECT_DOUBLE_EQ(sim.axes[i].velocity_loop.num()[k], g * nominal.machine.plants[i].num()[k]);
+    EXPECT_EQ(sim.axes[i].velocity_loop.den().coefficients(),
+              nominal.machine.plants[i].den().coefficients());
+  }
+  EXPECT_EQ(parseMachineConfig(text, "gain.yaml").machine.plants[0].num().coefficients(),
+            nominal.machine.plants[0].num().coefficients())
+      << "the designs' plants as they are";
+  expectRejected("plant_gain: 1.0", "plant_gain: 0", {"simulation.plant_gain", "must be > 0"},
+                 &parseSimulationConfig);
+  expectRejected("  axes: \\{\\}", "  axes: {x: {plant_gain: 11}}",
+                 {"simulation.axes.x.plant_gain", "(0, 10]"}, &parseSimulationConfig);
+}
+
 TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {
   const TrajectoryConfig t = loadTrajectoryConfig(test::sourcePath("config/dyna1007.yaml"));
   EXPECT_EQ(t.limits.acceleration, 1.0);
