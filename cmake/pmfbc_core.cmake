@@ -48,6 +48,7 @@ add_library(pmfbc_core
   ${PMFBC_ROOT}/src/design/cell_designer.cpp
   ${PMFBC_ROOT}/src/design/ddob_designer.cpp
   ${PMFBC_ROOT}/src/design/frequency_response.cpp
+  ${PMFBC_ROOT}/src/design/friction_ff.cpp
   ${PMFBC_ROOT}/src/design/minimal_realization.cpp
   ${PMFBC_ROOT}/src/design/pid_ff.cpp
   ${PMFBC_ROOT}/src/design/pid_ff_tuner.cpp

@@ -61,7 +61,19 @@ cases:
     alpha: [2.2e-5]
     ddob: {order: 5, cutoff: 500.0}
     zpetc: {terms: 1, band: 500.0}   # optimal ZPETC: one symmetric term fitted over [0, 500] rad/s
-  # The conventional baseline to compare with (not in the paper): pmfbc_design --config config/dyna1007.yaml --tune-pid --max-sensitivity 2
+  # Beyond the paper, at the robustness a shop keeps (Ms 1.92 / 1.89 on the true plants): a slower
+  # loop and observer than (vi), and the friction feedforward (design/friction_ff.hpp) with the
+  # simulated machine's friction (a real machine's is to be identified).
+  vii:
+    description: PMFBC (alpha 4e-5) + DDOB (150 rad/s) + optimal ZPETC + friction feedforward
+    feedback: pmfbc
+    model: nominal
+    alpha: [4.0e-5]
+    ddob: {order: 5, cutoff: 150.0}
+    zpetc: {terms: 1, band: 500.0}
+    friction_ff: {coulomb: 0.8e-3, stiction: 1.2e-3, stribeck: 1.0e-3, viscous: 0.0, band: 1.0e-5}
+  # The conventional baseline to compare with (not in the paper), as printed by
+  # pmfbc_design --config config/dyna1007.yaml --tune-pid --max-sensitivity 2
   pid_ff:
     description: LinuxCNC pid with velocity and acceleration feedforward, tuned for the fast circle at Ms <= 2
     feedback: pid_ff
@@ -69,6 +81,15 @@ cases:
     pid:
       x: {p: 146.807, i: 2601.37, ff1: 1.15586, ff2: 0.0104054}  # Ms 2.000, RMS tracking 1.521 um simulated
       y: {p: 121.175, i: 3854.95, ff1: 1.13961, ff2: 0.00850216}  # Ms 2.000, RMS tracking 2.202 um simulated
+  # The baseline with the same friction feedforward: what the friction model alone is worth.
+  pid_ff_friction:
+    description: pid_ff + friction feedforward
+    feedback: pid_ff
+    model: plant
+    pid:
+      x: {p: 146.807, i: 2601.37, ff1: 1.15586, ff2: 0.0104054}
+      y: {p: 121.175, i: 3854.95, ff1: 1.13961, ff2: 0.00850216}
+    friction_ff: {coulomb: 0.8e-3, stiction: 1.2e-3, stribeck: 1.0e-3, viscous: 0.0, band: 1.0e-5}
 
 # The simulated machine (drive bridge, simulated backend). Velocities in m/s, positions in m.
 simulation:

@@ -73,7 +73,8 @@ cases:
     alpha: [-4.85e-7]
     ddob: {order: 5, cutoff: 500.0}
     zpetc: {terms: 1, band: 500.0}   # optimal ZPETC: one symmetric term fitted over [0, 500] rad/s
-  # The conventional baseline to compare with (not in the paper): pmfbc_design --config config/dyna1007_3axis.yaml --tune-pid --max-sensitivity 2
+  # The conventional baseline to compare with (not in the paper), as printed by
+  # pmfbc_design --config config/dyna1007_3axis.yaml --tune-pid --max-sensitivity 2
   pid_ff:
     description: LinuxCNC pid with velocity and acceleration feedforward, tuned for the fast circle at Ms <= 2
     feedback: pid_ff

@@ -25,7 +25,7 @@
   <arg name="servo_period" default="1000000"/>  <!-- [ns] of hal_file's servo thread -->
   <arg name="watchdog_periods" default="10"/>   <!-- of hal_file's pmfbc_bridge -->
   <arg name="config" default="$(eval find('pmfbc_motion') + ('/config/dyna1007_hal.yaml' if backend == 'hal' else '/config/dyna1007.yaml'))"/>
-  <arg name="case" default="vi"/>               <!-- i .. vi, pid_ff -->
+  <arg name="case" default="vi"/>               <!-- i .. vii, pid_ff, ... -->
   <arg name="mode" default="lockstep"/>         <!-- lockstep (simulation) or realtime -->
   <arg name="z" default="false"/>               <!-- a Z axis: with config:=.../dyna1007_3axis.yaml -->
   <arg name="rviz" default="false"/>

@@ -6,6 +6,8 @@ float64[] closed_loop_num   # T(z^-1) as designed
 float64[] closed_loop_den
 float64[] feedforward_num   # F(z^-1), added to K's output from the reference (pid_ff); both
 float64[] feedforward_den   # empty: none
+float64[] friction_ff       # [coulomb, stiction, stribeck, viscous, band] in m/s: the friction
+                            # feedforward (design/friction_ff.hpp); empty: none
 bool ddob
 float64[] q_num             # Q(z^-1), eq. (11)
 float64[] q_den

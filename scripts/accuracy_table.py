@@ -50,7 +50,10 @@ def table(work, cases):
         "`bash scripts/accuracy` on %d cores (%s): the ROS cell in lockstep on "
         "`config/dyna1007.yaml`'s simulated DYNA 1007 (friction with stiction, 1 um encoder). "
         "*pid_ff*: LinuxCNC's pid with velocity and acceleration feedforward, tuned by "
-        "`pmfbc_design --tune-pid` at Ms <= 2; *vi*: the paper's PMFBC + DDOB + optimal ZPETC. "
+        "`pmfbc_design --tune-pid` at Ms <= 2; *vi*: the paper's PMFBC + DDOB + optimal ZPETC; "
+        "*vii*: PMFBC + DDOB + optimal ZPETC at Ms <= 2 with the friction feedforward (the "
+        "simulated machine's friction model); *pid_ff_friction*: the baseline with the same "
+        "friction feedforward. "
         "The designs are made on the config's plants and kept; the perturbed rows change only "
         "the simulated machine. RMS contour / RMS tracking [um], roundness [um] on the circles."
         % (os.cpu_count(), platform.machine()))

@@ -57,6 +57,12 @@ void writeDesignYaml(std::ostream& out, const CellDesign& design, const std::str
     out << "    feedback: " << tfYaml(a.feedback) << "\n";
     out << "    closed_loop: " << tfYaml(a.closed_loop) << "\n";
     if (!a.feedforward.num().isZero()) out << "    feedforward: " << tfYaml(a.feedforward) << "\n";
+    if (a.friction)
+      out << "    friction_ff: {coulomb: " << formatNumber(a.friction->coulomb)
+          << ", stiction: " << formatNumber(a.friction->stiction)
+          << ", stribeck: " << formatNumber(a.friction->stribeck)
+          << ", viscous: " << formatNumber(a.friction->viscous)
+          << ", band: " << formatNumber(a.friction->band) << "}\n";
     if (a.ddob) {
       out << "    ddob: {q_num: " << formatList(a.ddob->q.num().coefficients())
           << ", q_den: " << formatList(a.ddob->q.den().coefficients())

@@ -38,7 +38,7 @@ double readSampleTime(const Field& top) {
 
 CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& machine) {
   f.requireMap({"feedback", "model", "gains", "reference_axis", "reference_gain", "alpha", "pid",
-                "ddob", "zpetc", "description"});
+                "ddob", "zpetc", "friction_ff", "description"});
   CaseSpec spec;
   spec.name = name;
   const Field feedback = f["feedback"];
@@ -132,6 +132,26 @@ CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& m
       cutoff.fail(msg.str());
     }
     spec.ddob = d;
+  }
+  if (f.has("friction_ff")) {
+    // The friction feedforward of every axis [m/s] (design/friction_ff.hpp).
+    const Field fr = f["friction_ff"];
+    fr.requireMap({"coulomb", "stiction", "stribeck", "viscous", "band"});
+    FrictionFeedforward ff;
+    const auto value = [&fr](const char* name, double fallback) {
+      if (!fr.has(name)) return fallback;
+      const Field v = fr[name];
+      const double x = v.number();
+      if (x < 0.0) v.fail("must be >= 0");
+      return x;
+    };
+    ff.coulomb = value("coulomb", 0.0);
+    ff.stiction = value("stiction", ff.coulomb);
+    if (fr.has("stribeck")) ff.stribeck = fr["stribeck"].positive();
+    ff.viscous = value("viscous", 0.0);
+    if (fr.has("band")) ff.band = fr["band"].positive();
+    if (ff.stiction < ff.coulomb) fr.fail("stiction must be >= coulomb");
+    spec.friction = ff;
   }
   if (f.has("zpetc")) {
     const Field zpetc = f["zpetc"];

@@ -37,6 +37,7 @@ AxisRuntimeDesign runtimeDesign(const AxisDesign& design) {
   AxisRuntimeDesign r;
   r.feedback = design.feedback;
   r.feedforward = design.feedforward;
+  r.friction = design.friction;
   if (design.ddob) {
     r.ddob = true;
     r.q = design.ddob->q;
@@ -54,12 +55,13 @@ AxisRuntimeDesign runtimeDesign(const AxisDesign& design) {
 AxisBlocks makeAxisBlocks(const AxisRuntimeDesign& design, std::size_t max_preview) {
   requireStableOrIntegrating(design.feedback, "the feedback controller K");
   requireStable(design.feedforward, "the feedforward F");
+  if (design.friction) checkFrictionFeedforward(*design.friction);
   if (design.ddob) requireStable(design.q, "the DDOB filter Q");
   if (design.zpetc) requireStable(design.causal, "the ZPETC causal part");
   return AxisBlocks{design.zpetc
                         ? ZpetcBlock(max_preview, design.preview, design.fir, design.causal)
                         : ZpetcBlock(max_preview),
-                    FeedbackBlock(design.feedback, design.feedforward),
+                    FeedbackBlock(design.feedback, design.feedforward, design.friction),
                     design.ddob ? DdobBlock(design.q, design.nominal) : DdobBlock()};
 }
 

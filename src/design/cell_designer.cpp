@@ -101,11 +101,16 @@ CellDesign designCell(const MachineModel& given, const CaseSpec& spec) {
         feedforward.empty() ? TransferFunction({0.0}, {1.0}, machine.sample_time) : feedforward[i],
         std::nullopt,
         std::nullopt,
+        std::nullopt,
         std::nullopt};
     try {
       if (spec.ddob) {
         a.ddob = designDdob(design_plants[i], *spec.ddob);
         a.lemma31 = checkLemma31(*a.ddob, machine.plants[i]);
+      }
+      if (spec.friction) {
+        checkFrictionFeedforward(*spec.friction);
+        a.friction = spec.friction;
       }
       if (spec.zpetc) {
         ZpetcOptions z = *spec.zpetc;

@@ -11,8 +11,10 @@ DdobRos::DdobRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh, p
   state_pub_ = nh_.advertise<DdobState>("ddob/state", 100);
   subscribeInput<AxisControl>(control_sub_, "control", [this](const AxisControl::ConstPtr& m) {
     if (acceptVelocity("control", m->cycle, m->velocity) &&
+        acceptVelocity("control", m->cycle, m->friction_velocity) &&
         acceptFeedbackVelocities("control", m->cycle, m->feedback_velocity, m->applied_command))
-      offer(m->cycle, DdobInput{m->velocity, m->feedback_velocity, m->applied_command});
+      offer(m->cycle,
+            DdobInput{m->velocity, m->feedback_velocity, m->applied_command, m->friction_velocity});
   });
   start();
 }
@@ -31,8 +33,9 @@ void DdobRos::offer(std::uint64_t cycle, const DdobInput& value) {
   if (cycle > 0) block_->applied(in.applied_command * sample_time_);  // e(k - 1) as applied
   auto out = newOutput();
   out->cycle = cycle;
-  out->velocity =
-      block_->step(u * sample_time_, in.feedback_velocity * sample_time_) / sample_time_;
+  out->velocity = block_->step(u * sample_time_, in.feedback_velocity * sample_time_,
+                               in.friction * sample_time_) /
+                  sample_time_;
   publishOutput(out);
   cycleDone(cycle);
   if (stateDue(cycle))

@@ -20,6 +20,7 @@ struct DdobInput {
   double control = 0.0;            // u(k) [m/s]
   double feedback_velocity = 0.0;  // v(k) [m/s]
   double applied_command = 0.0;    // e(k - 1) as the drive applied it [m/s]
+  double friction = 0.0;           // the part of u that is the friction feedforward [m/s]
 };
 
 class DdobRos : public JoinedBlockRos<DdobBlock, 1, DdobInput, AxisCommand> {

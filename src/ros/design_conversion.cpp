@@ -58,6 +58,9 @@ CellDesignCoefficients toMessage(const CellDesign& design, std::uint32_t design_
       c.feedforward_num = coefficients(a.feedforward, true);
       c.feedforward_den = coefficients(a.feedforward, false);
     }
+    if (a.friction)
+      c.friction_ff = {a.friction->coulomb, a.friction->stiction, a.friction->stribeck,
+                       a.friction->viscous, a.friction->band};
     c.ddob = a.ddob.has_value();
     if (a.ddob) {
       c.q_num = coefficients(a.ddob->q, true);
@@ -85,6 +88,19 @@ AxisRuntimeDesign fromMessage(const AxisCoefficients& c, double ts) {
   if (!c.feedforward_num.empty() || !c.feedforward_den.empty())
     d.feedforward =
         transferFunction(c.axis, "feedforward", c.feedforward_num, c.feedforward_den, ts);
+  if (!c.friction_ff.empty()) {
+    if (c.friction_ff.size() != 5)
+      throw DesignError("axis " + c.axis +
+                        ": friction_ff: " + std::to_string(c.friction_ff.size()) +
+                        " numbers, not 5 (coulomb, stiction, stribeck, viscous, band)");
+    const std::vector<double>& f = c.friction_ff;
+    d.friction = FrictionFeedforward{f[0], f[1], f[2], f[3], f[4]};
+    try {
+      checkFrictionFeedforward(*d.friction);
+    } catch (const DesignError& e) {
+      throw DesignError("axis " + c.axis + ": " + e.what());
+    }
+  }
   d.ddob = c.ddob;
   if (c.ddob) {
     d.q = transferFunction(c.axis, "q", c.q_num, c.q_den, ts);

@@ -26,7 +26,7 @@ PmfbcRos::PmfbcRos(ros::NodeHandle nh, ros::NodeHandle pnh) : JoinedBlockRos(nh,
 }
 
 FeedbackBlock PmfbcRos::make(const AxisRuntimeDesign& design, std::size_t /*max_preview*/) const {
-  FeedbackBlock next(design.feedback, design.feedforward);
+  FeedbackBlock next(design.feedback, design.feedforward, design.friction);
   return next;
 }
 
@@ -41,6 +41,7 @@ void PmfbcRos::offer(std::size_t slot, std::uint64_t cycle, const PmfbcInput& va
   out->cycle = cycle;
   out->velocity = block_->step(rf, a) / sample_time_;
   out->feedback_velocity = fb.velocity;
+  out->friction_velocity = block_->current().frictionPart() / sample_time_;
   out->applied_command = fb.applied_command;
   publishOutput(out);
   cycleDone(cycle);

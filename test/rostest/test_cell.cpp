@@ -2,7 +2,8 @@
 // (i), (v), (vi) and the pid_ff baseline on the running cell (/cell/designer/select_case), runs
 // the circle for each (/cell/trajectory/run) and checks the monitor's reports against the paper's
 // orderings: case (vi) tracks below 1/100 of case (i)'s RMS error, case (v) contours below 1/3 of
-// case (i)'s, the baseline within its expected figures and above case (vi); every
+// case (i)'s, the baseline within its expected figures and above case (vi), case (vii) below
+// half of its contour and tracking error; every
 // report is complete and finite with one sample per cycle; the per-cycle errors and the rviz
 // markers are published with finite values in the machine frame.
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -174,21 +175,30 @@ TEST(Cell, ThePapersOrderingsOnTheFastCircleThroughTheRosStack) {
   EXPECT_NEAR(pid.tracking_rms, 2.7e-6, 0.6e-6);
   EXPECT_LT(vi.contour_rms, pid.contour_rms);
   EXPECT_LT(vi.tracking_rms, pid.tracking_rms);
+  // Case (vii), beyond the paper at Ms <= 2 (test_pid_ff checks its margins): below half the
+  // baseline's contour and tracking error (run here after the other cases: 0.89 um RMS contour;
+  // from a launch of its own, as in scripts/accuracy, 0.70 um, a third of the baseline's).
+  c.select("vii");
+  const ContourReport vii = c.circle(&n);
+  expectComplete(vii, "vii", n);
+  EXPECT_LT(vii.contour_rms, pid.contour_rms / 2.0);
+  EXPECT_LT(vii.tracking_rms, pid.tracking_rms / 2.0);
   std::printf(
-      "cell: case i %.4f/%.4f mm, v %.4f/%.4f mm, vi %.4f/%.4f mm, pid_ff %.4f/%.4f mm "
-      "(contour/tracking RMS)\n",
+      "cell: case i %.4f/%.4f mm, v %.4f/%.4f mm, vi %.4f/%.4f mm, pid_ff %.4f/%.4f mm, vii "
+      "%.4f/%.4f mm (contour/tracking RMS)\n",
       i.contour_rms * 1e3, i.tracking_rms * 1e3, v.contour_rms * 1e3, v.tracking_rms * 1e3,
-      vi.contour_rms * 1e3, vi.tracking_rms * 1e3, pid.contour_rms * 1e3, pid.tracking_rms * 1e3);
+      vi.contour_rms * 1e3, vi.tracking_rms * 1e3, pid.contour_rms * 1e3, pid.tracking_rms * 1e3,
+      vii.contour_rms * 1e3, vii.tracking_rms * 1e3);
   // Every measured cycle on contour_error (the first contour's first messages may go out before
   // this node's subscription has connected). The report comes on a connection of its own, so the
   // last contour's last errors may still be on their way when it is in: wait for them first.
   c.spinUntil(
       [&] {
         return c.errors_[v.contour_id] >= v.samples && c.errors_[vi.contour_id] >= vi.samples &&
-               c.errors_[pid.contour_id] >= pid.samples;
+               c.errors_[pid.contour_id] >= pid.samples && c.errors_[vii.contour_id] >= vii.samples;
       },
       10.0);
-  for (const ContourReport* r : {&v, &vi, &pid})
+  for (const ContourReport* r : {&v, &vi, &pid, &vii})
     EXPECT_EQ(c.errors_[r->contour_id], r->samples) << "contour_error of contour " << r->contour_id;
   EXPECT_EQ(c.bad_errors_, 0u);
 }

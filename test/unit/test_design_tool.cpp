@@ -55,12 +55,13 @@ TEST(DesignTool, AllCasesAreSeparateDocuments) {
   const ToolRun r = runTool("--config " + test::sourcePath("config/dyna1007.yaml"));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::vector<YAML::Node> docs = YAML::LoadAll(r.output);
-  ASSERT_EQ(docs.size(), 7u);
+  ASSERT_EQ(docs.size(), 9u);
   EXPECT_EQ(docs[0]["case"].as<std::string>(), "i");
   EXPECT_FALSE(docs[3]["axes"]["x"]["ddob"]);
   EXPECT_TRUE(docs[4]["axes"]["x"]["ddob"]);
-  EXPECT_EQ(docs[6]["case"].as<std::string>(), "pid_ff");
-  EXPECT_TRUE(docs[6]["axes"]["x"]["feedforward"]) << "the baseline's FF1 and FF2";
+  EXPECT_EQ(docs[7]["case"].as<std::string>(), "pid_ff");
+  EXPECT_TRUE(docs[7]["axes"]["x"]["feedforward"]) << "the baseline's FF1 and FF2";
+  EXPECT_TRUE(docs[6]["axes"]["x"]["friction_ff"]) << "vii's friction feedforward";
 }
 
 // --tune-pid prints the pid_ff case the config ships (the same gains, to their printed digits).
@@ -141,9 +142,9 @@ TEST(DesignTool, BadInputExitsNonZeroWithTheReason) {
   EXPECT_NE(r.output.find("sample_time"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("-5"), std::string::npos) << r.output;
 
-  r = runTool("--config " + test::sourcePath("config/dyna1007.yaml") + " --case vii");
+  r = runTool("--config " + test::sourcePath("config/dyna1007.yaml") + " --case viii");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("no case 'vii'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no case 'viii'"), std::string::npos) << r.output;
 
   r = runTool("--config /nonexistent.yaml");
   EXPECT_EQ(r.status, 1);

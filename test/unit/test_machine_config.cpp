@@ -44,8 +44,8 @@ TEST(MachineConfig, LoadsThePaperMachine) {
   const MachineConfig& cfg = test::paperConfig();
   EXPECT_DOUBLE_EQ(cfg.machine.sample_time, 1e-3);
   EXPECT_EQ(cfg.machine.axis_names, (std::vector<std::string>{"x", "y"}));
-  EXPECT_EQ(cfg.case_names,
-            (std::vector<std::string>{"i", "ii", "iii", "iv", "v", "vi", "pid_ff"}));
+  EXPECT_EQ(cfg.case_names, (std::vector<std::string>{"i", "ii", "iii", "iv", "v", "vi", "vii",
+                                                      "pid_ff", "pid_ff_friction"}));
   EXPECT_DOUBLE_EQ(cfg.machine.plants[0].num()[1], -0.0056);
   EXPECT_DOUBLE_EQ(cfg.machine.nominal[1].den()[3], 0.03239339);
   EXPECT_TRUE(cfg.caseSpec("vi").ddob.has_value());
@@ -112,12 +112,21 @@ TEST(MachineConfig, HalVariantDesignsOnTheDelayedLoops) {
 // The pid_ff baseline's gains by name (LinuxCNC's), each >= 0 and p > 0; no DDOB or ZPETC with it.
 TEST(MachineConfig, APidFfCaseRefusesBadGainsByName) {
   const std::string x = "x: \\{p: [0-9.]+, i: [0-9.]+";
-  expectRejected(x, "x: {p: 150, i: -3", {"broken.yaml:70", "pid.x.i", "must be >= 0, got -3"});
+  expectRejected(x, "x: {p: 150, i: -3", {"broken.yaml:82", "pid.x.i", "must be >= 0, got -3"});
   expectRejected(x, "x: {p: 0, i: 2000", {"pid.x.p", "must be > 0"});
   expectRejected(x, "x: {p: 150, kp: 3", {"pid.x", "kp"});
   expectRejected(
       "pid:\n      x:", "ddob: {order: 5, cutoff: 500.0}\n    pid:\n      x:", {"ddob", "no DDOB"});
   expectRejected("feedback: pid_ff", "feedback: pid", {"unknown feedback 'pid'", "pid_ff"});
+}
+
+// A case's friction feedforward by name: each >= 0, stiction >= coulomb, stribeck and band > 0.
+TEST(MachineConfig, AFrictionFeedforwardRefusesBadValuesByName) {
+  const std::string ff = "friction_ff: \\{coulomb: 0.8e-3";
+  expectRejected(ff, "friction_ff: {coulomb: -0.8e-3", {"cases.vii.friction_ff.coulomb", ">= 0"});
+  expectRejected(ff, "friction_ff: {coulomb: 2e-3", {"friction_ff", "stiction must be >= coulomb"});
+  expectRejected(ff, "friction_ff: {colomb: 0.8e-3", {"friction_ff", "colomb"});
+  expectRejected("band: 1.0e-5", "band: 0", {"friction_ff.band", "must be > 0"});
 }
 
 TEST(MachineConfig, BaseErrorsNameTheFile) {
@@ -316,10 +325,10 @@ TEST(TrajectoryConfig, LoadsTheLimitsAndRejectsBadValuesNamingTheKey) {
 
 TEST(MachineConfig, UnknownCaseNamesTheCasesThatExist) {
   try {
-    test::paperConfig().caseSpec("vii");
+    test::paperConfig().caseSpec("viii");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("no case 'vii'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no case 'viii'"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("i, ii, iii, iv, v, vi"), std::string::npos);
   }
 }

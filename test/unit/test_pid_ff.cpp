@@ -1,8 +1,9 @@
-// The pid_ff baseline: the feedback block with LinuxCNC's PID and feedforward gives the pid
-// component's output sample for sample; bad gains are refused by name (in the config:
-// test_machine_config); the tuner meets its sensitivity bound on the true plants, no nearby gains
-// predict less error, the shipped case is what the tool prints, and the runtime loop tracks as
-// predicted.
+// The pid_ff baseline and the friction feedforward. The feedback block with LinuxCNC's PID and
+// feedforward gives the pid component's output sample for sample; bad gains are refused by name
+// (in the config: test_machine_config); the tuner meets its sensitivity bound on the true plants,
+// no nearby gains predict less error, the shipped case is what the tool prints, and the runtime
+// loop tracks as predicted. The friction feedforward adds the model's friction, the DDOB then
+// estimates only what the model misses, and case (vii) keeps Ms <= 2.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -10,6 +11,7 @@
 #include "pmfbc_motion/config/simulation_config.hpp"
 #include "pmfbc_motion/control/axis_controller.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
+#include "pmfbc_motion/design/friction_ff.hpp"
 #include "pmfbc_motion/design/pid_ff_tuner.hpp"
 #include "pmfbc_motion/design/stability_margins.hpp"
 #include "pmfbc_motion/path/contours.hpp"
@@ -168,6 +170,85 @@ TEST(PidFf, TheAxisControllerTracksAsPredicted) {
     EXPECT_NEAR(rms, predictedRmsError(cfg.caseSpec("pid_ff").pid[a], cfg.machine.plants[a], r),
                 1e-3 * rms)
         << "axis " << a;
+  }
+}
+
+// The friction feedforward: T·f(v) on top of K and F, v from the last two references; with a DDOB
+// the estimate is of what the model misses (on a machine whose friction the model has, ~0).
+TEST(FrictionFeedforward, AddsTheModelsFrictionAtTheReferencesVelocity) {
+  const FrictionFeedforward f{0.8e-3, 1.2e-3, 1e-3, 0.1, 1e-5};
+  checkFrictionFeedforward(f);
+  EXPECT_NEAR(frictionForce(f, 0.05), 0.8e-3 + 0.4e-3 * std::exp(-2500.0) + 0.005, 1e-12);
+  EXPECT_NEAR(frictionForce(f, -1e-3), -(0.8e-3 + 0.4e-3 * std::exp(-1.0)) - 1e-4, 1e-12);
+  EXPECT_EQ(frictionForce(f, 0.0), 0.0) << "smooth through zero";
+  const PidFfController c = pidFfController(PidFfGains{100.0, 0, 0, 0, 1.0, 0}, kTs);
+  FeedbackBlock with(c.feedback, c.feedforward, f);
+  FeedbackBlock without(c.feedback, c.feedforward);
+  double r = 0.01;
+  for (int k = 0; k < 50; ++k) {
+    const double step = 2e-5 * (k < 25 ? 1.0 : -1.0);
+    const double v = k == 0 ? 0.0 : step / kTs;
+    r += k == 0 ? 0.0 : step;
+    const double extra = with.step(r, 0.0099) - without.step(r, 0.0099);
+    EXPECT_NEAR(extra, kTs * frictionForce(f, v), 1e-15) << "cycle " << k;
+    EXPECT_NEAR(with.frictionPart(), extra, 1e-15);
+  }
+  for (const auto& [bad, name] :
+       {std::pair{FrictionFeedforward{-1e-3, 1e-3, 1e-3, 0, 1e-5}, "coulomb"},
+        {FrictionFeedforward{1e-3, 0.5e-3, 1e-3, 0, 1e-5}, "stiction must be >= coulomb"},
+        {FrictionFeedforward{1e-3, 1e-3, 0.0, 0, 1e-5}, "stribeck"},
+        {FrictionFeedforward{1e-3, 1e-3, 1e-3, std::nan(""), 1e-5}, "viscous"},
+        {FrictionFeedforward{1e-3, 1e-3, 1e-3, 0, 0.0}, "band"}}) {
+    try {
+      checkFrictionFeedforward(bad);
+      ADD_FAILURE() << name << " accepted";
+    } catch (const DesignError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Case (vii) on the simulated axis at constant speed: the DDOB's estimate with the friction
+// feedforward is what the model misses (nothing here, the model is the simulation's), where
+// without it the estimate is the whole Coulomb friction; the tracking is as good.
+TEST(FrictionFeedforward, TheDdobEstimatesOnlyWhatTheModelMisses) {
+  const MachineConfig& cfg = test::paperConfig();
+  const CellSimulationConfig sim = loadSimulationConfig(test::sourcePath("config/dyna1007.yaml"));
+  const CellDesign d = designCell(cfg.machine, cfg.caseSpec("vii"));
+  for (const bool ff : {true, false}) {
+    AxisRuntimeDesign rd = runtimeDesign(d.axes[0]);
+    if (!ff) rd.friction.reset();
+    AxisController ctrl(rd, 8);
+    SimulatedAxis axis(sim.axes[0]);
+    ctrl.prime(0.0);
+    const double v = 0.01;  // 0.6 m/min
+    double estimate = 0.0, error = 0.0;
+    for (int k = 0; k < 6000; ++k) {
+      const double a = axis.measuredPosition();
+      const double e = ctrl.step(v * kTs * (k + 8), a, axis.measuredIncrement());
+      if (k >= 4000) {
+        estimate += ctrl.ddob().estimate() / 2000.0;
+        error = std::max(error, std::abs(v * kTs * k - a));
+      }
+      axis.apply(e);
+    }
+    if (ff)
+      EXPECT_LT(std::abs(estimate), 0.01 * 0.8e-3 * kTs) << "with the feedforward: below 1 % of it";
+    else
+      EXPECT_NEAR(estimate, -0.8e-3 * kTs, 0.01 * 0.8e-3 * kTs) << "the whole Coulomb friction";
+    EXPECT_LT(error, 2e-6) << (ff ? "with" : "without") << " the feedforward";
+  }
+}
+
+TEST(FrictionFeedforward, CaseViiKeepsMsAtMost2OnTheTruePlants) {
+  const MachineConfig& cfg = test::paperConfig();
+  const CellDesign d = designCell(cfg.machine, cfg.caseSpec("vii"));
+  for (std::size_t a = 0; a < 2; ++a) {
+    const StabilityMargins m = axisMargins(d.axes[a], loopPlant(cfg.machine, a));
+    EXPECT_GE(m.modulus_margin, 0.5) << "axis " << a;
+    EXPECT_GE(m.gain_margin_db, 6.0) << "axis " << a;
+    EXPECT_GE(m.phase_margin_deg, 29.0) << "axis " << a;
+    ASSERT_TRUE(d.axes[a].friction.has_value());
   }
 }
 

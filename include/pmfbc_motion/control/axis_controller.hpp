@@ -2,7 +2,8 @@
 // must reproduce sample for sample, and what a single-threaded deployment would run.
 //   r_f(k) = ZPETC(r(k + max_preview)),  u(k) = K·(r_f(k) - a(k)) + F·r_f(k),
 //   e(k) = DDOB(u(k), v(k))
-// (F: the pid_ff baseline's feedforward, zero for the paper's cases)
+// (F: the pid_ff baseline's feedforward, zero for the paper's cases; u also carries the friction
+// feedforward T·f(Δr_f / T) where a design has one, design/friction_ff.hpp)
 // Positions in m; v, u, e per sample [m] (DESIGN.md). Non-realtime: construction and
 // makeAxisBlocks(); realtime: step() and adopt().
 #pragma once
@@ -26,7 +27,8 @@ struct AxisRuntimeDesign {
   bool zpetc = false;
   std::size_t preview = 0;
   Polynomial fir{1.0};
-  TransferFunction causal{{1.0}, {1.0}, 1.0};  // ZPETC A / B^a
+  TransferFunction causal{{1.0}, {1.0}, 1.0};   // ZPETC A / B^a
+  std::optional<FrictionFeedforward> friction;  // added by the feedback block
 };
 
 AxisRuntimeDesign runtimeDesign(const AxisDesign& design);
@@ -62,7 +64,7 @@ class AxisController {
     AxisStep s;
     s.reference_filtered = zpetc_.step(reference_ahead);
     s.control = feedback_.step(s.reference_filtered, position);
-    s.command = ddob_.step(s.control, velocity_per_sample);
+    s.command = ddob_.step(s.control, velocity_per_sample, feedback_.current().frictionPart());
     return s;
   }
   void prime(double reference) noexcept { zpetc_.current().prime(reference); }

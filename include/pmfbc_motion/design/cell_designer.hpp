@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pmfbc_motion/design/ddob_designer.hpp"
+#include "pmfbc_motion/design/friction_ff.hpp"
 #include "pmfbc_motion/design/pid_ff.hpp"
 #include "pmfbc_motion/design/pmfbc_designer.hpp"
 #include "pmfbc_motion/design/transfer_function.hpp"
@@ -49,6 +50,7 @@ struct CaseSpec {
   std::vector<PidFfGains> pid;     // pid_ff: one per axis
   std::optional<DdobOptions> ddob;
   std::optional<ZpetcOptions> zpetc;
+  std::optional<FrictionFeedforward> friction;  // every axis's (friction_ff.hpp)
 };
 
 struct AxisDesign {
@@ -60,6 +62,7 @@ struct AxisDesign {
   std::optional<DdobDesign> ddob;
   std::optional<Lemma31Result> lemma31;  // checked against the true plant
   std::optional<ZpetcDesign> zpetc;
+  std::optional<FrictionFeedforward> friction;
 };
 
 struct CellDesign {
