@@ -361,10 +361,10 @@ TEST(ClosedLoopLockstep, NodeletsEqualTheCoreSimulationAndSwitchTogether) {
   EXPECT_EQ(cell.designs_.rbegin()->first, third) << "no design was published";
   for (std::size_t i = 0; i < 2; ++i)
     for (std::size_t b = 0; b < 3; ++b) EXPECT_EQ(cell.state_ids_[i][b].rbegin()->second, third);
-  sc.request.case_name = "vii";
+  sc.request.case_name = "viii";
   ASSERT_TRUE(ros::service::call("/cell/designer/select_case", sc));
   EXPECT_FALSE(sc.response.success);
-  EXPECT_NE(sc.response.message.find("no case 'vii'"), std::string::npos) << sc.response.message;
+  EXPECT_NE(sc.response.message.find("no case 'viii'"), std::string::npos) << sc.response.message;
   EXPECT_EQ(sc.response.design_id, third);
 }
 

@@ -195,11 +195,11 @@ TEST(IdentifyCell, TheCellDesignedFromTheIdentifiedModelsWithinThirtyPercentOfTh
   Identify bad;
   bad.request.bias = 0.03;
   bad.request.amplitude = 0.02;
-  bad.request.design_case = "vii";
+  bad.request.design_case = "viii";
   ASSERT_TRUE(ros::service::call("/cell/identify", bad));
   EXPECT_FALSE(bad.response.success);
   EXPECT_NE(bad.response.message.find("design_case: "), std::string::npos) << bad.response.message;
-  EXPECT_NE(bad.response.message.find("no case 'vii'"), std::string::npos) << bad.response.message;
+  EXPECT_NE(bad.response.message.find("no case 'viii'"), std::string::npos) << bad.response.message;
 
   const std::string file = dataDir() + "/pmfbc_commission_" + std::to_string(getpid()) + ".yaml";
   Identify id;
