@@ -14,6 +14,8 @@
 // [s].
 //
 // Exit status 0: the program would run; 1: it is refused (the reason on stderr); 2: bad arguments.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -27,6 +29,15 @@
 #include "pmfbc_motion/program/part_program.hpp"
 
 using namespace pmfbc_motion;
+
+namespace {
+
+std::string currentDirectory() {
+  char buf[4096];
+  return getcwd(buf, sizeof buf) ? std::string(buf) + "/" : std::string("./");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string config, ignore, tools, file;
@@ -66,7 +77,8 @@ int main(int argc, char** argv) {
     options.label = file;
     InterpreterOptions interpreter;
     interpreter.interpreter = PMFBC_RS274;
-    interpreter.tool_table = tools;
+    // The interpreter runs in the program's directory: a relative table is the caller's.
+    interpreter.tool_table = tools.empty() || tools[0] == '/' ? tools : currentDirectory() + tools;
     const std::size_t slash = file.find_last_of('/');
     interpreter.directory = slash == std::string::npos ? "." : file.substr(0, slash);
     const PartProgram p = interpretProgram(text.str(), options, interpreter);

@@ -373,6 +373,19 @@ TEST(PartProgram, TheGcodeToolSaysWhereAProgramSlows) {
   EXPECT_EQ(status, 1);
   EXPECT_NE(missing.find("/nonexistent/part.ngc"), std::string::npos) << missing;
   EXPECT_NE(missing.find("cannot be read"), std::string::npos) << missing;
+  // A tool table relative to where the tool runs (the interpreter runs in the program's
+  // directory); one that is not there is named as such.
+  const test::ToolRun pocket = test::runCommand(
+      std::string("cd ") + PMFBC_SOURCE_DIR + " && " + PMFBC_GCODE_TOOL +
+      " --config config/dyna1007_3axis.yaml --tool-table config/tools.tbl programs/pocket.ngc");
+  EXPECT_EQ(pocket.status, 0) << pocket.output;
+  EXPECT_NE(pocket.output.find("83 segments"), std::string::npos) << pocket.output;
+  const test::ToolRun no_table = test::runCommand(
+      std::string("cd ") + PMFBC_SOURCE_DIR + " && " + PMFBC_GCODE_TOOL +
+      " --config config/dyna1007_3axis.yaml --tool-table config/no_tools.tbl programs/pocket.ngc");
+  EXPECT_EQ(no_table.status, 1);
+  EXPECT_NE(no_table.output.find("config/no_tools.tbl: cannot be read"), std::string::npos)
+      << no_table.output;
 }
 
 // A subroutine in a file of its own (o<name> call, found in the program's directory): its moves'

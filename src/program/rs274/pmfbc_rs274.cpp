@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
   setenv("HOME", dir, 1);
   unsetenv("INI_FILE_NAME");
   tool_mmap_creator(nullptr, 0);
+  if (!tool_table.empty() && access(tool_table.c_str(), R_OK) != 0)
+    fail(0, "--tool-table " + tool_table + ": cannot be read");
   if (!tool_table.empty() && tooldata_load(tool_table.c_str(), nullptr) != 0)
     fail(0, "--tool-table " + tool_table + ": not a LinuxCNC tool table");
 
