@@ -90,15 +90,7 @@ CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& m
       const Field a = pid[axis];
       a.requireMap({"p", "i", "d", "ff0", "ff1", "ff2"});
       const auto gain = [&a](const char* name) {
-        if (!a.has(name)) return 0.0;
-        const Field g = a[name];
-        const double v = g.number();
-        if (v < 0.0) {
-          std::ostringstream msg;
-          msg << "must be >= 0, got " << v;
-          g.fail(msg.str());
-        }
-        return v;
+        return a.has(name) ? a[name].nonNegative() : 0.0;
       };
       PidFfGains g;
       g.p = a["p"].positive();
@@ -139,11 +131,7 @@ CaseSpec readCase(const Field& f, const std::string& name, const MachineModel& m
     fr.requireMap({"coulomb", "stiction", "stribeck", "viscous", "band"});
     FrictionFeedforward ff;
     const auto value = [&fr](const char* name, double fallback) {
-      if (!fr.has(name)) return fallback;
-      const Field v = fr[name];
-      const double x = v.number();
-      if (x < 0.0) v.fail("must be >= 0");
-      return x;
+      return fr.has(name) ? fr[name].nonNegative() : fallback;
     };
     ff.coulomb = value("coulomb", 0.0);
     ff.stiction = value("stiction", ff.coulomb);

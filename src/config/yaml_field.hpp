@@ -85,6 +85,12 @@ class Field {
     return v;
   }
 
+  double nonNegative() const {
+    const double v = number();
+    if (v < 0.0) fail("must be >= 0, got " + node_.Scalar());
+    return v;
+  }
+
   std::size_t count(std::size_t min, std::size_t max) const {
     const double v = number();
     if (v != std::floor(v) || v < static_cast<double>(min) || v > static_cast<double>(max)) {
@@ -183,8 +189,7 @@ inline YAML::Node parseYamlOnly(const std::string& text, const std::string& sour
 // that would otherwise be ignored.
 inline void requireKnownTopLevel(const Field& top) {
   top.requireMap({"sample_time", "unacceptable_zero_radius", "transport_delay", "axes",
-                  "nominal_model", "cases", "design_limits", "simulation", "limits",
-                  "trajectory"});
+                  "nominal_model", "cases", "design_limits", "simulation", "limits", "trajectory"});
 }
 
 // A config may start from another: `base: FILE` (relative to this file's directory) reads FILE

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "pmfbc_motion/design/baseline_designer.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/design/pmfbc_designer.hpp"
 #include "pmfbc_motion/design/stability_margins.hpp"
@@ -18,12 +19,12 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0, do
 
 // The characteristic polynomial of the loop (the file's header of design_check.hpp).
 Polynomial characteristic(const AxisRuntimeDesign& d, const TransferFunction& plant) {
+  if (!d.ddob) return positionLoopCharacteristic(d.feedback, plant);
   const Polynomial integrator({1.0, -1.0});
   const Polynomial& kn = d.feedback.num();
   const Polynomial& kd = d.feedback.den();
   const Polynomial& vn = plant.num();
   const Polynomial& vd = plant.den();
-  if (!d.ddob) return kd * vd * integrator + kn * vn;
   const Polynomial& qn = d.q.num();
   const Polynomial& qd = d.q.den();
   const Polynomial& nn = d.nominal.num();

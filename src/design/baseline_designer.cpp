@@ -42,6 +42,12 @@ std::vector<double> matchedDcGains(const std::vector<TransferFunction>& velocity
   return gains;
 }
 
+Polynomial positionLoopCharacteristic(const TransferFunction& controller,
+                                      const TransferFunction& velocity_loop) {
+  return controller.den() * velocity_loop.den() * Polynomial({1.0, -1.0}) +
+         controller.num() * velocity_loop.num();
+}
+
 TransferFunction closedPositionLoop(const TransferFunction& controller,
                                     const TransferFunction& velocity_loop) {
   TransferFunction t = controller.series(positionPlant(velocity_loop)).feedback();

@@ -80,8 +80,8 @@ CellDesign designCell(const MachineModel& given, const CaseSpec& spec) {
           const Polynomial& kn = c.feedback.num();
           const Polynomial& kd = c.feedback.den();
           const TransferFunction& v = design_plants[i];
-          const Polynomial ch = kd * v.den() * Polynomial({1.0, -1.0}) + kn * v.num();
-          closed.emplace_back((kn + c.feedforward.num() * kd) * v.num(), ch, machine.sample_time);
+          closed.emplace_back((kn + c.feedforward.num() * kd) * v.num(),
+                              positionLoopCharacteristic(c.feedback, v), machine.sample_time);
           if (!closed.back().isStable())
             throw DesignError("axis " + machine.axis_names[i] + ": the closed loop is unstable");
         }
@@ -90,6 +90,11 @@ CellDesign designCell(const MachineModel& given, const CaseSpec& spec) {
     }
   } catch (const DesignError& e) {
     fail(spec, "feedback", e.what());
+  }
+  try {
+    if (spec.friction) checkFrictionFeedforward(*spec.friction);
+  } catch (const DesignError& e) {
+    fail(spec, "", e.what());
   }
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -108,10 +113,7 @@ CellDesign designCell(const MachineModel& given, const CaseSpec& spec) {
         a.ddob = designDdob(design_plants[i], *spec.ddob);
         a.lemma31 = checkLemma31(*a.ddob, machine.plants[i]);
       }
-      if (spec.friction) {
-        checkFrictionFeedforward(*spec.friction);
-        a.friction = spec.friction;
-      }
+      a.friction = spec.friction;
       if (spec.zpetc) {
         ZpetcOptions z = *spec.zpetc;
         z.unacceptable_zero_radius = machine.unacceptable_zero_radius;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <sstream>
 
+#include "pmfbc_motion/design/baseline_designer.hpp"
 #include "pmfbc_motion/design/design_error.hpp"
 #include "pmfbc_motion/design/pmfbc_designer.hpp"
 #include "pmfbc_motion/design/stability_margins.hpp"
@@ -12,32 +13,22 @@
 namespace pmfbc_motion {
 namespace {
 
-// The loop's characteristic polynomial Kd·Vd·(1 - z^-1) + Kn·Vn and the filters S and S·P.
+// The filters S = 1 / (1 + K P) and S·P over the loop's characteristic polynomial, and Ms.
 struct Loop {
   TransferFunction s, sp;
   double ms;
 };
 
 std::optional<Loop> closeLoop(const PidFfGains& g, const TransferFunction& v) {
-  const PidFfController c = pidFfController(g, v.sampleTime());
-  const Polynomial& kn = c.feedback.num();
-  const Polynomial& kd = c.feedback.den();
-  const Polynomial integrator({1.0, -1.0});
-  const Polynomial ch = kd * v.den() * integrator + kn * v.num();
-  double radius = 0.0;
-  for (const Complex& r : ch.roots()) radius = std::max(radius, std::abs(r));
-  if (!(radius < 1.0)) return std::nullopt;
-  const TransferFunction kp = c.feedback.series(positionPlant(v));
-  const StabilityMargins m = loopMargins([kp](double w) { return kp.at(w); }, v.sampleTime());
   const double ts = v.sampleTime();
-  return Loop{TransferFunction(kd * v.den() * integrator, ch, ts),
-              TransferFunction(kd * v.num(), ch, ts), 1.0 / m.modulus_margin};
-}
-
-double rms(const std::vector<double>& e) {
-  double sum = 0.0;
-  for (double x : e) sum += x * x;
-  return std::sqrt(sum / static_cast<double>(e.size()));
+  const PidFfController c = pidFfController(g, ts);
+  const Polynomial& kd = c.feedback.den();
+  const Polynomial ch = positionLoopCharacteristic(c.feedback, v);
+  const TransferFunction s(kd * v.den() * Polynomial({1.0, -1.0}), ch, ts);
+  if (!s.isStable()) return std::nullopt;
+  const TransferFunction kp = c.feedback.series(positionPlant(v));
+  const StabilityMargins m = loopMargins([kp](double w) { return kp.at(w); }, ts);
+  return Loop{s, TransferFunction(kd * v.num(), ch, ts), 1.0 / m.modulus_margin};
 }
 
 // e0 = S r, b1 = S P (1 - z^-1) r, b2 = S P (1 - z^-1)^2 r / T: e = e0 - FF1 b1 - FF2 b2
@@ -51,6 +42,16 @@ Basis basis(const Loop& loop, const std::vector<double>& r, double ts) {
   for (std::size_t k = 1; k < r.size(); ++k) d1[k] = r[k] - r[k - 1];
   for (std::size_t k = 1; k < r.size(); ++k) d2[k] = (d1[k] - d1[k - 1]) / ts;
   return Basis{loop.s.simulate(r), loop.sp.simulate(d1), loop.sp.simulate(d2)};
+}
+
+// The RMS of e0 - ff1 b1 - ff2 b2.
+double linearError(const Basis& b, double ff1, double ff2) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < b.e0.size(); ++k) {
+    const double e = b.e0[k] - ff1 * b.b1[k] - ff2 * b.b2[k];
+    sum += e * e;
+  }
+  return std::sqrt(sum / static_cast<double>(b.e0.size()));
 }
 
 // FF1, FF2 >= 0 minimising |e0 - f1 b1 - f2 b2|.
@@ -98,11 +99,7 @@ double predictedRmsError(const PidFfGains& gains, const TransferFunction& plant,
                          const std::vector<double>& reference) {
   const std::optional<Loop> loop = closeLoop(gains, plant);
   if (!loop) return std::numeric_limits<double>::infinity();
-  const Basis b = basis(*loop, relative(reference), plant.sampleTime());
-  std::vector<double> e(b.e0.size());
-  for (std::size_t k = 0; k < e.size(); ++k)
-    e[k] = b.e0[k] - gains.ff1 * b.b1[k] - gains.ff2 * b.b2[k];
-  return rms(e);
+  return linearError(basis(*loop, relative(reference), plant.sampleTime()), gains.ff1, gains.ff2);
 }
 
 PidFfTuning tunePidFf(const TransferFunction& plant, const std::vector<double>& reference,
@@ -128,14 +125,8 @@ PidFfTuning tunePidFf(const TransferFunction& plant, const std::vector<double>& 
     const auto [f1, f2] = fitFeedforward(b);
     c.gains.ff1 = f1;
     c.gains.ff2 = f2;
-    if (score) {
-      c.error = score(c.gains);
-      if (!std::isfinite(c.error)) c.error = std::numeric_limits<double>::infinity();
-      return c;
-    }
-    std::vector<double> e(b.e0.size());
-    for (std::size_t k = 0; k < e.size(); ++k) e[k] = b.e0[k] - f1 * b.b1[k] - f2 * b.b2[k];
-    c.error = rms(e);
+    c.error = score ? score(c.gains) : linearError(b, f1, f2);
+    if (!std::isfinite(c.error)) c.error = std::numeric_limits<double>::infinity();
     return c;
   };
   // Pgain 1 to 1000 1/s; Igain 0, or Pgain times 0.1 to 1000 rad/s (the PI zero's corner).

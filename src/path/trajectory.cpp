@@ -340,7 +340,8 @@ void Trajectory::blendCorners(const PathLimits& limits, const std::vector<Segmen
       const double feed = std::min(span.feed, spans_[p + 1].feed);
       const double corner = jointSpeed(a, b, limits);
       const MotionLimits before = segmentLimits(a, feed, limits).motion;
-      const double cap = std::min(before.velocity, segmentLimits(b, feed, limits).motion.velocity);
+      const MotionLimits after = segmentLimits(b, feed, limits).motion;
+      const double cap = std::min(before.velocity, after.velocity);
       const double most = std::min({a.length() - trim, 0.5 * b.length(), arcReach(a), arcReach(b)});
       if (corner < cap && turn < M_PI - 1e-6 && most > 1e-9)
         if (const std::optional<Blend> c = blendWithin(a, b, most, mode.tolerance, turn)) {
@@ -348,7 +349,6 @@ void Trajectory::blendCorners(const PathLimits& limits, const std::vector<Segmen
           // A piece after it that ends at rest bounds the speed at the corner (and the blend's):
           // a stop programmed there or the program's end (a plan's last piece is uncertain when
           // more follow, path_stream.hpp: left as it is).
-          const MotionLimits after = segmentLimits(b, feed, limits).motion;
           const bool rest_after = (p + 2 == pieces_.size() && !more_) || spans_[p + 1].stop_after;
           const auto bound = [&](double v, double cut) {
             return rest_after ? std::min(v, reachable(0.0, b.length() - cut, after)) : v;
@@ -474,7 +474,7 @@ void Trajectory::findCut(const std::vector<double>& caps) {
     hi = std::min(caps[m], reachable(hi, moves_[m + 1].length, l));
     const PathPiece& after = pieces_[moves_[m + 1].first_piece];
     if (lo == hi && !after.segment.isBlend()) {
-      // After a blend the line starts where the blend ends; else at its programmed start.
+      // After a blend the piece starts where the blend ends (its trim); else at its start.
       cut_ = Cut{m + 1, after.first, moves_[m].exit_speed, after.trim};
       return;
     }

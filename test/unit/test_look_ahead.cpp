@@ -14,6 +14,7 @@
 #include "pmfbc_motion/path/naive_cam.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
 #include "pmfbc_motion/program/part_program.hpp"
+#include "xy_path.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -363,25 +364,15 @@ TEST(LookAhead, APolygonsCornersAreBlendedWithinP) {
   EXPECT_GT(path.duration(), 0.99 * exact.duration());
 }
 
-// An arc from `start` along heading `h` [rad] in XY, turning left (ccw) or right.
-Segment arcAlong(const Eigen::Vector3d& start, double h, double r, double sweep, bool ccw) {
-  const Eigen::Vector3d left(-std::sin(h), std::cos(h), 0.0);
-  return Segment::arc(start, start + (ccw ? r : -r) * left, sweep, ccw, Plane::kXY);
-}
-
-double headingAtEnd(const Segment& s) {
-  const Eigen::Vector3d t = s.tangent(s.length());
-  return std::atan2(t.y(), t.x());
-}
-
 // At a corner with an arc the blend leaves and joins each segment with its tangent and curvature
 // vector (G2), and its deviation is the farthest any point of it lies from the nearer of the two.
 TEST(LookAhead, ABlendAtAnArcGoesOnFromItsCurvatureWithinItsDeviation) {
-  const Segment arc = arcAlong(Eigen::Vector3d(0.01, 0.0, 0.0), 0.4, 0.005, 1.0, true);
+  const Segment arc = test::arcAlong(Eigen::Vector3d(0.01, 0.0, 0.0), 0.4, 0.005, 1.0, true);
   const std::vector<std::pair<Segment, Segment>> corners = {
       {arc, Segment::line(arc.end(),
                           arc.end() + 0.005 * Eigen::Vector3d(std::cos(1.7), std::sin(1.7), 0.0))},
-      {arc, arcAlong(arc.end(), headingAtEnd(arc), 0.003, 1.0, false)},  // S-bend, tangent
+      {arc,
+       test::arcAlong(arc.end(), test::headingAtEnd(arc), 0.003, 1.0, false)},  // S-bend, tangent
       {Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.01, 0.0, 0.0)), arc}};
   for (const auto& [a, b] : corners) {
     const double reach = 3e-4;
@@ -427,13 +418,13 @@ TEST(LookAhead, CornersWithArcsAreBlendedWithinP) {
   const auto add = [&](const Segment& s) {
     path.push_back(s);
     at = s.end();
-    h = headingAtEnd(s);
+    h = test::headingAtEnd(s);
   };
   for (int i = 0; i < 6; ++i) {
-    add(Segment::line(at, at + 0.004 * Eigen::Vector3d(std::cos(h + 0.1), std::sin(h + 0.1), 0)));
-    add(arcAlong(at, h + 0.1, 0.008, 0.5, true));   // a corner into an arc
-    add(arcAlong(at, h, 0.004, 0.4, false));        // an S-bend
-    add(arcAlong(at, h - 0.08, 0.006, 0.6, true));  // an arc-arc corner
+    add(Segment::line(at, at + 0.004 * test::direction(h + 0.1)));
+    add(test::arcAlong(at, h + 0.1, 0.008, 0.5, true));   // a corner into an arc
+    add(test::arcAlong(at, h, 0.004, 0.4, false));        // an S-bend
+    add(test::arcAlong(at, h - 0.08, 0.006, 0.6, true));  // an arc-arc corner
   }
   const std::vector<double> feeds(path.size(), kFeed);
   const double p = 1e-5;

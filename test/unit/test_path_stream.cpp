@@ -13,6 +13,7 @@
 #include "pmfbc_motion/path/path_stream.hpp"
 #include "pmfbc_motion/path/trajectory.hpp"
 #include "trajectory_check.hpp"
+#include "xy_path.hpp"
 
 namespace pmfbc_motion {
 namespace {
@@ -44,19 +45,9 @@ struct Program {
   }
 };
 
-// Heading `turn` [rad] away from the path's end direction, in XY.
-Eigen::Vector3d headingOff(const Program& p, double turn) {
-  const Segment& s = p.segments.back();
-  const Eigen::Vector3d t = s.tangent(s.length());
-  const double h = std::atan2(t.y(), t.x()) + turn;
-  return Eigen::Vector3d(std::cos(h), std::sin(h), 0.0);
-}
-
-// From the path's end along `t`, an arc of radius r to the left (ccw) or right.
-Segment arcFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& t, double r, double sweep,
-                bool ccw) {
-  const Eigen::Vector3d left(-t.y(), t.x(), 0.0);
-  return Segment::arc(start, start + (ccw ? r : -r) * left, sweep, ccw, Plane::kXY);
+// The program's heading at its end [rad].
+double heading(const Program& p) {
+  return test::headingAtEnd(p.segments.back());
 }
 
 // What a CAM post writes: chorded arcs (merged within Q), polygon corners (blended within P),
@@ -86,9 +77,9 @@ Program mixed(int repeats) {
             kFeed, g64);
     }
     // A corner into an arc, an S-bend (tangent, the curvature reverses), a corner out of it.
-    p.add(arcFrom(p.end(), headingOff(p, 0.25), 0.003, 0.6, true), kFeed, g64);
-    p.add(arcFrom(p.end(), headingOff(p, 0.0), 0.002, 0.8, false), kFeed, g64);
-    p.add(Segment::line(p.end(), p.end() + 1e-3 * headingOff(p, -0.35)), kFeed, g64);
+    p.add(test::arcAlong(p.end(), heading(p) + 0.25, 0.003, 0.6, true), kFeed, g64);
+    p.add(test::arcAlong(p.end(), heading(p), 0.002, 0.8, false), kFeed, g64);
+    p.add(Segment::line(p.end(), p.end() + 1e-3 * test::direction(heading(p) - 0.35)), kFeed, g64);
     // Random short moves under G61, one of them in Z.
     for (int i = 0; i < 20; ++i)
       p.add(Segment::line(p.end(),
@@ -249,8 +240,8 @@ TEST(PathStream, ArcsTrimmedByBlendsRunAsTheWholeProgram) {
   Program p;
   p.add(Segment::line(Eigen::Vector3d::Zero(), Eigen::Vector3d(1e-3, 0.0, 0.0)), kFeed, g64);
   for (int i = 0; i < 120; ++i)
-    p.add(arcFrom(p.end(), headingOff(p, i % 2 == 0 ? 0.1 : -0.1), 0.01, 0.3, i % 2 == 0), kFeed,
-          g64);
+    p.add(test::arcAlong(p.end(), heading(p) + (i % 2 == 0 ? 0.1 : -0.1), 0.01, 0.3, i % 2 == 0),
+          kFeed, g64);
   p.dwells.push_back(0.0);
   const auto all = whole(p);
   std::size_t blends = 0;

@@ -18,6 +18,11 @@ std::vector<TransferFunction> proportionalControllers(const std::vector<double>&
 std::vector<double> matchedDcGains(const std::vector<TransferFunction>& velocity_loops,
                                    std::size_t reference_axis, double reference_gain);
 
+// The characteristic polynomial of the position loop K·P, P = V / (1 - z^-1), nothing cancelled:
+// Kd·Vd·(1 - z^-1) + Kn·Vn (the loop is stable when every root lies inside the unit circle).
+Polynomial positionLoopCharacteristic(const TransferFunction& controller,
+                                      const TransferFunction& velocity_loop);
+
 // T_i = K_i P_i / (1 + K_i P_i) with P_i = V_i / (1 - z^-1); throws if unstable.
 TransferFunction closedPositionLoop(const TransferFunction& controller,
                                     const TransferFunction& velocity_loop);
